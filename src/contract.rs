@@ -1,0 +1,444 @@
+//! The accuracy contract (SPEC §4) and the energy requirement (SPEC §5), checked against any
+//! evaluator — the model itself, or a corrupted one in the tests that prove the check can fail.
+
+use crate::datapath::Datapath;
+use crate::energy::{self, UnitCoefficient};
+use crate::model::{Trace, evaluate};
+use crate::reference;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// One input to the unit, as raw codes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
+pub struct Input {
+    /// c in UQ1.W.
+    pub c: u64,
+    /// n in the datapath's n format.
+    pub n: u64,
+    /// The coefficient in its format.
+    pub coef: u64,
+}
+
+/// The exact output F* = coef·f(c, n) for the quantized inputs, in f64.
+pub fn exact_output(dp: &Datapath, input: Input) -> f64 {
+    let c = dp.c.value(input.c as u128);
+    let n = dp.n.value(input.n as u128);
+    dp.coef.value(input.coef as u128) * reference::lobe(dp.config.form, c, n)
+}
+
+/// |model − exact| in output ulps for one input.
+pub fn error_ulps(dp: &Datapath, input: Input, trace: &Trace) -> f64 {
+    let model = dp.out.value(trace.out);
+    let exact = exact_output(dp, input);
+    (model - exact).abs() * (dp.out.frac_bits as f64).exp2()
+}
+
+/// The worst input found.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Worst {
+    /// The input.
+    pub input: Input,
+    /// c as a value.
+    pub c: f64,
+    /// n as a value.
+    pub n: f64,
+    /// The model's output as a value.
+    pub model: f64,
+    /// The exact output.
+    pub exact: f64,
+    /// The error in ulps.
+    pub error_ulps: f64,
+}
+
+/// Accumulated error statistics over a set of inputs.
+#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+pub struct ErrorStats {
+    /// Inputs seen.
+    pub inputs: u64,
+    /// Inputs whose error exceeds 1 ulp.
+    pub failures: u64,
+    /// Outputs clamped at the maximum.
+    pub saturated: u64,
+    /// Largest error in ulps.
+    pub max_ulps: f64,
+    /// Sum of squared errors in ulps² (for the RMS).
+    pub sum_sq_ulps: f64,
+    /// Where the largest error occurred.
+    pub worst: Option<Worst>,
+}
+
+impl ErrorStats {
+    fn add(&mut self, dp: &Datapath, input: Input, trace: &Trace) {
+        let err = error_ulps(dp, input, trace);
+        self.inputs += 1;
+        self.sum_sq_ulps += err * err;
+        if err > 1.0 {
+            self.failures += 1;
+        }
+        if trace.saturated {
+            self.saturated += 1;
+        }
+        if err > self.max_ulps || self.worst.is_none() {
+            self.max_ulps = err;
+            self.worst = Some(Worst {
+                input,
+                c: dp.c.value(input.c as u128),
+                n: dp.n.value(input.n as u128),
+                model: dp.out.value(trace.out),
+                exact: exact_output(dp, input),
+                error_ulps: err,
+            });
+        }
+    }
+
+    fn merge(mut self, other: ErrorStats) -> ErrorStats {
+        self.inputs += other.inputs;
+        self.failures += other.failures;
+        self.saturated += other.saturated;
+        self.sum_sq_ulps += other.sum_sq_ulps;
+        if other.max_ulps > self.max_ulps || self.worst.is_none() {
+            self.max_ulps = other.max_ulps;
+            self.worst = other.worst;
+        }
+        self
+    }
+
+    /// Root-mean-square error in ulps.
+    pub fn rms_ulps(&self) -> f64 {
+        if self.inputs == 0 {
+            0.0
+        } else {
+            (self.sum_sq_ulps / self.inputs as f64).sqrt()
+        }
+    }
+}
+
+/// ρ_q over the n range with the unit's coefficient and with the continuous one.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct EnergySummary {
+    /// Smallest ρ_q with the unit's coefficient, and its n.
+    pub unit_rho_min: (f64, f64),
+    /// Largest ρ_q with the unit's coefficient, and its n.
+    pub unit_rho_max: (f64, f64),
+    /// Largest ρ_q with coef(n) rounded toward zero, and its n.
+    pub continuous_rho_max: (f64, f64),
+    /// Exponents where coef(n) rounded toward zero gains energy (ρ_q > 1).
+    pub continuous_gains: u64,
+    /// Whether ρ_q ≤ 1 for every n (unit's coefficient).
+    pub conserves: bool,
+}
+
+/// The result of a contract check.
+#[derive(Clone, Debug, Serialize)]
+pub struct CheckReport {
+    /// `exhaustive` or `random`.
+    pub mode: String,
+    /// Accuracy statistics.
+    pub errors: ErrorStats,
+    /// RMS error in ulps.
+    pub rms_ulps: f64,
+    /// Energy summary (exhaustive mode).
+    pub energy: Option<EnergySummary>,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+    /// Model evaluations per second, counting the coefficient search's evaluations.
+    pub evaluations_per_second: f64,
+    /// Model evaluations in all.
+    pub evaluations: u64,
+    /// Whether every input was within 1 ulp (and, when measured, energy was conserved).
+    pub passed: bool,
+}
+
+/// Checks every c code against exact math for one n and coefficient, with `eval` as the unit.
+pub fn check_codes(
+    dp: &Datapath,
+    n: u64,
+    coef: u64,
+    eval: &(impl Fn(&Datapath, Input) -> Trace + Sync),
+) -> ErrorStats {
+    let codes = 1u64 << dp.config.bits;
+    let chunk = 1u64 << 12;
+    (0..=codes / chunk)
+        .into_par_iter()
+        .map(|i| {
+            let mut stats = ErrorStats::default();
+            for c in i * chunk..((i + 1) * chunk).min(codes + 1) {
+                let input = Input { c, n, coef };
+                stats.add(dp, input, &eval(dp, input));
+            }
+            stats
+        })
+        .reduce(ErrorStats::default, ErrorStats::merge)
+}
+
+/// The model as an evaluator.
+pub fn model_eval(dp: &Datapath, input: Input) -> Trace {
+    evaluate(dp, input.c, input.n, input.coef)
+}
+
+/// Every c code × every integer n in the range, each n with the unit's coefficient loaded;
+/// also checks ρ_q ≤ 1 for every n.
+pub fn check_exhaustive(
+    dp: &Datapath,
+    eval: &(impl Fn(&Datapath, Input) -> Trace + Sync),
+) -> CheckReport {
+    let start = Instant::now();
+    let mut errors = ErrorStats::default();
+    let mut coefs: Vec<UnitCoefficient> = Vec::new();
+    let mut evaluations = 0u64;
+    let codes = (1u64 << dp.config.bits) + 1;
+    for n_int in dp.config.n_min..=dp.config.n_max {
+        let n = (n_int as u64) << dp.config.n_frac;
+        let uc = energy::unit_coefficient(dp, n);
+        evaluations += codes * (uc.passes as u64 + 1);
+        errors = errors.merge(check_codes(dp, n, uc.unit.raw, eval));
+        evaluations += codes;
+        coefs.push(uc);
+    }
+    let energy = summarize_energy(&coefs);
+    finish("exhaustive", errors, Some(energy), evaluations, start)
+}
+
+/// ρ_q extremes over a list of unit coefficients.
+pub fn summarize_energy(coefs: &[UnitCoefficient]) -> EnergySummary {
+    let pick = |f: &dyn Fn(&UnitCoefficient) -> f64, max: bool| {
+        coefs
+            .iter()
+            .map(|u| (f(u), u.n))
+            .reduce(|a, b| if (b.0 > a.0) == max { b } else { a })
+            .unwrap_or((0.0, 0.0))
+    };
+    let unit_rho_max = pick(&|u| u.unit.rho_q, true);
+    EnergySummary {
+        unit_rho_min: pick(&|u| u.unit.rho_q, false),
+        unit_rho_max,
+        continuous_rho_max: pick(&|u| u.continuous.rho_q, true),
+        continuous_gains: coefs.iter().filter(|u| u.continuous.rho_q > 1.0).count() as u64,
+        conserves: unit_rho_max.0 <= 1.0,
+    }
+}
+
+fn finish(
+    mode: &str,
+    errors: ErrorStats,
+    energy: Option<EnergySummary>,
+    evaluations: u64,
+    start: Instant,
+) -> CheckReport {
+    let seconds = start.elapsed().as_secs_f64();
+    let passed = errors.failures == 0 && energy.is_none_or(|e| e.conserves);
+    CheckReport {
+        mode: mode.into(),
+        rms_ulps: errors.rms_ulps(),
+        errors,
+        energy,
+        seconds,
+        evaluations_per_second: evaluations as f64 / seconds.max(1e-9),
+        evaluations,
+        passed,
+    }
+}
+
+/// The code at or just below value `v` in a format with `frac` fraction bits.
+fn code_below(v: f64, frac: u32) -> u64 {
+    (v * (frac as f64).exp2()).floor().max(0.0) as u64
+}
+
+/// The hard cases of SPEC §6 as raw inputs, each with the continuous coefficient rounded
+/// toward zero, and with the largest coefficient the format holds (the saturation corner).
+pub fn hard_cases(dp: &Datapath) -> Vec<Input> {
+    let w = dp.config.bits;
+    let one = 1u64 << w;
+    let nf = dp.config.n_frac;
+    let n_lo = (dp.config.n_min as u64) << nf;
+    let n_hi = (dp.config.n_max as u64) << nf;
+    let mut ns = vec![n_lo, n_hi, n_hi.saturating_sub(1).max(n_lo)];
+    ns.push((2u64 << nf).clamp(n_lo, n_hi));
+    // Just above 1.25, where the minimum of d moves from c = 0 to c = 1.
+    ns.push((code_below(1.25, nf) + 1).clamp(n_lo, n_hi));
+    ns.push((code_below(1.25, nf)).clamp(n_lo, n_hi));
+    ns.push(((dp.config.n_max as u64 / 2) << nf).clamp(n_lo, n_hi));
+    ns.sort_unstable();
+    ns.dedup();
+
+    let mut cs = vec![0, 1, 2, one - 1, one - 2, one];
+    for k in 1..=16u64 {
+        cs.push(one - k); // n·(1 − c²) for c near 1
+    }
+    let mut inputs = Vec::new();
+    let max_coef = dp.coef.max_raw() as u64;
+    for &n in &ns {
+        let n_value = dp.n.value(n as u128);
+        let coef = energy::coef_code(dp, reference::coef_exact(dp.config.form, n_value));
+        let mut local = cs.clone();
+        // d at its maximum: the vertex c* = 0.625/n.
+        let vertex = code_below((0.625 / n_value).min(1.0), w);
+        local.extend([vertex.saturating_sub(1), vertex, (vertex + 1).min(one)]);
+        local.extend(table_boundary_codes(dp, n));
+        local.sort_unstable();
+        local.dedup();
+        for &c in &local {
+            inputs.push(Input { c, n, coef });
+        }
+        // Outputs at the saturation limit: the largest coefficient at the peak.
+        for c in [one - 1, one] {
+            inputs.push(Input {
+                c,
+                n,
+                coef: max_coef,
+            });
+        }
+    }
+    inputs.sort_unstable();
+    inputs.dedup();
+    inputs
+}
+
+/// c codes on both sides of every point where m crosses a table-interval boundary, for one n.
+/// d(c) is a quadratic in c, so each boundary value d = (1 + i/2^t)·2^e is solved for c.
+pub fn table_boundary_codes(dp: &Datapath, n: u64) -> Vec<u64> {
+    let w = dp.config.bits;
+    let one = 1u64 << w;
+    let n_value = dp.n.value(n as u128);
+    let form = dp.config.form;
+    let d_at = |c: f64| reference::denominator(form, c, n_value);
+    let vertex = (0.625 / n_value).min(1.0);
+    let mut codes = Vec::new();
+    let entries = 1u64 << dp.table_bits;
+    for e in 0..=dp.max_exponent {
+        for i in 0..entries {
+            let target = (1.0 + i as f64 / entries as f64) * (e as f64).exp2();
+            // d is increasing on [0, vertex] and decreasing on [vertex, 1]: bisect each side.
+            for (lo, hi, rising) in [(0.0, vertex, true), (vertex, 1.0, false)] {
+                let (dl, dh) = if rising {
+                    (d_at(lo), d_at(hi))
+                } else {
+                    (d_at(hi), d_at(lo))
+                };
+                if target < dl || target > dh {
+                    continue;
+                }
+                let (mut a, mut b) = (lo, hi);
+                for _ in 0..80 {
+                    let mid = 0.5 * (a + b);
+                    if (d_at(mid) < target) == rising {
+                        a = mid;
+                    } else {
+                        b = mid;
+                    }
+                }
+                let code = code_below(a, w);
+                codes.extend([code.saturating_sub(1), code, (code + 1).min(one)]);
+            }
+        }
+    }
+    codes
+}
+
+/// The hard cases plus `count` random inputs: c uniform over its codes, n uniform over its
+/// range, and the coefficient uniform over its whole format half of the time (the contract
+/// holds for any coefficient loaded), coef(n) rounded toward zero otherwise.
+pub fn random_inputs(dp: &Datapath, count: u64, seed: u64) -> Vec<Input> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let one = 1u64 << dp.config.bits;
+    let nf = dp.config.n_frac;
+    let n_lo = (dp.config.n_min as u64) << nf;
+    let n_hi = (dp.config.n_max as u64) << nf;
+    let max_coef = dp.coef.max_raw() as u64;
+    (0..count)
+        .map(|_| {
+            let c = rng.random_range(0..=one);
+            let n = rng.random_range(n_lo..=n_hi);
+            let coef = if rng.random::<bool>() {
+                rng.random_range(0..=max_coef)
+            } else {
+                energy::coef_code(
+                    dp,
+                    reference::coef_exact(dp.config.form, dp.n.value(n as u128)),
+                )
+            };
+            Input { c, n, coef }
+        })
+        .collect()
+}
+
+/// Checks a list of inputs.
+pub fn check_inputs(
+    dp: &Datapath,
+    inputs: &[Input],
+    eval: &(impl Fn(&Datapath, Input) -> Trace + Sync),
+) -> ErrorStats {
+    inputs
+        .par_chunks(1 << 12)
+        .map(|chunk| {
+            let mut stats = ErrorStats::default();
+            for &input in chunk {
+                stats.add(dp, input, &eval(dp, input));
+            }
+            stats
+        })
+        .reduce(ErrorStats::default, ErrorStats::merge)
+}
+
+/// The hard cases and `count` random inputs (generated in bounded batches).
+pub fn check_random(
+    dp: &Datapath,
+    count: u64,
+    seed: u64,
+    eval: &(impl Fn(&Datapath, Input) -> Trace + Sync),
+) -> CheckReport {
+    let start = Instant::now();
+    let hard = hard_cases(dp);
+    let mut errors = check_inputs(dp, &hard, eval);
+    let mut evaluations = hard.len() as u64;
+    let batch = 1u64 << 20;
+    let mut done = 0;
+    while done < count {
+        let take = batch.min(count - done);
+        let inputs = random_inputs(dp, take, seed.wrapping_add(done));
+        errors = errors.merge(check_inputs(dp, &inputs, eval));
+        evaluations += take;
+        done += take;
+    }
+    finish("random", errors, None, evaluations, start)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::datapath::Config;
+    use crate::reference::Form;
+
+    fn dp(w: u32, form: Form) -> Datapath {
+        Datapath::new(&Config::new(w, form).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn hard_cases_hold_at_every_width() {
+        for form in [Form::Integral, Form::Printed] {
+            for w in 6..=32 {
+                let d = dp(w, form);
+                let stats = check_inputs(&d, &hard_cases(&d), &model_eval);
+                assert_eq!(stats.failures, 0, "{form:?} W={w}: {:?}", stats.worst);
+            }
+        }
+    }
+
+    #[test]
+    fn check_fails_on_a_corrupted_unit() {
+        let d = dp(10, Form::Integral);
+        let corrupt = |dp: &Datapath, input: Input| {
+            let mut t = model_eval(dp, input);
+            if input.c == 700 {
+                t.out += 2;
+            }
+            t
+        };
+        let stats = check_codes(&d, 5, energy::coef_code(&d, 3.0), &corrupt);
+        assert_eq!(stats.failures, 1);
+        assert_eq!(stats.worst.unwrap().input.c, 700);
+    }
+}

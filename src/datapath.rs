@@ -1,0 +1,856 @@
+//! The single description of the datapath (SPEC §2, §3): every stage, every signal's format,
+//! the reciprocal table's contents, the Newton–Raphson schedule and the latency.
+//!
+//! Everything downstream — the bit-accurate model, the Verilog templates, the vectors, the
+//! manifest and the sweep — reads widths from a [`Datapath`]; none of them computes a width.
+//!
+//! # The width rule
+//! One knob `W` (`--bits`). Integer bits come from range analysis of each quantity over all
+//! legal inputs (c ∈ [0, 1], n ∈ [n_min, n_max], any coefficient the input format holds).
+//! Fraction bits come from an error budget: the three approximation errors — rounding of
+//! `a = n·u`, the reciprocal, rounding of `f = s·r` — are each held to 1/8 ulp of the output, so
+//! with the final round-to-nearest (1/2 ulp) the output is within 7/8 ulp of exact: faithful.
+
+use crate::error::InputError;
+use crate::reference::{self, Form};
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// Narrowest supported `--bits`.
+pub const MIN_BITS: u32 = 6;
+/// Widest supported `--bits`.
+pub const MAX_BITS: u32 = 32;
+/// Largest supported n_max (keeps every product inside 128 bits).
+pub const MAX_N: u32 = 4095;
+/// Most Newton–Raphson steps the reciprocal may take.
+pub const MAX_NEWTON_STEPS: u32 = 4;
+/// Widest table index the reciprocal may use (a ROM of 2^this entries).
+pub const MAX_TABLE_BITS: u32 = 12;
+/// Headroom on the largest exact coefficient when sizing the coefficient input.
+const COEF_HEADROOM: f64 = 1.0625;
+
+/// Per-stage width overrides for exploration (`--override name=value`). Unset fields follow
+/// the width rule.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Overrides {
+    /// G: fraction bits of `a = n·u`.
+    pub scale_frac: Option<u32>,
+    /// Index bits of the reciprocal table.
+    pub table_bits: Option<u32>,
+    /// Fraction bits of a table entry.
+    pub table_entry_frac: Option<u32>,
+    /// Newton–Raphson steps.
+    pub newton_steps: Option<u32>,
+    /// Working fraction bits of the reciprocal (m, q, y).
+    pub newton_frac: Option<u32>,
+    /// Fraction bits of `f = s·r`.
+    pub product_frac: Option<u32>,
+    /// Integer bits of the coefficient input.
+    pub coef_int: Option<u32>,
+    /// Fraction bits of the coefficient input.
+    pub coef_frac: Option<u32>,
+    /// Integer bits of the output.
+    pub out_int: Option<u32>,
+}
+
+impl Overrides {
+    /// Names accepted by [`Overrides::set`].
+    pub const NAMES: [&'static str; 9] = [
+        "scale_frac",
+        "table_bits",
+        "table_entry_frac",
+        "newton_steps",
+        "newton_frac",
+        "product_frac",
+        "coef_int",
+        "coef_frac",
+        "out_int",
+    ];
+
+    /// Sets one override from `name=value` text.
+    pub fn set(&mut self, spec: &str) -> Result<(), InputError> {
+        let legal = format!("NAME=VALUE with NAME one of {}", Self::NAMES.join(", "));
+        let (name, value) = spec
+            .split_once('=')
+            .ok_or_else(|| InputError::new("--override", spec, legal.clone()))?;
+        let value: u32 = value
+            .parse()
+            .map_err(|_| InputError::new(format!("--override {name}"), value, "0..=127"))?;
+        if value > 127 {
+            return Err(InputError::new(format!("--override {name}"), value, "0..=127"));
+        }
+        let slot = match name {
+            "scale_frac" => &mut self.scale_frac,
+            "table_bits" => &mut self.table_bits,
+            "table_entry_frac" => &mut self.table_entry_frac,
+            "newton_steps" => &mut self.newton_steps,
+            "newton_frac" => &mut self.newton_frac,
+            "product_frac" => &mut self.product_frac,
+            "coef_int" => &mut self.coef_int,
+            "coef_frac" => &mut self.coef_frac,
+            "out_int" => &mut self.out_int,
+            _ => return Err(InputError::new("--override", name, legal)),
+        };
+        *slot = Some(value);
+        Ok(())
+    }
+}
+
+/// What the user chooses; everything else is derived from it.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Config {
+    /// W: the input c is UQ1.W and the output has W fraction bits.
+    pub bits: u32,
+    /// Which reading of the lobe.
+    pub form: Form,
+    /// Smallest legal exponent n.
+    pub n_min: u32,
+    /// Largest legal exponent n.
+    pub n_max: u32,
+    /// Fraction bits of n (0: integer exponents only).
+    pub n_frac: u32,
+    /// Per-stage overrides.
+    pub overrides: Overrides,
+}
+
+impl Config {
+    /// The default configuration at width `bits` and form `form`, validated.
+    pub fn new(bits: u32, form: Form) -> Result<Self, InputError> {
+        let config = Config {
+            bits,
+            form,
+            n_min: 1,
+            n_max: 1023,
+            n_frac: 0,
+            overrides: Overrides::default(),
+        };
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Checks every field against its legal range.
+    pub fn validate(&self) -> Result<(), InputError> {
+        if !(MIN_BITS..=MAX_BITS).contains(&self.bits) {
+            return Err(InputError::new(
+                "--bits",
+                self.bits,
+                format!("{MIN_BITS}..={MAX_BITS}"),
+            ));
+        }
+        if !(1..=MAX_N).contains(&self.n_max) {
+            return Err(InputError::new("n_max", self.n_max, format!("1..={MAX_N}")));
+        }
+        if !(1..=self.n_max).contains(&self.n_min) {
+            return Err(InputError::new(
+                "n_min",
+                self.n_min,
+                format!("1..={} (at most n_max)", self.n_max),
+            ));
+        }
+        if self.n_frac > 8 {
+            return Err(InputError::new("--n-frac-bits", self.n_frac, "0..=8"));
+        }
+        Ok(())
+    }
+}
+
+/// An unsigned fixed-point format UQ`int_bits`.`frac_bits`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Format {
+    /// Integer bits.
+    pub int_bits: u32,
+    /// Fraction bits.
+    pub frac_bits: u32,
+}
+
+impl Format {
+    /// A format with `int_bits` integer and `frac_bits` fraction bits.
+    pub const fn new(int_bits: u32, frac_bits: u32) -> Self {
+        Format {
+            int_bits,
+            frac_bits,
+        }
+    }
+
+    /// Total bits.
+    pub const fn width(self) -> u32 {
+        self.int_bits + self.frac_bits
+    }
+
+    /// The largest raw code.
+    pub fn max_raw(self) -> u128 {
+        if self.width() >= 128 {
+            u128::MAX
+        } else {
+            (1u128 << self.width()) - 1
+        }
+    }
+
+    /// The value of a raw code (f64; exact up to 53 significant bits).
+    pub fn value(self, raw: u128) -> f64 {
+        raw as f64 * (-(self.frac_bits as f64)).exp2()
+    }
+
+    /// The value of a raw code through the `fixed` crate's U64F64 where it fits; used where a
+    /// value is shown to a person.
+    pub fn to_fixed(self, raw: u128) -> Option<fixed::types::U64F64> {
+        if self.frac_bits > 64 || self.int_bits > 64 {
+            return None;
+        }
+        Some(fixed::types::U64F64::from_bits(raw << (64 - self.frac_bits)))
+    }
+
+    /// `UQi.f` notation.
+    pub fn notation(self) -> String {
+        format!("UQ{}.{}", self.int_bits, self.frac_bits)
+    }
+}
+
+/// How a signal is formed from its operands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Rounding {
+    /// No bit is lost.
+    Exact,
+    /// Round to nearest, ties up (add half, truncate).
+    Nearest,
+    /// Truncate (toward zero).
+    Truncate,
+    /// Round to nearest, then clamp to the format's maximum.
+    NearestSaturate,
+    /// Read from the table.
+    Table,
+}
+
+/// One registered signal of the pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Signal {
+    /// s = c².
+    S,
+    /// u = 1 − c².
+    U,
+    /// a = n·u.
+    A,
+    /// b = a + c + (c >> 2).
+    B,
+    /// d: the full denominator.
+    D,
+    /// e = floor(log2 d).
+    E,
+    /// m = d·2^−e ∈ [1, 2).
+    M,
+    /// y0 = table[m].
+    Y0,
+    /// q_k = m·y_{k−1} (k from 1).
+    Q(u8),
+    /// y_k = y_{k−1}·(2 − q_k) (k from 1).
+    Y(u8),
+    /// r = y·2^−e ≈ 1/d.
+    R,
+    /// f = s·r.
+    F,
+    /// The output: coef·f.
+    Out,
+}
+
+impl Signal {
+    /// The name used in the model, the Verilog and the vectors.
+    pub fn name(self) -> String {
+        match self {
+            Signal::S => "s".into(),
+            Signal::U => "u".into(),
+            Signal::A => "a".into(),
+            Signal::B => "b".into(),
+            Signal::D => "d".into(),
+            Signal::E => "e".into(),
+            Signal::M => "m".into(),
+            Signal::Y0 => "y0".into(),
+            Signal::Q(k) => format!("q{k}"),
+            Signal::Y(k) => format!("y{k}"),
+            Signal::R => "r".into(),
+            Signal::F => "f".into(),
+            Signal::Out => "out".into(),
+        }
+    }
+}
+
+/// A signal with its format and how it is formed.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct SignalSpec {
+    /// Which signal.
+    pub signal: Signal,
+    /// Its name (as in the Verilog).
+    pub name: String,
+    /// Its format.
+    pub format: Format,
+    /// How it is rounded.
+    pub rounding: Rounding,
+}
+
+/// One pipeline stage: the signals its register holds.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Stage {
+    /// The stage name (the Verilog register prefix).
+    pub name: String,
+    /// What the stage computes, for people.
+    pub computes: String,
+    /// Signals first registered at this stage.
+    pub signals: Vec<SignalSpec>,
+}
+
+/// Bounds from the range analysis (exact values over all legal inputs, before headroom).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Ranges {
+    /// Smallest d over all legal inputs.
+    pub d_min: f64,
+    /// Largest d over all legal inputs.
+    pub d_max: f64,
+    /// Largest b over all legal inputs.
+    pub b_max: f64,
+    /// Largest f over all legal inputs.
+    pub f_max: f64,
+    /// Largest exact coef(n) on the n range.
+    pub coef_exact_max: f64,
+    /// Largest coefficient the input format holds.
+    pub coef_max: f64,
+    /// Largest output value: coef_max · f_max.
+    pub out_max: f64,
+}
+
+/// The error budget in output ulps (SPEC §4): the sum must stay below 1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ErrorBudget {
+    /// From rounding a = n·u to G fraction bits.
+    pub scale_ulps: f64,
+    /// From the reciprocal (table, Newton steps, truncation of m).
+    pub reciprocal_ulps: f64,
+    /// From rounding f = s·r.
+    pub product_ulps: f64,
+    /// From the final round-to-nearest.
+    pub output_ulps: f64,
+    /// Bound on the reciprocal's relative error.
+    pub reciprocal_rel_error: f64,
+    /// The table's worst relative error |m·y0 − 1|.
+    pub table_rel_error: f64,
+    /// Sum of the above in ulps (the guaranteed worst case).
+    pub total_ulps: f64,
+}
+
+/// The whole datapath: formats of every signal, the table, the stages, the latency.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Datapath {
+    /// The configuration it was derived from.
+    pub config: Config,
+    /// Input c: UQ1.W.
+    pub c: Format,
+    /// Input n.
+    pub n: Format,
+    /// Input coefficient.
+    pub coef: Format,
+    /// s = c² (exact).
+    pub s: Format,
+    /// u = 1 − s (exact).
+    pub u: Format,
+    /// a = n·u rounded to G fraction bits.
+    pub a: Format,
+    /// b = a + c + c/4.
+    pub b: Format,
+    /// d: the denominator.
+    pub d: Format,
+    /// Width of the exponent e.
+    pub e_bits: u32,
+    /// Largest exponent: d < 2^(max_exponent + 1).
+    pub max_exponent: u32,
+    /// m = d·2^−e.
+    pub m: Format,
+    /// Table entry y0.
+    pub y0: Format,
+    /// Newton product q = m·y.
+    pub q: Format,
+    /// Newton estimate y.
+    pub y: Format,
+    /// r = y·2^−e, exact shift.
+    pub r: Format,
+    /// f = s·r.
+    pub f: Format,
+    /// Output.
+    pub out: Format,
+    /// Index bits of the table.
+    pub table_bits: u32,
+    /// Table contents: y0 raw codes, indexed by the top `table_bits` fraction bits of m.
+    pub table: Vec<u64>,
+    /// Newton–Raphson steps.
+    pub newton_steps: u32,
+    /// Range analysis.
+    pub ranges: Ranges,
+    /// Error budget.
+    pub budget: ErrorBudget,
+    /// Pipeline stages in order; the latency is their count.
+    pub stages: Vec<Stage>,
+    /// Hex SHA-256 prefix of everything above.
+    pub hash: String,
+}
+
+/// Smallest I with `max < 2^I` (0 when max < 1).
+pub fn int_bits_for(max: f64) -> u32 {
+    if max < 1.0 {
+        0
+    } else {
+        max.log2().floor() as u32 + 1
+    }
+}
+
+/// Smallest k ≥ 0 with `x ≤ 2^k`, for positive x.
+fn ceil_log2(x: f64) -> i64 {
+    x.log2().ceil() as i64
+}
+
+/// Contents of the reciprocal table: for the interval [lo, hi) of m each entry is the code
+/// nearest 2/(lo + hi), which minimizes the worst |m·y0 − 1| on the interval.
+pub fn reciprocal_table(index_bits: u32, entry_frac: u32) -> Vec<u64> {
+    let count = 1u64 << index_bits;
+    (0..count)
+        .map(|i| {
+            let lo = 1.0 + i as f64 / count as f64;
+            let hi = 1.0 + (i + 1) as f64 / count as f64;
+            (2.0 / (lo + hi) * (entry_frac as f64).exp2()).round() as u64
+        })
+        .collect()
+}
+
+/// The table's worst relative error max |m·y0 − 1| over m ∈ [1, 2); the function is linear on
+/// each interval, so the interval ends bound it.
+pub fn table_rel_error(table: &[u64], index_bits: u32, entry_frac: u32) -> f64 {
+    let count = 1u64 << index_bits;
+    let scale = (-(entry_frac as f64)).exp2();
+    table
+        .iter()
+        .enumerate()
+        .map(|(i, &entry)| {
+            let y = entry as f64 * scale;
+            let lo = 1.0 + i as f64 / count as f64;
+            let hi = 1.0 + (i + 1) as f64 / count as f64;
+            (lo * y - 1.0).abs().max((hi * y - 1.0).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Bound on the reciprocal's relative error after `steps` Newton steps at `frac` working bits:
+/// each step squares the error and its two truncations add at most 3·2^−frac; truncating m adds
+/// 2^−frac more.
+fn reciprocal_bound(table_error: f64, steps: u32, frac: u32) -> f64 {
+    let ulp = (-(frac as f64)).exp2();
+    let mut eps = table_error;
+    for _ in 0..steps {
+        eps = eps * eps + 3.0 * ulp;
+    }
+    // Two-ulp slack covers the f64 evaluation of the table error and second-order terms.
+    eps + ulp + eps * ulp + 2.0 * ulp * ulp.sqrt()
+}
+
+impl Datapath {
+    /// Derives the whole datapath from a configuration.
+    pub fn new(config: &Config) -> Result<Self, InputError> {
+        config.validate()?;
+        let ov = &config.overrides;
+        let w = config.bits;
+        let form = config.form;
+        let n_min = config.n_min as f64;
+        let n_max = config.n_max as f64;
+
+        // ---- range analysis ---------------------------------------------------------------
+        // d(c) is concave in c and increasing in n: its minimum sits at c ∈ {0, 1}, n = n_min;
+        // its maximum at n = n_max, c* = 0.625/n (the vertex), clipped to [0, 1].
+        let d_min = reference::denominator(form, 0.0, n_min)
+            .min(reference::denominator(form, 1.0, n_min));
+        let vertex = (0.625 / n_max).min(1.0);
+        let d_max = reference::denominator(form, vertex, n_max);
+        let b_max = n_max * (1.0 - vertex * vertex) + 1.25 * vertex;
+        // f is increasing in c, so its maximum is f(1, n); the peak falls with n.
+        let f_max = reference::lobe(form, 1.0, n_min).max(reference::lobe(form, 1.0, n_max));
+        // coef(n) rises with n.
+        let coef_exact_max =
+            reference::coef_exact(form, n_max).max(reference::coef_exact(form, n_min));
+
+        let c = Format::new(1, w);
+        let n = Format::new(int_bits_for(n_max), config.n_frac);
+        let coef_int = ov
+            .coef_int
+            .unwrap_or_else(|| int_bits_for(coef_exact_max * COEF_HEADROOM));
+        let coef = Format::new(coef_int, ov.coef_frac.unwrap_or(w + 2));
+        let coef_max = coef.value(coef.max_raw());
+        let out_max = coef_max * f_max;
+        let out = Format::new(ov.out_int.unwrap_or_else(|| int_bits_for(out_max)), w);
+
+        // ---- error budget: each approximation held to 1/8 ulp ------------------------------
+        let eighth_ulp_log2 = -(w as i64) - 3;
+        // d = κ·b with κ = 1.25 (integral) or 1 (printed, whose n/4 is exact): an error δa in a
+        // moves the output by at most coef·s·κ·δa/d² ≤ coef_max·κ·δa/d_min².
+        let kappa = match form {
+            Form::Integral => 1.25,
+            Form::Printed => 1.0,
+        };
+        let scale_frac = ov.scale_frac.unwrap_or_else(|| {
+            let need = -eighth_ulp_log2 - 1 + ceil_log2(coef_max * kappa / (d_min * d_min));
+            (need.max(w as i64 + 2)) as u32
+        });
+        let product_frac = ov
+            .product_frac
+            .unwrap_or_else(|| (-eighth_ulp_log2 - 1 + ceil_log2(coef_max)).max(1) as u32);
+        // Reciprocal: out_max·ε_r ≤ 1/8 ulp.
+        let recip_target = (eighth_ulp_log2 as f64).exp2() / out_max;
+        let newton_frac = ov
+            .newton_frac
+            .unwrap_or_else(|| ((-recip_target.log2()).ceil() as u32) + 3);
+        let (table_bits, entry_frac, newton_steps) =
+            choose_reciprocal(ov, newton_frac, recip_target)?;
+        let table = reciprocal_table(table_bits, entry_frac);
+        let table_error = table_rel_error(&table, table_bits, entry_frac);
+        let recip_error = reciprocal_bound(table_error, newton_steps, newton_frac);
+
+        // ---- formats --------------------------------------------------------------------
+        let two_w = 2 * w;
+        let s = Format::new(1, two_w);
+        let u = Format::new(1, two_w);
+        let scale_ulp = (-(scale_frac as f64)).exp2();
+        let a = Format::new(n.int_bits, scale_frac);
+        let b_frac = scale_frac.max(w + 2);
+        let b = Format::new(int_bits_for(b_max + scale_ulp), b_frac);
+        let d_frac = match form {
+            Form::Integral => b_frac + 2,
+            Form::Printed => b_frac.max(config.n_frac + 2),
+        };
+        let d = Format::new(int_bits_for(d_max + 2.0 * scale_ulp), d_frac);
+        let max_exponent = d.int_bits - 1;
+        let e_bits = int_bits_for(max_exponent as f64).max(1);
+        let m = Format::new(1, newton_frac);
+        let y0 = Format::new(0, entry_frac);
+        let q = Format::new(1, newton_frac);
+        // y can round up to exactly 1 when m is a power of two: one integer bit.
+        let y = Format::new(1, newton_frac);
+        let final_frac = if newton_steps == 0 { entry_frac } else { newton_frac };
+        // r = y·2^−e < 1 because d ≥ 1.25 keeps r ≤ 0.8; the shift is exact.
+        let r = Format::new(0, final_frac + max_exponent);
+        let f = Format::new(0, product_frac);
+
+        // Every intermediate product must fit the model's 128-bit words.
+        let products = [
+            ("n·u", n.width() + u.width()),
+            ("s·r", s.width() + r.width()),
+            ("coef·f", coef.width() + f.width()),
+            ("m·y", m.width() + y.width().max(y0.width())),
+            ("y·(2−q)", y.width().max(y0.width()) + q.width()),
+        ];
+        for (what, width) in products {
+            if width > 127 {
+                return Err(InputError::new(
+                    "--override",
+                    format!("{what} needs {width} bits"),
+                    "products of at most 127 bits",
+                ));
+            }
+        }
+
+        let out_ulp = (-(w as f64)).exp2();
+        let budget = ErrorBudget {
+            scale_ulps: coef_max * kappa * 0.5 * scale_ulp / (d_min * d_min) / out_ulp,
+            reciprocal_ulps: out_max * recip_error / out_ulp,
+            product_ulps: coef_max * 0.5 * (-(product_frac as f64)).exp2() / out_ulp,
+            output_ulps: 0.5,
+            reciprocal_rel_error: recip_error,
+            table_rel_error: table_error,
+            total_ulps: 0.0,
+        };
+        let budget = ErrorBudget {
+            total_ulps: budget.scale_ulps
+                + budget.reciprocal_ulps
+                + budget.product_ulps
+                + budget.output_ulps,
+            ..budget
+        };
+
+        let mut datapath = Datapath {
+            config: config.clone(),
+            c,
+            n,
+            coef,
+            s,
+            u,
+            a,
+            b,
+            d,
+            e_bits,
+            max_exponent,
+            m,
+            y0,
+            q,
+            y,
+            r,
+            f,
+            out,
+            table_bits,
+            table,
+            newton_steps,
+            ranges: Ranges {
+                d_min,
+                d_max,
+                b_max,
+                f_max,
+                coef_exact_max,
+                coef_max,
+                out_max,
+            },
+            budget,
+            stages: Vec::new(),
+            hash: String::new(),
+        };
+        datapath.stages = datapath.build_stages();
+        datapath.hash = datapath.compute_hash();
+        Ok(datapath)
+    }
+
+    /// Pipeline latency in clock cycles: one register per stage.
+    pub fn latency(&self) -> u32 {
+        self.stages.len() as u32
+    }
+
+    /// The format of any signal.
+    pub fn format(&self, signal: Signal) -> Format {
+        match signal {
+            Signal::S => self.s,
+            Signal::U => self.u,
+            Signal::A => self.a,
+            Signal::B => self.b,
+            Signal::D => self.d,
+            Signal::E => Format::new(self.e_bits, 0),
+            Signal::M => self.m,
+            Signal::Y0 => self.y0,
+            Signal::Q(_) => self.q,
+            Signal::Y(_) => self.y,
+            Signal::R => self.r,
+            Signal::F => self.f,
+            Signal::Out => self.out,
+        }
+    }
+
+    /// Every registered signal in pipeline order.
+    pub fn signals(&self) -> impl Iterator<Item = &SignalSpec> {
+        self.stages.iter().flat_map(|stage| stage.signals.iter())
+    }
+
+    /// The stage at which a signal is registered (0-based), if it is registered.
+    pub fn stage_of(&self, signal: Signal) -> Option<usize> {
+        self.stages
+            .iter()
+            .position(|st| st.signals.iter().any(|s| s.signal == signal))
+    }
+
+    fn spec(&self, signal: Signal, rounding: Rounding) -> SignalSpec {
+        SignalSpec {
+            signal,
+            name: signal.name(),
+            format: self.format(signal),
+            rounding,
+        }
+    }
+
+    fn build_stages(&self) -> Vec<Stage> {
+        use Rounding::*;
+        let stage = |name: &str, computes: &str, signals: Vec<SignalSpec>| Stage {
+            name: name.into(),
+            computes: computes.into(),
+            signals,
+        };
+        let second_shift_add = match self.config.form {
+            Form::Integral => "d = b + (b >> 2)",
+            Form::Printed => "d = b + (n >> 2)",
+        };
+        let mut stages = vec![
+            stage(
+                "square",
+                "s = c*c, u = 1 - s",
+                vec![self.spec(Signal::S, Exact), self.spec(Signal::U, Exact)],
+            ),
+            stage("scale", "a = n*u", vec![self.spec(Signal::A, Nearest)]),
+            stage(
+                "shift_add_c",
+                "b = a + c + (c >> 2)",
+                vec![self.spec(Signal::B, Exact)],
+            ),
+            stage(
+                "shift_add_d",
+                second_shift_add,
+                vec![self.spec(Signal::D, Exact)],
+            ),
+            stage(
+                "normalize",
+                "e = floor(log2 d), m = d >> e",
+                vec![self.spec(Signal::E, Exact), self.spec(Signal::M, Truncate)],
+            ),
+            stage(
+                "table",
+                "y0 = table[m]",
+                vec![self.spec(Signal::Y0, Table)],
+            ),
+        ];
+        for k in 1..=self.newton_steps as u8 {
+            let prev = if k == 1 { "y0".to_string() } else { format!("y{}", k - 1) };
+            stages.push(stage(
+                &format!("newton{k}_mul"),
+                &format!("q{k} = m*{prev}"),
+                vec![self.spec(Signal::Q(k), Truncate)],
+            ));
+            stages.push(stage(
+                &format!("newton{k}_update"),
+                &format!("y{k} = {prev}*(2 - q{k})"),
+                vec![self.spec(Signal::Y(k), Truncate)],
+            ));
+        }
+        stages.push(stage(
+            "denormalize",
+            "r = y >> e",
+            vec![self.spec(Signal::R, Exact)],
+        ));
+        stages.push(stage("product", "f = s*r", vec![self.spec(Signal::F, Nearest)]));
+        stages.push(stage(
+            "output",
+            "out = sat(coef*f)",
+            vec![self.spec(Signal::Out, NearestSaturate)],
+        ));
+        stages
+    }
+
+    fn compute_hash(&self) -> String {
+        let mut copy = self.clone();
+        copy.hash = String::new();
+        let text = serde_json::to_string(&copy).expect("datapath serializes");
+        let digest = Sha256::digest(format!("schlick-rtl datapath v1\n{text}").as_bytes());
+        digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// The last Newton estimate (or the table entry when there are no steps).
+    pub fn final_estimate(&self) -> Signal {
+        if self.newton_steps == 0 {
+            Signal::Y0
+        } else {
+            Signal::Y(self.newton_steps as u8)
+        }
+    }
+}
+
+/// Picks (table index bits, entry fraction bits, Newton steps): the fewest steps for which a
+/// table of at most 2^10 entries meets the target, then the smallest such table.
+fn choose_reciprocal(
+    ov: &Overrides,
+    newton_frac: u32,
+    target: f64,
+) -> Result<(u32, u32, u32), InputError> {
+    if let Some(steps) = ov.newton_steps {
+        if steps > MAX_NEWTON_STEPS {
+            return Err(InputError::new(
+                "--override newton_steps",
+                steps,
+                format!("0..={MAX_NEWTON_STEPS}"),
+            ));
+        }
+    }
+    if let Some(t) = ov.table_bits {
+        if !(1..=MAX_TABLE_BITS).contains(&t) {
+            return Err(InputError::new(
+                "--override table_bits",
+                t,
+                format!("1..={MAX_TABLE_BITS}"),
+            ));
+        }
+    }
+    let entry_of = |t: u32| ov.table_entry_frac.unwrap_or(t + 3);
+    let steps_range: Vec<u32> = match ov.newton_steps {
+        Some(s) => vec![s],
+        None => (1..=MAX_NEWTON_STEPS).collect(),
+    };
+    let table_range: Vec<u32> = match ov.table_bits {
+        Some(t) => vec![t],
+        None => (3..=10).collect(),
+    };
+    for &steps in &steps_range {
+        for &t in &table_range {
+            let entry = entry_of(t);
+            let table = reciprocal_table(t, entry);
+            let err = table_rel_error(&table, t, entry);
+            if reciprocal_bound(err, steps, newton_frac) <= target {
+                return Ok((t, entry, steps));
+            }
+        }
+    }
+    // Overrides that cannot meet the budget are still built, for exploration; the contract
+    // check will show what they cost.
+    match (ov.newton_steps, ov.table_bits) {
+        (Some(_), _) | (_, Some(_)) => Ok((
+            *table_range.last().expect("non-empty"),
+            entry_of(*table_range.last().expect("non-empty")),
+            *steps_range.last().expect("non-empty"),
+        )),
+        _ => Err(InputError::new(
+            "--override newton_frac",
+            newton_frac,
+            "enough working bits for the reciprocal to meet the error budget",
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn widths_follow_the_rule_at_every_supported_width() {
+        for form in [Form::Integral, Form::Printed] {
+            for w in MIN_BITS..=MAX_BITS {
+                let dp = Datapath::new(&Config::new(w, form).unwrap()).unwrap();
+                assert!(dp.budget.total_ulps < 1.0, "W={w}: {:?}", dp.budget);
+                assert_eq!(dp.c, Format::new(1, w));
+                assert_eq!(dp.out.frac_bits, w);
+                assert!(dp.a.frac_bits >= w + 2);
+                assert_eq!(dp.latency() as usize, 9 + 2 * dp.newton_steps as usize);
+            }
+        }
+    }
+
+    #[test]
+    fn unsupported_width_is_refused_with_its_range() {
+        let err = Config::new(5, Form::Integral).unwrap_err();
+        assert_eq!(err.field, "--bits");
+        assert_eq!(err.legal, "6..=32");
+        assert!(Config::new(33, Form::Integral).is_err());
+    }
+
+    #[test]
+    fn exact_coefficient_rises_with_n_as_the_range_analysis_assumes() {
+        for form in [Form::Integral, Form::Printed] {
+            let mut last = 0.0;
+            for n in 1..=MAX_N {
+                let c = reference::coef_exact(form, n as f64);
+                assert!(c > last, "{form:?} n={n}");
+                last = c;
+            }
+        }
+    }
+
+    #[test]
+    fn table_entries_fit_their_format() {
+        for t in 3..=MAX_TABLE_BITS {
+            let table = reciprocal_table(t, t + 3);
+            assert!(table.iter().all(|&e| e < 1 << (t + 3) && e > 1 << (t + 2)));
+        }
+    }
+
+    #[test]
+    fn hash_changes_with_configuration() {
+        let a = Datapath::new(&Config::new(12, Form::Integral).unwrap()).unwrap();
+        let b = Datapath::new(&Config::new(12, Form::Printed).unwrap()).unwrap();
+        let a2 = Datapath::new(&Config::new(12, Form::Integral).unwrap()).unwrap();
+        assert_ne!(a.hash, b.hash);
+        assert_eq!(a.hash, a2.hash);
+    }
+}

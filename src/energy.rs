@@ -1,0 +1,212 @@
+//! Energy of the quantized unit (SPEC §5) and the coefficient that normalizes the unit as
+//! built.
+//!
+//! ρ_q(n) = 2π Σ_k F_model(c_k, n)·w_k with w_k = ∫ t dt over the interval code k stands for
+//! (input rounded to nearest). With h = 2^−W and N = 2^W the weights are k·h² inside,
+//! h²/8 at k = 0 and h/2 − h²/8 at k = N; times 8N² they are the integers 8k, 1 and 4N − 1, so
+//! the whole sum is formed exactly in 128-bit integers and rounded once.
+
+use crate::datapath::Datapath;
+use crate::model::evaluate;
+use crate::reference;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Codes per parallel chunk.
+const CHUNK: u64 = 1 << 14;
+
+/// A coefficient code with the reflectance it gives.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct LoadedCoef {
+    /// Raw code in the datapath's coefficient format.
+    pub raw: u64,
+    /// Its value.
+    pub value: f64,
+    /// ρ_q(n) with this coefficient loaded.
+    pub rho_q: f64,
+}
+
+/// The unit's coefficient beside the continuous one, for one n.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct UnitCoefficient {
+    /// The exponent.
+    pub n: f64,
+    /// Exact continuous coef(n) (f64).
+    pub coef_exact: f64,
+    /// The largest code whose quantized unit keeps ρ_q ≤ 1 (the unit's coefficient).
+    pub unit: LoadedCoef,
+    /// coef(n) rounded toward zero into the coefficient format, as a naive design would load.
+    pub continuous: LoadedCoef,
+    /// Full passes over all codes the search took.
+    pub passes: u32,
+}
+
+/// Integer weight of code k times 8N².
+#[inline]
+fn weight(k: u64, codes: u64) -> u128 {
+    if k == 0 {
+        1
+    } else if k == codes {
+        4 * codes as u128 - 1
+    } else {
+        8 * k as u128
+    }
+}
+
+/// Σ value(k)·weight(k) over every code k ∈ [0, 2^W], exact.
+fn weighted_sum(dp: &Datapath, value: impl Fn(u64) -> u128 + Sync) -> u128 {
+    let codes = 1u64 << dp.config.bits;
+    let chunks = codes / CHUNK + 1;
+    (0..chunks)
+        .into_par_iter()
+        .map(|chunk| {
+            let start = chunk * CHUNK;
+            let end = (start + CHUNK).min(codes + 1);
+            (start..end)
+                .map(|k| value(k) * weight(k, codes))
+                .sum::<u128>()
+        })
+        .sum()
+}
+
+/// 2π · sum / (8N²), for a sum of raw values with `frac` fraction bits.
+fn to_reflectance(dp: &Datapath, sum: u128, frac: u32) -> f64 {
+    let w = dp.config.bits as f64;
+    2.0 * PI * (sum as f64) * (-(2.0 * w + 3.0 + frac as f64)).exp2()
+}
+
+/// ρ_q(n) for the unit with coefficient code `coef` loaded (`n` as a raw code).
+pub fn rho_q(dp: &Datapath, n: u64, coef: u64) -> f64 {
+    let sum = weighted_sum(dp, |k| evaluate(dp, k, n, coef).out);
+    to_reflectance(dp, sum, dp.out.frac_bits)
+}
+
+/// ρ of the unnormalized model (f before the coefficient), used to start the search.
+fn rho_of_f(dp: &Datapath, n: u64) -> f64 {
+    let sum = weighted_sum(dp, |k| evaluate(dp, k, n, 0).f);
+    to_reflectance(dp, sum, dp.f.frac_bits)
+}
+
+/// Largest acceptable reflectance: 1 less a margin for the one f64 rounding of the exact sum.
+const RHO_LIMIT: f64 = 1.0 - 1e-14;
+
+/// The unit's coefficient for exponent code `n`: the largest code with ρ_q ≤ 1, found by
+/// bracketing around 1/ρ(f) and bisecting (ρ_q is non-decreasing in the coefficient).
+pub fn unit_coefficient(dp: &Datapath, n: u64) -> UnitCoefficient {
+    let n_value = dp.n.value(n as u128);
+    let coef_exact = reference::coef_exact(dp.config.form, n_value);
+    let max_raw = dp.coef.max_raw() as u64;
+    let scale = (dp.coef.frac_bits as f64).exp2();
+    let to_code = |v: f64| ((v * scale).floor().max(0.0) as u64).min(max_raw);
+    let mut passes = 1;
+    let start = to_code(1.0 / rho_of_f(dp, n));
+
+    let mut rho_at = |raw: u64| {
+        passes += 1;
+        rho_q(dp, n, raw)
+    };
+    // Bracket [lo, hi): ρ(lo) ≤ limit < ρ(hi), hi may be max_raw + 1 (never evaluated).
+    let (mut lo, mut hi);
+    let r0 = rho_at(start);
+    let mut lo_rho;
+    if r0 <= RHO_LIMIT {
+        lo = start;
+        lo_rho = r0;
+        let mut step = 1u64;
+        loop {
+            let probe = lo.saturating_add(step).min(max_raw + 1);
+            if probe > max_raw {
+                hi = max_raw + 1;
+                break;
+            }
+            let r = rho_at(probe);
+            if r > RHO_LIMIT {
+                hi = probe;
+                break;
+            }
+            lo = probe;
+            lo_rho = r;
+            step *= 2;
+        }
+    } else {
+        hi = start;
+        let mut step = 1u64;
+        loop {
+            let probe = hi.saturating_sub(step);
+            let r = rho_at(probe);
+            if r <= RHO_LIMIT {
+                lo = probe;
+                lo_rho = r;
+                break;
+            }
+            hi = probe;
+            if probe == 0 {
+                lo = 0;
+                lo_rho = 0.0;
+                break;
+            }
+            step *= 2;
+        }
+    }
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        let r = rho_at(mid);
+        if r <= RHO_LIMIT {
+            lo = mid;
+            lo_rho = r;
+        } else {
+            hi = mid;
+        }
+    }
+    let continuous_raw = to_code(coef_exact);
+    let continuous = LoadedCoef {
+        raw: continuous_raw,
+        value: continuous_raw as f64 / scale,
+        rho_q: rho_q(dp, n, continuous_raw),
+    };
+    UnitCoefficient {
+        n: n_value,
+        coef_exact,
+        unit: LoadedCoef {
+            raw: lo,
+            value: lo as f64 / scale,
+            rho_q: lo_rho,
+        },
+        continuous,
+        passes,
+    }
+}
+
+/// The coefficient code for `value`, rounded toward zero and clamped to the format.
+pub fn coef_code(dp: &Datapath, value: f64) -> u64 {
+    let scale = (dp.coef.frac_bits as f64).exp2();
+    ((value * scale).floor().max(0.0) as u64).min(dp.coef.max_raw() as u64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::datapath::Config;
+    use crate::reference::Form;
+
+    #[test]
+    fn weights_sum_to_one_half() {
+        // Σ w_k = ∫₀¹ t dt = 1/2, i.e. Σ weight = 4N².
+        for w in [6u32, 10] {
+            let codes = 1u64 << w;
+            let total: u128 = (0..=codes).map(|k| weight(k, codes)).sum();
+            assert_eq!(total, 4 * (codes as u128) * (codes as u128));
+        }
+    }
+
+    #[test]
+    fn unit_coefficient_is_the_largest_that_conserves_energy() {
+        let dp = Datapath::new(&Config::new(8, Form::Integral).unwrap()).unwrap();
+        for n in [1u64, 50, 1023] {
+            let uc = unit_coefficient(&dp, n);
+            assert!(uc.unit.rho_q <= 1.0);
+            assert!(rho_q(&dp, n, uc.unit.raw + 1) > 1.0 - 1e-14);
+        }
+    }
+}

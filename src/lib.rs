@@ -1,0 +1,15 @@
+//! schlick-rtl: a bit-accurate fixed-point model of the normalized modified Schlick specular
+//! lobe, with its reference mathematics, its contract checks and (in later modules) the
+//! Verilog generated from the same datapath description.
+//!
+//! Layout: [`reference`] (exact f64 math) → [`datapath`] (the one description of stages,
+//! formats, widths, table and latency) → [`model`] (bit-accurate evaluation) → [`energy`] and
+//! [`contract`] (what the unit must guarantee) → `cli` (thin).
+
+pub mod contract;
+pub mod datapath;
+pub mod energy;
+pub mod error;
+pub mod model;
+pub mod quadrature;
+pub mod reference;
