@@ -6,6 +6,7 @@
 //! formats, widths, table and latency) → [`model`] (bit-accurate evaluation) → [`energy`] and
 //! [`contract`] (what the unit must guarantee) → `cli` (thin).
 
+pub mod cli;
 pub mod contract;
 pub mod datapath;
 pub mod energy;

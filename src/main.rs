@@ -1,3 +1,5 @@
+//! The `schlick-rtl` command; everything it does lives in the library.
+
 fn main() {
-    println!("Hello, world!");
+    std::process::exit(schlick_rtl::cli::run());
 }

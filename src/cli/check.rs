@@ -1,0 +1,100 @@
+//! `schlick-rtl check`: the accuracy contract of SPEC §4 at one width.
+
+use super::Failure;
+use super::common::{DatapathArgs, print_json};
+use crate::contract::{self, CheckReport};
+use crate::error::InputError;
+
+/// Arguments of `check`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    datapath: DatapathArgs,
+    /// Every c code × every integer n, each n with the unit's coefficient (W ≤ 16).
+    #[arg(long, conflicts_with = "random")]
+    exhaustive: bool,
+    /// K random inputs plus all the hard cases.
+    #[arg(long, value_name = "K")]
+    random: Option<u64>,
+    /// Seed of the random inputs.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Widest W checked exhaustively.
+const EXHAUSTIVE_MAX_BITS: u32 = 16;
+
+/// Runs `check`; exit status 1 when the contract fails.
+pub fn run(args: Args) -> Result<i32, Failure> {
+    let dp = args.datapath.datapath()?;
+    let report: CheckReport = if args.exhaustive {
+        if dp.config.bits > EXHAUSTIVE_MAX_BITS {
+            return Err(InputError::new(
+                "--bits",
+                dp.config.bits,
+                format!("6..={EXHAUSTIVE_MAX_BITS} with --exhaustive (use --random above)"),
+            )
+            .into());
+        }
+        contract::check_exhaustive(&dp, &contract::model_eval)
+    } else {
+        let k = args.random.unwrap_or(10_000_000);
+        contract::check_random(&dp, k, args.seed, &contract::model_eval)
+    };
+    if args.json {
+        print_json(&serde_json::json!({
+            "bits": dp.config.bits,
+            "form": dp.config.form.name(),
+            "config_hash": dp.hash,
+            "error_budget_ulps": dp.budget.total_ulps,
+            "report": report,
+        }));
+    } else {
+        let e = &report.errors;
+        println!(
+            "check W={} form={} {}: {} inputs, max error {:.6} ulp (budget {:.4}), rms {:.4} ulp",
+            dp.config.bits,
+            dp.config.form.name(),
+            report.mode,
+            e.inputs,
+            e.max_ulps,
+            dp.budget.total_ulps,
+            report.rms_ulps
+        );
+        if let Some(w) = &e.worst {
+            println!(
+                "worst at c={} (code {:#x}) n={} coef={}: model {} exact {}",
+                w.c,
+                w.input.c,
+                w.n,
+                dp.coef.value(w.input.coef as u128),
+                w.model,
+                w.exact
+            );
+        }
+        if let Some(en) = &report.energy {
+            println!(
+                "energy: unit coefficient rho_q in [{:.9} (n={}), {:.9} (n={})]; coef(n) rounded toward zero reaches {:.9} (n={}), gaining energy at {} exponents",
+                en.unit_rho_min.0,
+                en.unit_rho_min.1,
+                en.unit_rho_max.0,
+                en.unit_rho_max.1,
+                en.continuous_rho_max.0,
+                en.continuous_rho_max.1,
+                en.continuous_gains
+            );
+        }
+        println!(
+            "{} evaluations in {:.2} s: {:.1} M evaluations/s; failures (> 1 ulp): {}",
+            report.evaluations,
+            report.seconds,
+            report.evaluations_per_second / 1e6,
+            e.failures
+        );
+        println!("{}", if report.passed { "PASS" } else { "FAIL" });
+    }
+    Ok(if report.passed { 0 } else { 1 })
+}

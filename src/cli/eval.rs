@@ -1,0 +1,165 @@
+//! `schlick-rtl eval`: one input through the exact math and the model, stage by stage.
+
+use super::Failure;
+use super::common::{DatapathArgs, parse_c, parse_n, print_json};
+use crate::contract::{Input, error_ulps, exact_output};
+use crate::datapath::Datapath;
+use crate::energy;
+use crate::error::InputError;
+use crate::model::evaluate;
+use crate::reference;
+use serde::Serialize;
+
+/// Widest W at which `eval` searches for the unit's coefficient by default (2^W codes a pass).
+const UNIT_COEF_MAX_BITS: u32 = 20;
+
+/// Arguments of `eval`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The cosine c, in [0, 1].
+    #[arg(long, allow_hyphen_values = true)]
+    c: String,
+    /// The exponent n, in [1, n_max].
+    #[arg(long, allow_hyphen_values = true)]
+    n: String,
+    /// Load this coefficient instead of the unit's own (rounded toward zero into its format).
+    #[arg(long, allow_hyphen_values = true)]
+    coef: Option<String>,
+    #[command(flatten)]
+    datapath: DatapathArgs,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct StageValue {
+    stage: String,
+    signal: String,
+    format: String,
+    raw_hex: String,
+    value: f64,
+}
+
+#[derive(Serialize)]
+struct Report {
+    bits: u32,
+    form: &'static str,
+    config_hash: String,
+    c: f64,
+    c_code_hex: String,
+    n: f64,
+    coef: f64,
+    coef_kind: &'static str,
+    f_exact: f64,
+    out_exact: f64,
+    out_model: f64,
+    out_hex: String,
+    error_ulps: f64,
+    saturated: bool,
+    latency: u32,
+    stages: Vec<StageValue>,
+}
+
+fn parse_coef(text: &str, dp: &Datapath) -> Result<u64, InputError> {
+    let max = dp.coef.value(dp.coef.max_raw());
+    let legal = format!("a number in [0, {max}]");
+    let v: f64 = text
+        .parse()
+        .map_err(|_| InputError::new("--coef", text, legal.clone()))?;
+    if !(0.0..=max).contains(&v) {
+        return Err(InputError::new("--coef", text, legal));
+    }
+    Ok(energy::coef_code(dp, v))
+}
+
+/// Runs `eval`.
+pub fn run(args: Args) -> Result<i32, Failure> {
+    let dp = args.datapath.datapath()?;
+    let c = parse_c(&args.c, &dp)?;
+    let n = parse_n(&args.n, &dp)?;
+    let n_value = dp.n.value(n as u128);
+    let (coef, coef_kind) = match &args.coef {
+        Some(text) => (parse_coef(text, &dp)?, "given"),
+        None if dp.config.bits <= UNIT_COEF_MAX_BITS => {
+            (energy::unit_coefficient(&dp, n).unit.raw, "unit")
+        }
+        None => (
+            energy::coef_code(&dp, reference::coef_exact(dp.config.form, n_value)),
+            "continuous",
+        ),
+    };
+    let input = Input { c, n, coef };
+    let trace = evaluate(&dp, c, n, coef);
+    let stages = dp
+        .stages
+        .iter()
+        .flat_map(|stage| {
+            stage.signals.iter().map(|spec| {
+                let raw = trace.get(spec.signal);
+                StageValue {
+                    stage: stage.name.clone(),
+                    signal: spec.name.clone(),
+                    format: spec.format.notation(),
+                    raw_hex: format!("{raw:x}"),
+                    value: spec
+                        .format
+                        .to_fixed(raw)
+                        .map(|v| v.to_num::<f64>())
+                        .unwrap_or_else(|| spec.format.value(raw)),
+                }
+            })
+        })
+        .collect();
+    let c_value = dp.c.value(c as u128);
+    let report = Report {
+        bits: dp.config.bits,
+        form: dp.config.form.name(),
+        config_hash: dp.hash.clone(),
+        c: c_value,
+        c_code_hex: format!("{c:x}"),
+        n: n_value,
+        coef: dp.coef.value(coef as u128),
+        coef_kind,
+        f_exact: reference::lobe(dp.config.form, c_value, n_value),
+        out_exact: exact_output(&dp, input),
+        out_model: dp.out.value(trace.out),
+        out_hex: format!("{:x}", trace.out),
+        error_ulps: error_ulps(&dp, input, &trace),
+        saturated: trace.saturated,
+        latency: dp.latency(),
+        stages,
+    };
+    if args.json {
+        print_json(&report);
+    } else {
+        println!(
+            "W={} form={} hash={}  c={} (code {:#x})  n={}  coef={} ({})",
+            report.bits,
+            report.form,
+            report.config_hash,
+            report.c,
+            c,
+            report.n,
+            report.coef,
+            report.coef_kind
+        );
+        println!("exact f = {:.12}", report.f_exact);
+        println!("exact F = {:.12}", report.out_exact);
+        println!(
+            "model F = {:.12} ({:#x}), error {:.4} ulp{}",
+            report.out_model,
+            trace.out,
+            report.error_ulps,
+            if report.saturated { ", saturated" } else { "" }
+        );
+        println!("stages ({} cycles):", report.latency);
+        for s in &report.stages {
+            println!(
+                "  {:<16} {:<4} {:<10} {:>34}  {}",
+                s.stage, s.signal, s.format, s.raw_hex, s.value
+            );
+        }
+    }
+    Ok(0)
+}

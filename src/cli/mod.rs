@@ -1,0 +1,93 @@
+//! The command line: parsing and dispatch only; every subcommand calls into the library.
+
+mod check;
+mod coef;
+mod common;
+mod eval;
+
+use crate::error::InputError;
+use clap::{Parser, Subcommand};
+pub use common::{DatapathArgs, parse_c, parse_n_list};
+
+/// schlick-rtl: bit-accurate fixed-point modified Schlick lobe, its Verilog and its proofs.
+#[derive(Parser, Debug)]
+#[command(name = "schlick-rtl", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Evaluate one input: exact f and F, the model's output, its error and every stage value.
+    Eval(eval::Args),
+    /// Normalization: Int(n) in closed form and by quadrature, coef, the article's fit, ρ.
+    Coef(coef::Args),
+    /// The accuracy contract (and, exhaustively, the energy requirement) at one width.
+    Check(check::Args),
+}
+
+/// A failure of a subcommand: bad input (exit 2) or anything else (exit 1).
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input: one line, exit status 2.
+    Input(InputError),
+    /// A failed check or an I/O problem: exit status 1.
+    Other(String),
+}
+
+impl From<InputError> for Failure {
+    fn from(e: InputError) -> Self {
+        Failure::Input(e)
+    }
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Failure::Other(e.to_string())
+    }
+}
+
+/// Runs the command line; returns the process exit status.
+pub fn run() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
+                || matches!(
+                    e.kind(),
+                    ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+                )
+            {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    2
+                } else {
+                    0
+                };
+            }
+            // One line: clap's first line names the argument and what is wrong with it.
+            let text = e.render().to_string();
+            let line = text.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("{}", line.trim_start_matches("error: ").trim());
+            return 2;
+        }
+    };
+    let result = match cli.command {
+        Command::Eval(args) => eval::run(args),
+        Command::Coef(args) => coef::run(args),
+        Command::Check(args) => check::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(Failure::Input(e)) => {
+            eprintln!("{e}");
+            2
+        }
+        Err(Failure::Other(msg)) => {
+            eprintln!("error: {msg}");
+            1
+        }
+    }
+}
