@@ -388,6 +388,8 @@ pub struct Datapath {
     pub budget: ErrorBudget,
     /// Pipeline stages in order; the latency is their count.
     pub stages: Vec<Stage>,
+    /// Whether every signal fits in 64 bits (see [`Datapath::signals_fit_u64`]).
+    pub word64: bool,
     /// Hex SHA-256 prefix of everything above.
     pub hash: String,
 }
@@ -603,11 +605,27 @@ impl Datapath {
             },
             budget,
             stages: Vec::new(),
+            word64: false,
             hash: String::new(),
         };
         datapath.stages = datapath.build_stages();
+        datapath.word64 = datapath.compute_word64();
         datapath.hash = datapath.compute_hash();
         Ok(datapath)
+    }
+
+    /// Whether every input and registered signal fits in 64 bits, so the model can hold them
+    /// in `u64` (products are still formed in 128 bits).
+    pub fn signals_fit_u64(&self) -> bool {
+        self.word64
+    }
+
+    fn compute_word64(&self) -> bool {
+        let inputs = [self.c, self.n, self.coef];
+        inputs
+            .iter()
+            .chain(self.signals().map(|s| &s.format))
+            .all(|f| f.width() <= 64)
     }
 
     /// Pipeline latency in clock cycles: one register per stage.

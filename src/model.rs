@@ -79,74 +79,136 @@ pub fn truncate(x: u128, from: u32, to: u32) -> u128 {
     }
 }
 
+/// A register value as the evaluation holds it: `u64` when every signal of the datapath fits
+/// in 64 bits (W ≤ 31), `u128` otherwise. Products are always formed in `u128`; with `u64`
+/// operands that is one widening multiply.
+trait Word: Copy {
+    fn wide(self) -> u128;
+    fn narrow(x: u128) -> Self;
+}
+
+impl Word for u64 {
+    #[inline(always)]
+    fn wide(self) -> u128 {
+        self as u128
+    }
+    #[inline(always)]
+    fn narrow(x: u128) -> Self {
+        x as u64
+    }
+}
+
+impl Word for u128 {
+    #[inline(always)]
+    fn wide(self) -> u128 {
+        self
+    }
+    #[inline(always)]
+    fn narrow(x: u128) -> Self {
+        x
+    }
+}
+
 /// Evaluates the pipeline on raw inputs: `c` in UQ1.W, `n` and `coef` in their datapath formats.
 /// Inputs must be legal (c ≤ 1, n in range, coef within its format); the CLI and the vector
 /// generator check that before calling.
 #[inline]
 pub fn evaluate(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
+    if dp.signals_fit_u64() {
+        evaluate_in::<u64>(dp, c, n, coef)
+    } else {
+        evaluate_in::<u128>(dp, c, n, coef)
+    }
+}
+
+#[inline(always)]
+fn evaluate_in<T: Word>(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
     let w = dp.config.bits;
-    let c = c as u128;
-    let n = n as u128;
-    let mut t = Trace::default();
+    let c = T::narrow(c as u128);
+    let n = T::narrow(n as u128);
+    let mul = |x: T, y: T| x.wide() * y.wide();
 
     // square: exact.
-    t.s = c * c;
-    t.u = (1u128 << (2 * w)) - t.s;
+    let s = T::narrow(mul(c, c));
+    let u = T::narrow((1u128 << (2 * w)) - s.wide());
 
     // scale: one multiplier, rounded to G fraction bits.
-    t.a = round_nearest(n * t.u, dp.u.frac_bits + dp.n.frac_bits, dp.a.frac_bits);
+    let a = T::narrow(round_nearest(
+        mul(n, u),
+        dp.u.frac_bits + dp.n.frac_bits,
+        dp.a.frac_bits,
+    ));
 
     // shift_add_c: b = a + (c + c/4); c + c/4 = 5c at W+2 fraction bits, exact.
     let bf = dp.b.frac_bits;
-    t.b = (t.a << (bf - dp.a.frac_bits)) + ((5 * c) << (bf - (w + 2)));
+    let b = T::narrow((a.wide() << (bf - dp.a.frac_bits)) + ((5 * c.wide()) << (bf - (w + 2))));
 
     // shift_add_d.
     let df = dp.d.frac_bits;
-    t.d = match dp.config.form {
+    let d = T::narrow(match dp.config.form {
         // b + b/4 = 5b at two more fraction bits.
-        Form::Integral => 5 * t.b,
+        Form::Integral => 5 * b.wide(),
         // b + n/4, with n/4 = n at two more fraction bits.
-        Form::Printed => (t.b << (df - bf)) + (n << (df - (dp.n.frac_bits + 2))),
-    };
+        Form::Printed => (b.wide() << (df - bf)) + (n.wide() << (df - (dp.n.frac_bits + 2))),
+    });
 
     // normalize: d ≥ 1, so its leading one is at or above the binary point.
-    let lead = 127 - t.d.leading_zeros();
-    t.e = lead - df;
-    t.m = truncate(t.d, df + t.e, dp.m.frac_bits);
+    let lead = 127 - d.wide().leading_zeros();
+    let e = lead - df;
+    let m = T::narrow(truncate(d.wide(), df + e, dp.m.frac_bits));
 
     // table: indexed by the top fraction bits of m.
-    let index = (t.m >> (dp.m.frac_bits - dp.table_bits)) & ((1u128 << dp.table_bits) - 1);
-    t.y0 = dp.table[index as usize] as u128;
+    let index = (m.wide() >> (dp.m.frac_bits - dp.table_bits)) as usize & (dp.table.len() - 1);
+    let y0 = T::narrow(dp.table[index] as u128);
 
     // Newton–Raphson: y ← y·(2 − m·y), both products truncated to the working precision.
     let p = dp.q.frac_bits;
-    let mut y = t.y0;
+    let mut q_trace = [0u128; 4];
+    let mut y_trace = [0u128; 4];
+    let mut y = y0;
     let mut y_frac = dp.y0.frac_bits;
     for k in 0..dp.newton_steps as usize {
-        let q = (t.m * y) >> y_frac;
-        t.q[k] = q;
-        let two_minus_q = (2u128 << p) - q;
-        y = (y * two_minus_q) >> y_frac;
+        let q = T::narrow(mul(m, y) >> y_frac);
+        let two_minus_q = T::narrow((2u128 << p) - q.wide());
+        y = T::narrow(mul(y, two_minus_q) >> y_frac);
         y_frac = p;
-        t.y[k] = y;
+        q_trace[k] = q.wide();
+        y_trace[k] = y.wide();
     }
 
     // denormalize: r = y·2^−e, an exact shift into r's wider fraction.
-    t.r = y << (dp.max_exponent - t.e);
+    let r = T::narrow(y.wide() << (dp.max_exponent - e));
 
     // product: f = s·r, rounded to nearest.
-    t.f = round_nearest(t.s * t.r, dp.s.frac_bits + dp.r.frac_bits, dp.f.frac_bits);
+    let f = T::narrow(round_nearest(
+        mul(s, r),
+        dp.s.frac_bits + dp.r.frac_bits,
+        dp.f.frac_bits,
+    ));
 
     // output: coef·f rounded to nearest, clamped at the format's maximum.
     let full = round_nearest(
-        coef as u128 * t.f,
+        mul(T::narrow(coef as u128), f),
         dp.coef.frac_bits + dp.f.frac_bits,
         dp.out.frac_bits,
     );
     let max = dp.out.max_raw();
-    t.saturated = full > max;
-    t.out = full.min(max);
-    t
+    Trace {
+        s: s.wide(),
+        u: u.wide(),
+        a: a.wide(),
+        b: b.wide(),
+        d: d.wide(),
+        e,
+        m: m.wide(),
+        y0: y0.wide(),
+        q: q_trace,
+        y: y_trace,
+        r: r.wide(),
+        f: f.wide(),
+        out: full.min(max),
+        saturated: full > max,
+    }
 }
 
 #[cfg(test)]
