@@ -14,3 +14,4 @@ pub mod error;
 pub mod model;
 pub mod quadrature;
 pub mod reference;
+pub mod scene;

@@ -4,6 +4,7 @@ mod check;
 mod coef;
 mod common;
 mod eval;
+mod render;
 
 use crate::error::InputError;
 use clap::{Parser, Subcommand};
@@ -25,6 +26,8 @@ enum Command {
     Coef(coef::Args),
     /// The accuracy contract (and, exhaustively, the energy requirement) at one width.
     Check(check::Args),
+    /// Render a scene with the exact lobe, the model and the RTL; images, heat-map, summary.
+    Render(render::Args),
 }
 
 /// A failure of a subcommand: bad input (exit 2) or anything else (exit 1).
@@ -78,6 +81,7 @@ pub fn run() -> i32 {
         Command::Eval(args) => eval::run(args),
         Command::Coef(args) => coef::run(args),
         Command::Check(args) => check::run(args),
+        Command::Render(args) => render::run(args),
     };
     match result {
         Ok(code) => code,

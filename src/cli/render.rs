@@ -1,0 +1,138 @@
+//! `schlick-rtl render`: a scene through the exact lobe, the model and the RTL.
+
+use super::Failure;
+use crate::error::InputError;
+use crate::scene::specular::Evaluation;
+use crate::scene::{self, RenderError, RenderOptions, Simulator};
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+
+/// Arguments of `render`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The scene file (TOML, see docs/scenes.md).
+    scene: PathBuf,
+    /// Width W, or a list `8,10,12,16` for a width strip (default: the scene's unit.bits).
+    #[arg(long, value_name = "W[,W...]")]
+    bits: Option<String>,
+    /// Which evaluations to write: exact, model, rtl or all (a comma list is accepted).
+    #[arg(long, value_name = "EVAL", default_value = "all")]
+    eval: String,
+    /// Output directory.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Crop of the width strip X,Y,W,H (default: the scene's [strip], else the whole image).
+    #[arg(long, value_name = "X,Y,W,H")]
+    crop: Option<String>,
+    /// Simulator for the RTL evaluation: verilator or icarus.
+    #[arg(long, value_name = "SIM", default_value = "verilator")]
+    sim: String,
+}
+
+fn parse_bits(text: &str) -> Result<Vec<u32>, InputError> {
+    let legal = "a width 6..=32 or a list like 8,10,12,16";
+    text.split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<u32>()
+                .map_err(|_| InputError::new("--bits", text, legal))
+        })
+        .collect()
+}
+
+fn parse_evals(text: &str) -> Result<BTreeSet<Evaluation>, InputError> {
+    let legal = "exact, model, rtl or all (or a comma list)";
+    let mut out = BTreeSet::new();
+    for part in text.split(',').map(str::trim) {
+        match part {
+            "exact" => {
+                out.insert(Evaluation::Exact);
+            }
+            "model" => {
+                out.insert(Evaluation::Model);
+            }
+            "rtl" => {
+                out.insert(Evaluation::Rtl);
+            }
+            "all" => {
+                out.extend([Evaluation::Exact, Evaluation::Model, Evaluation::Rtl]);
+            }
+            _ => return Err(InputError::new("--eval", text, legal)),
+        }
+    }
+    Ok(out)
+}
+
+fn parse_crop(text: &str) -> Result<[u32; 4], InputError> {
+    let legal = "X,Y,W,H in pixels";
+    let parts: Vec<u32> = text
+        .split(',')
+        .map(|p| p.trim().parse::<u32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| InputError::new("--crop", text, legal))?;
+    <[u32; 4]>::try_from(parts).map_err(|_| InputError::new("--crop", text, legal))
+}
+
+/// Runs `render`; exit 1 when the RTL disagrees with the model.
+pub fn run(args: Args) -> Result<i32, Failure> {
+    let simulator = match args.sim.as_str() {
+        "verilator" => Simulator::Verilator,
+        "icarus" => Simulator::Icarus,
+        other => return Err(InputError::new("--sim", other, "verilator or icarus").into()),
+    };
+    let options = RenderOptions {
+        bits: args
+            .bits
+            .as_deref()
+            .map(parse_bits)
+            .transpose()?
+            .unwrap_or_default(),
+        evals: parse_evals(&args.eval)?,
+        crop: args.crop.as_deref().map(parse_crop).transpose()?,
+        simulator,
+    };
+    let name = args.scene.to_string_lossy().into_owned();
+    let text = std::fs::read_to_string(&args.scene)
+        .map_err(|e| InputError::new("SCENE", &name, format!("a readable scene file ({e})")))?;
+    let scene = scene::format::parse(&text).map_err(|e| e.into_input_error(&name))?;
+    let rendered = scene::render(&scene, &name, &options).map_err(|e| match e {
+        RenderError::Input(e) => Failure::Input(e),
+        RenderError::Rtl(msg) => Failure::Other(format!("rtl: {msg}")),
+        RenderError::Io(e) => Failure::Other(e.to_string()),
+    })?;
+    scene::write_outputs(&args.out, &rendered)?;
+    let mut status = 0;
+    for w in &rendered.summary.widths {
+        let c = &w.counts;
+        println!(
+            "W={:<2} {} pixels, {} specular samples, {} distinct (c, material) pairs, {} distinct vectors (saving x{:.1}); model vs exact: max {} levels, mean {:.4}, PSNR {}",
+            w.bits,
+            c.pixels,
+            c.specular_samples,
+            c.distinct_pairs,
+            c.distinct_vectors,
+            c.saving_factor,
+            w.model_vs_exact.max_levels,
+            w.model_vs_exact.mean_levels,
+            w.model_vs_exact
+                .psnr_db
+                .map_or("inf (identical)".to_string(), |p| format!("{p:.2} dB")),
+        );
+        if let Some(rtl) = &w.rtl {
+            println!(
+                "      rtl ({:?}): {} vectors simulated, {} mismatches, rtl.png {} model.png",
+                rtl.simulator,
+                c.vectors_simulated,
+                rtl.vector_mismatches,
+                if rtl.png_identical { "==" } else { "!=" }
+            );
+            if rtl.vector_mismatches > 0 || !rtl.png_identical {
+                status = 1;
+            }
+        }
+    }
+    for (path, _) in &rendered.files {
+        println!("wrote {}", args.out.join(path).display());
+    }
+    Ok(status)
+}

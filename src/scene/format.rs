@@ -1,0 +1,729 @@
+//! The scene file format, schema version 1 (documented in `docs/scenes.md`).
+//!
+//! Parsing is two passes: serde/toml reads the text into typed tables (rejecting unknown
+//! fields, missing fields and wrong types), then [`validate`] checks every value against its
+//! legal range. Every error names the line and the field (`lights[1].intensity`), so a bad
+//! scene gets one line on the command line and exit status 2.
+
+use crate::datapath::{Config, MAX_BITS, MAX_N, MIN_BITS, Overrides};
+use crate::error::InputError;
+use crate::reference::Form;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt;
+use toml::Spanned;
+
+/// The schema version this build reads.
+pub const SCHEMA_VERSION: u32 = 1;
+/// Largest image side, in pixels.
+pub const MAX_SIDE: u32 = 4096;
+/// Largest magnitude of any coordinate.
+pub const MAX_COORD: f64 = 1e6;
+/// Largest light intensity.
+pub const MAX_INTENSITY: f64 = 1e9;
+
+/// An RGB triple (linear).
+pub type Rgb = [f64; 3];
+/// A point or direction.
+pub type Vec3 = [f64; 3];
+
+/// How linear radiance becomes an 8-bit value (before the sRGB curve).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Tonemap {
+    /// `min(1, exposure·L)`: highlights clip.
+    #[default]
+    Clamp,
+    /// `x/(1+x)` with x = exposure·L: bright highlights keep their gradation.
+    Reinhard,
+}
+
+/// Where the specular lobe is centred.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Lobe {
+    /// c = R·V, R the mirror direction of the light about the normal.
+    #[default]
+    Phong,
+    /// c = N·H, H the half vector of light and view.
+    Blinn,
+}
+
+/// `[image]`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Radiance where no object is hit.
+    #[serde(default)]
+    pub background: Rgb,
+    /// Ambient light, times the diffuse albedo.
+    #[serde(default)]
+    pub ambient: Rgb,
+    /// Scale applied to radiance before the tone curve.
+    #[serde(default = "one")]
+    pub exposure: f64,
+    /// The tone curve.
+    #[serde(default)]
+    pub tonemap: Tonemap,
+}
+
+/// `[camera]`: a pinhole.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Camera {
+    /// Eye position.
+    pub position: Vec3,
+    /// The point the camera looks at.
+    pub look_at: Vec3,
+    /// Up direction (need not be orthogonal to the view).
+    #[serde(default = "y_up")]
+    pub up: Vec3,
+    /// Vertical field of view, degrees.
+    #[serde(default = "default_fov")]
+    pub fov_deg: f64,
+}
+
+/// `[unit]`: the shading unit the model and the RTL are built for.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Unit {
+    /// W (`--bits` overrides it).
+    #[serde(default = "default_bits")]
+    pub bits: u32,
+    /// Which reading of the lobe.
+    #[serde(default)]
+    pub form: Form,
+    /// Largest exponent the unit accepts.
+    #[serde(default = "default_n_max")]
+    pub n_max: u32,
+    /// Fraction bits of n.
+    #[serde(default)]
+    pub n_frac: u32,
+}
+
+impl Default for Unit {
+    fn default() -> Self {
+        Unit {
+            bits: default_bits(),
+            form: Form::Integral,
+            n_max: default_n_max(),
+            n_frac: 0,
+        }
+    }
+}
+
+impl Unit {
+    /// The datapath configuration at width `bits`.
+    pub fn config(&self, bits: u32) -> Config {
+        Config {
+            bits,
+            form: self.form,
+            n_min: 1,
+            n_max: self.n_max,
+            n_frac: self.n_frac,
+            overrides: Overrides::default(),
+        }
+    }
+}
+
+/// `[effects]`: what the scene uses; the hardware is specialized to it.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Effects {
+    /// Specular term (the unit). Off: no vectors, no RTL.
+    #[serde(default = "yes")]
+    pub specular: bool,
+    /// Lambertian diffuse term.
+    #[serde(default = "yes")]
+    pub diffuse: bool,
+    /// Energy normalization; off: every material is unnormalized (no coefficient multiplier).
+    #[serde(default = "yes")]
+    pub normalization: bool,
+}
+
+impl Default for Effects {
+    fn default() -> Self {
+        Effects {
+            specular: true,
+            diffuse: true,
+            normalization: true,
+        }
+    }
+}
+
+/// `[strip]`: the crop the width strip shows.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Strip {
+    /// `[x, y, width, height]` in pixels.
+    pub crop: [u32; 4],
+    /// Integer magnification of each panel (nearest neighbour), so single codes show.
+    #[serde(default = "one_u32")]
+    pub zoom: u32,
+}
+
+/// `[[materials]]`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Unique name objects refer to.
+    pub name: String,
+    /// Diffuse albedo, each channel in [0, 1].
+    #[serde(default = "grey")]
+    pub diffuse: Rgb,
+    /// Specular colour, each channel in [0, 1].
+    #[serde(default = "white")]
+    pub specular: Rgb,
+    /// Specular exponent.
+    pub n: f64,
+    /// Lobe placement.
+    #[serde(default)]
+    pub lobe: Lobe,
+    /// Whether the lobe is energy-normalized (coefficient loaded).
+    #[serde(default = "yes")]
+    pub normalized: bool,
+}
+
+/// `[[lights]]`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Light {
+    /// Parallel light; `direction` is the way the light travels.
+    Directional {
+        /// Direction of travel (towards the scene).
+        direction: Vec3,
+        /// Colour.
+        #[serde(default = "white", alias = "color")]
+        colour: Rgb,
+        /// Irradiance on a surface facing the light.
+        #[serde(default = "one")]
+        intensity: f64,
+    },
+    /// Point light with inverse-square falloff.
+    Point {
+        /// Position.
+        position: Vec3,
+        /// Colour.
+        #[serde(default = "white", alias = "color")]
+        colour: Rgb,
+        /// Intensity: irradiance at unit distance.
+        #[serde(default = "one")]
+        intensity: f64,
+    },
+}
+
+/// `[[objects]]`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Object {
+    /// A sphere.
+    Sphere {
+        /// Centre.
+        center: Vec3,
+        /// Radius (> 0).
+        radius: f64,
+        /// Material name.
+        material: String,
+    },
+    /// A one-sided infinite plane (its back face is not lit).
+    Plane {
+        /// Any point of the plane.
+        point: Vec3,
+        /// Front-face normal.
+        normal: Vec3,
+        /// Material name.
+        material: String,
+    },
+}
+
+impl Object {
+    /// The material name it refers to.
+    pub fn material(&self) -> &str {
+        match self {
+            Object::Sphere { material, .. } | Object::Plane { material, .. } => material,
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    schema: Spanned<u32>,
+    image: Spanned<Image>,
+    camera: Spanned<Camera>,
+    #[serde(default)]
+    unit: Option<Spanned<Unit>>,
+    #[serde(default)]
+    effects: Option<Spanned<Effects>>,
+    #[serde(default)]
+    strip: Option<Spanned<Strip>>,
+    materials: Vec<Spanned<Material>>,
+    lights: Vec<Spanned<Light>>,
+    objects: Vec<Spanned<Object>>,
+}
+
+/// A parsed and validated scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// `[image]`.
+    pub image: Image,
+    /// `[camera]`.
+    pub camera: Camera,
+    /// `[unit]`.
+    pub unit: Unit,
+    /// `[effects]`.
+    pub effects: Effects,
+    /// `[strip]`, if given.
+    pub strip: Option<Strip>,
+    /// Materials in file order.
+    pub materials: Vec<Material>,
+    /// Lights in file order.
+    pub lights: Vec<Light>,
+    /// Objects in file order.
+    pub objects: Vec<Object>,
+    /// For each object, the index of its material.
+    pub object_material: Vec<usize>,
+}
+
+impl Scene {
+    /// Whether material `m` is rendered normalized (the material asks and the scene allows).
+    pub fn normalized(&self, m: usize) -> bool {
+        self.effects.normalization && self.materials[m].normalized
+    }
+}
+
+/// A scene error: where, which field, what was found, what is legal.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SceneError {
+    /// 1-based line, when known.
+    pub line: Option<usize>,
+    /// Dotted field path (`materials[2].n`), or the toml construct that failed.
+    pub field: String,
+    /// The offending value as written.
+    pub value: String,
+    /// What is legal.
+    pub legal: String,
+}
+
+impl SceneError {
+    /// Into the CLI's one-line error, prefixed with the file name.
+    pub fn into_input_error(self, file: &str) -> InputError {
+        let at = match self.line {
+            Some(line) => format!("{file}:{line}: {}", self.field),
+            None => format!("{file}: {}", self.field),
+        };
+        InputError::new(at, self.value, self.legal)
+    }
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "line {line}: ")?,
+            None => {}
+        }
+        write!(
+            f,
+            "invalid {}: {} (legal: {})",
+            self.field, self.value, self.legal
+        )
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+fn one() -> f64 {
+    1.0
+}
+fn one_u32() -> u32 {
+    1
+}
+fn yes() -> bool {
+    true
+}
+fn y_up() -> Vec3 {
+    [0.0, 1.0, 0.0]
+}
+fn default_fov() -> f64 {
+    45.0
+}
+fn default_bits() -> u32 {
+    12
+}
+fn default_n_max() -> u32 {
+    1023
+}
+fn grey() -> Rgb {
+    [0.5; 3]
+}
+fn white() -> Rgb {
+    [1.0; 3]
+}
+
+/// 1-based line of byte offset `at`.
+fn line_of(src: &str, at: usize) -> usize {
+    src.as_bytes()[..at.min(src.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// The table path in force at line `line` (`lights[1]`), from the headers above it.
+fn table_path(src: &str, line: usize) -> String {
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    let mut path = String::new();
+    for text in src.lines().take(line) {
+        let t = text.trim();
+        if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split_once("]]")) {
+            let name = name.0.trim().to_string();
+            let k = counts.entry(name.clone()).or_insert(0);
+            path = format!("{name}[{k}]");
+            *k += 1;
+        } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.split_once(']')) {
+            path = name.0.trim().to_string();
+        }
+    }
+    path
+}
+
+/// Turns a toml/serde error into a [`SceneError`] naming the line and the field.
+fn from_toml(src: &str, err: &toml::de::Error) -> SceneError {
+    let message = err.message().trim().to_string();
+    let Some(span) = err.span() else {
+        return SceneError {
+            line: None,
+            field: "scene".into(),
+            value: message,
+            legal: format!("a TOML scene of schema {SCHEMA_VERSION} (see docs/scenes.md)"),
+        };
+    };
+    let line = line_of(src, span.start);
+    let text = src.get(span.clone()).unwrap_or("").trim();
+    let line_text = src.lines().nth(line - 1).unwrap_or("");
+    let key = match line_text.split_once('=') {
+        Some((k, _)) if !line_text.trim_start().starts_with('[') => k.trim().to_string(),
+        _ => String::new(),
+    };
+    // Missing fields are reported on the table; unknown ones carry the key in the message.
+    let named = message
+        .split('`')
+        .nth(1)
+        .filter(|_| message.starts_with("unknown field") || message.starts_with("missing field"))
+        .map(str::to_string);
+    let table = table_path(src, line);
+    let leaf = named.unwrap_or(key);
+    let field = match (table.is_empty(), leaf.is_empty()) {
+        (true, true) => "scene".to_string(),
+        (true, false) => leaf,
+        (false, true) => table,
+        (false, false) => format!("{table}.{leaf}"),
+    };
+    let value: String = if text.is_empty() {
+        "(nothing)".into()
+    } else {
+        text.lines().next().unwrap_or("").chars().take(60).collect()
+    };
+    SceneError {
+        line: Some(line),
+        field,
+        value,
+        legal: message.lines().next().unwrap_or("").to_string(),
+    }
+}
+
+/// Collects range errors for one table whose source span is known.
+struct Checker<'a> {
+    src: &'a str,
+    span: std::ops::Range<usize>,
+    path: String,
+}
+
+impl Checker<'_> {
+    /// The line of `key = …` inside the table, else the table's first line.
+    fn line(&self, key: &str) -> usize {
+        let start = self.span.start.min(self.src.len());
+        let end = self.span.end.min(self.src.len());
+        let body = &self.src[start..end];
+        let mut offset = start;
+        for text in body.split_inclusive('\n') {
+            let t = text.trim_start();
+            if let Some(rest) = t.strip_prefix(key) {
+                if rest.trim_start().starts_with('=') {
+                    return line_of(self.src, offset);
+                }
+            }
+            offset += text.len();
+        }
+        line_of(self.src, start)
+    }
+
+    fn fail(&self, key: &str, value: impl fmt::Display, legal: impl Into<String>) -> SceneError {
+        let field = if key.is_empty() {
+            self.path.clone()
+        } else if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        };
+        SceneError {
+            line: Some(self.line(key)),
+            field,
+            value: value.to_string(),
+            legal: legal.into(),
+        }
+    }
+
+    fn range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<(), SceneError> {
+        if v.is_finite() && (lo..=hi).contains(&v) {
+            Ok(())
+        } else {
+            Err(self.fail(key, v, format!("a number in [{lo}, {hi}]")))
+        }
+    }
+
+    fn above(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<(), SceneError> {
+        if v.is_finite() && v > lo && v <= hi {
+            Ok(())
+        } else {
+            Err(self.fail(key, v, format!("a number in ({lo}, {hi}]")))
+        }
+    }
+
+    fn rgb(&self, key: &str, v: Rgb, hi: f64) -> Result<(), SceneError> {
+        if v.iter().all(|x| x.is_finite() && (0.0..=hi).contains(x)) {
+            Ok(())
+        } else {
+            Err(self.fail(key, show(v), format!("three numbers in [0, {hi}]")))
+        }
+    }
+
+    fn point(&self, key: &str, v: Vec3) -> Result<(), SceneError> {
+        if v.iter().all(|x| x.is_finite() && x.abs() <= MAX_COORD) {
+            Ok(())
+        } else {
+            Err(self.fail(
+                key,
+                show(v),
+                format!("three numbers in [-{MAX_COORD}, {MAX_COORD}]"),
+            ))
+        }
+    }
+
+    fn direction(&self, key: &str, v: Vec3) -> Result<(), SceneError> {
+        self.point(key, v)?;
+        if v.iter().map(|x| x * x).sum::<f64>() > 1e-18 {
+            Ok(())
+        } else {
+            Err(self.fail(key, show(v), "a non-zero vector"))
+        }
+    }
+}
+
+fn show(v: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", v[0], v[1], v[2])
+}
+
+fn checker<'a, T>(src: &'a str, spanned: &Spanned<T>, path: impl Into<String>) -> Checker<'a> {
+    Checker {
+        src,
+        span: spanned.span(),
+        path: path.into(),
+    }
+}
+
+/// Parses and validates a scene from TOML text.
+pub fn parse(src: &str) -> Result<Scene, SceneError> {
+    let raw: RawScene = toml::from_str(src).map_err(|e| from_toml(src, &e))?;
+    validate(src, raw)
+}
+
+fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
+    let schema = *raw.schema.get_ref();
+    if schema != SCHEMA_VERSION {
+        return Err(SceneError {
+            line: Some(line_of(src, raw.schema.span().start)),
+            field: "schema".into(),
+            value: schema.to_string(),
+            legal: format!("{SCHEMA_VERSION} (the schema this build reads)"),
+        });
+    }
+
+    let ck = checker(src, &raw.image, "image");
+    let image = raw.image.into_inner();
+    for (key, v) in [("width", image.width), ("height", image.height)] {
+        if !(1..=MAX_SIDE).contains(&v) {
+            return Err(ck.fail(key, v, format!("1..={MAX_SIDE}")));
+        }
+    }
+    ck.rgb("background", image.background, MAX_INTENSITY)?;
+    ck.rgb("ambient", image.ambient, MAX_INTENSITY)?;
+    ck.above("exposure", image.exposure, 0.0, 1e6)?;
+
+    let ck = checker(src, &raw.camera, "camera");
+    let camera = raw.camera.into_inner();
+    ck.point("position", camera.position)?;
+    ck.point("look_at", camera.look_at)?;
+    ck.direction("up", camera.up)?;
+    ck.range("fov_deg", camera.fov_deg, 1.0, 179.0)?;
+    let view = super::geometry::sub(camera.look_at, camera.position);
+    if super::geometry::length(view) < 1e-9 {
+        return Err(ck.fail(
+            "look_at",
+            show(camera.look_at),
+            "a point other than the position",
+        ));
+    }
+    let side = super::geometry::cross(view, camera.up);
+    if super::geometry::length(side) <= 1e-9 * super::geometry::length(view) {
+        return Err(ck.fail(
+            "up",
+            show(camera.up),
+            "a direction not parallel to the view",
+        ));
+    }
+
+    let unit = match &raw.unit {
+        Some(spanned) => {
+            let ck = checker(src, spanned, "unit");
+            let unit = spanned.get_ref().clone();
+            if !(MIN_BITS..=MAX_BITS).contains(&unit.bits) {
+                return Err(ck.fail("bits", unit.bits, format!("{MIN_BITS}..={MAX_BITS}")));
+            }
+            if !(1..=MAX_N).contains(&unit.n_max) {
+                return Err(ck.fail("n_max", unit.n_max, format!("1..={MAX_N}")));
+            }
+            if unit.n_frac > 8 {
+                return Err(ck.fail("n_frac", unit.n_frac, "0..=8"));
+            }
+            unit
+        }
+        None => Unit::default(),
+    };
+    let effects = raw.effects.map(Spanned::into_inner).unwrap_or_default();
+
+    let strip = match raw.strip {
+        Some(spanned) => {
+            let ck = checker(src, &spanned, "strip");
+            let strip = spanned.into_inner();
+            let [x, y, w, h] = strip.crop;
+            let fits = w > 0
+                && h > 0
+                && x.checked_add(w).is_some_and(|r| r <= image.width)
+                && y.checked_add(h).is_some_and(|b| b <= image.height);
+            if !fits {
+                return Err(ck.fail(
+                    "crop",
+                    format!("[{x}, {y}, {w}, {h}]"),
+                    format!(
+                        "[x, y, w, h] with w, h > 0 inside the {}x{} image",
+                        image.width, image.height
+                    ),
+                ));
+            }
+            if !(1..=16).contains(&strip.zoom) {
+                return Err(ck.fail("zoom", strip.zoom, "1..=16"));
+            }
+            Some(strip)
+        }
+        None => None,
+    };
+
+    let mut materials = Vec::new();
+    let mut names: BTreeMap<String, usize> = BTreeMap::new();
+    let n_step = (-(unit.n_frac as f64)).exp2();
+    for (i, spanned) in raw.materials.iter().enumerate() {
+        let ck = checker(src, spanned, format!("materials[{i}]"));
+        let m = spanned.get_ref().clone();
+        if m.name.is_empty() || names.contains_key(&m.name) {
+            return Err(ck.fail(
+                "name",
+                format!("{:?}", m.name),
+                "a non-empty name used by no other material",
+            ));
+        }
+        ck.rgb("diffuse", m.diffuse, 1.0)?;
+        ck.rgb("specular", m.specular, 1.0)?;
+        let on_grid = (m.n / n_step).fract() == 0.0;
+        if !m.n.is_finite() || m.n < 1.0 || m.n > unit.n_max as f64 || !on_grid {
+            let legal = if unit.n_frac == 0 {
+                format!("an integer in 1..={} (unit.n_max)", unit.n_max)
+            } else {
+                format!("1..={} in steps of 2^-{}", unit.n_max, unit.n_frac)
+            };
+            return Err(ck.fail("n", m.n, legal));
+        }
+        names.insert(m.name.clone(), i);
+        materials.push(m);
+    }
+
+    let mut lights = Vec::new();
+    for (i, spanned) in raw.lights.iter().enumerate() {
+        let ck = checker(src, spanned, format!("lights[{i}]"));
+        let light = spanned.get_ref().clone();
+        match &light {
+            Light::Directional {
+                direction,
+                colour,
+                intensity,
+            } => {
+                ck.direction("direction", *direction)?;
+                ck.rgb("colour", *colour, 1.0)?;
+                ck.range("intensity", *intensity, 0.0, MAX_INTENSITY)?;
+            }
+            Light::Point {
+                position,
+                colour,
+                intensity,
+            } => {
+                ck.point("position", *position)?;
+                ck.rgb("colour", *colour, 1.0)?;
+                ck.range("intensity", *intensity, 0.0, MAX_INTENSITY)?;
+            }
+        }
+        lights.push(light);
+    }
+
+    let mut objects = Vec::new();
+    let mut object_material = Vec::new();
+    for (i, spanned) in raw.objects.iter().enumerate() {
+        let ck = checker(src, spanned, format!("objects[{i}]"));
+        let object = spanned.get_ref().clone();
+        match &object {
+            Object::Sphere { center, radius, .. } => {
+                ck.point("center", *center)?;
+                ck.above("radius", *radius, 0.0, MAX_COORD)?;
+            }
+            Object::Plane { point, normal, .. } => {
+                ck.point("point", *point)?;
+                ck.direction("normal", *normal)?;
+            }
+        }
+        let Some(&m) = names.get(object.material()) else {
+            let known: Vec<&str> = names.keys().map(String::as_str).collect();
+            return Err(ck.fail(
+                "material",
+                format!("{:?}", object.material()),
+                format!("the name of a material: {}", known.join(", ")),
+            ));
+        };
+        object_material.push(m);
+        objects.push(object);
+    }
+
+    Ok(Scene {
+        image,
+        camera,
+        unit,
+        effects,
+        strip,
+        materials,
+        lights,
+        objects,
+        object_material,
+    })
+}

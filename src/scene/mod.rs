@@ -1,0 +1,426 @@
+//! Scenes: a small renderer that lights spheres and planes with the normalized modified
+//! Schlick lobe evaluated three ways — exact f64, the bit-accurate model, the generated RTL in
+//! a simulator — and shows the difference.
+//!
+//! Flow: [`format::parse`] → [`geometry::trace`] (one primary ray per pixel; the diffuse image
+//! and the list of specular samples) → per width, [`specular::collect`] (distinct unit inputs)
+//! → model and/or RTL on just those vectors → scatter → [`image::tonemap`] → PNGs, heat-map,
+//! strip and a JSON summary ([`write_outputs`], atomic and deterministic).
+
+pub mod format;
+pub mod geometry;
+pub mod image;
+pub mod specular;
+
+use crate::error::InputError;
+use format::Scene;
+use image::{ErrorStats, Rgb8};
+use serde::Serialize;
+use specular::{Evaluation, Specialization, UnitSetup, Vectors};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// Which simulator runs the RTL.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Simulator {
+    /// Verilator (the default; compiled, fast).
+    Verilator,
+    /// Icarus Verilog (independent second simulator).
+    Icarus,
+}
+
+/// What to render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Widths; empty means the scene's `unit.bits`.
+    pub bits: Vec<u32>,
+    /// Evaluations whose images are written.
+    pub evals: BTreeSet<Evaluation>,
+    /// Crop of the width strip; `None`: the scene's `[strip]`, else the whole image.
+    pub crop: Option<[u32; 4]>,
+    /// Simulator for the RTL evaluation.
+    pub simulator: Simulator,
+}
+
+/// Why a render failed.
+#[derive(Debug)]
+pub enum RenderError {
+    /// Bad input (scene value or option): exit 2.
+    Input(InputError),
+    /// The simulator failed or is missing, or the RTL disagreed with the model: exit 1.
+    Rtl(String),
+    /// Writing the outputs failed.
+    Io(std::io::Error),
+}
+
+impl From<InputError> for RenderError {
+    fn from(e: InputError) -> Self {
+        RenderError::Input(e)
+    }
+}
+
+impl From<std::io::Error> for RenderError {
+    fn from(e: std::io::Error) -> Self {
+        RenderError::Io(e)
+    }
+}
+
+/// One material as the unit sees it at one width.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct MaterialSummary {
+    /// Name.
+    pub name: String,
+    /// Exponent.
+    pub n: f64,
+    /// Whether the lobe is normalized.
+    pub normalized: bool,
+    /// Coefficient loaded (value).
+    pub coef: f64,
+    /// Coefficient code (hex).
+    pub coef_hex: String,
+    /// Exact continuous coef(n) for comparison.
+    pub coef_exact: f64,
+}
+
+/// Counts of the sparse, deduplicated evaluation.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Counts {
+    /// Pixels in the image.
+    pub pixels: u64,
+    /// Pixels whose primary ray hits a front face.
+    pub hit_pixels: u64,
+    /// pixels × lights: what co-simulating every pixel for every light would run.
+    pub full_frame_vectors: u64,
+    /// (pixel, light) pairs that are hit, front-facing, lit and have a non-zero c code.
+    pub specular_samples: u64,
+    /// Distinct (c code, material) pairs among the samples.
+    pub distinct_pairs: u64,
+    /// Distinct unit inputs (c code, n, coef): the vectors evaluated (≤ distinct_pairs).
+    pub distinct_vectors: u64,
+    /// Vectors the RTL simulator ran (0 when the RTL was not evaluated).
+    pub vectors_simulated: u64,
+    /// full_frame_vectors / distinct_vectors.
+    pub saving_factor: f64,
+    /// specular_samples / distinct_vectors (the part due to deduplication alone).
+    pub dedup_factor: f64,
+}
+
+/// The RTL image against the model image.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RtlCheck {
+    /// The simulator used.
+    pub simulator: Simulator,
+    /// RTL outputs differing from the model's, over the distinct vectors.
+    pub vector_mismatches: u64,
+    /// Whether the two PNG files are byte-identical.
+    pub png_identical: bool,
+}
+
+/// Everything the summary says about one width.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct WidthSummary {
+    /// W.
+    pub bits: u32,
+    /// Hash of the datapath configuration.
+    pub config_hash: String,
+    /// How coefficients were chosen (`unit` or `continuous`).
+    pub coef_kind: &'static str,
+    /// Per material.
+    pub materials: Vec<MaterialSummary>,
+    /// How the hardware is specialized to the scene.
+    pub specialization: Specialization,
+    /// Sample and vector counts.
+    pub counts: Counts,
+    /// Largest |model − exact| over the distinct vectors, in output ulps (quantized inputs,
+    /// the coefficient as loaded; the contract says ≤ 1).
+    pub vector_max_error_ulps: f64,
+    /// 8-bit model image against the exact image.
+    pub model_vs_exact: ErrorStats,
+    /// The RTL check, when the RTL was evaluated.
+    pub rtl: Option<RtlCheck>,
+    /// Files written for this width, relative to the output directory.
+    pub files: Vec<String>,
+}
+
+/// The whole summary (`summary.json`).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Summary {
+    /// Summary format version.
+    pub summary_version: u32,
+    /// The scene file as given.
+    pub scene: String,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// The lobe's form.
+    pub form: &'static str,
+    /// Effects in use.
+    pub effects: Vec<&'static str>,
+    /// Evaluations written.
+    pub evaluations: Vec<&'static str>,
+    /// One entry per width.
+    pub widths: Vec<WidthSummary>,
+    /// The width strip, when several widths were rendered.
+    pub strip: Option<String>,
+    /// The strip's crop `[x, y, w, h]`.
+    pub strip_crop: Option<[u32; 4]>,
+}
+
+/// A rendered scene, not yet written.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    /// The summary.
+    pub summary: Summary,
+    /// Files to write: relative path and bytes.
+    pub files: Vec<(PathBuf, Vec<u8>)>,
+}
+
+/// The RTL outputs for `inputs`, through the co-simulation of the design specialized to the
+/// scene.
+fn rtl_outputs(
+    setup: &UnitSetup,
+    inputs: &[crate::contract::Input],
+    simulator: Simulator,
+) -> Result<Vec<u128>, String> {
+    let _ = (setup, inputs, simulator);
+    Err(
+        "the RTL evaluation needs the generator and co-simulation (issue 3), not yet in this build"
+            .into(),
+    )
+}
+
+/// Renders a scene: every requested evaluation at every width, the heat-map, the strip and
+/// the summary, all in memory.
+pub fn render(
+    scene: &Scene,
+    scene_name: &str,
+    options: &RenderOptions,
+) -> Result<Rendered, RenderError> {
+    let widths = if options.bits.is_empty() {
+        vec![scene.unit.bits]
+    } else {
+        options.bits.clone()
+    };
+    let mut seen = BTreeSet::new();
+    for &w in &widths {
+        if !seen.insert(w) {
+            return Err(InputError::new("--bits", w, "a list of distinct widths").into());
+        }
+    }
+    // Build every datapath first: a bad width fails before any work.
+    let setups: Vec<UnitSetup> = widths
+        .iter()
+        .map(|&w| UnitSetup::new(scene, w))
+        .collect::<Result<_, _>>()?;
+    let crop = options
+        .crop
+        .or(scene.strip.as_ref().map(|s| s.crop))
+        .unwrap_or([0, 0, scene.image.width, scene.image.height]);
+    {
+        let [x, y, w, h] = crop;
+        let fits = w > 0
+            && h > 0
+            && x.checked_add(w).is_some_and(|r| r <= scene.image.width)
+            && y.checked_add(h).is_some_and(|b| b <= scene.image.height);
+        if !fits {
+            return Err(InputError::new(
+                "--crop",
+                format!("{x},{y},{w},{h}"),
+                format!(
+                    "X,Y,W,H inside the {}x{} image",
+                    scene.image.width, scene.image.height
+                ),
+            )
+            .into());
+        }
+    }
+
+    let frame = geometry::trace(scene);
+    let exact = image::tonemap(&scene.image, &specular::exact_image(scene, &frame));
+    let pixels = (frame.width as u64) * (frame.height as u64);
+    let full_frame = pixels * scene.lights.len() as u64;
+    let multi = widths.len() > 1;
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let mut summaries = Vec::new();
+    let mut strip_panels: Vec<(Rgb8, String)> = Vec::new();
+
+    for setup in &setups {
+        let bits = setup.dp.config.bits;
+        let dir = if multi {
+            PathBuf::from(format!("w{bits:02}"))
+        } else {
+            PathBuf::new()
+        };
+        let vectors: Vectors = specular::collect(&frame, setup);
+        let model_out = specular::model_outputs(setup, &vectors.inputs);
+        let model = image::tonemap(
+            &scene.image,
+            &specular::scatter(&frame, setup, &vectors, &model_out),
+        );
+        let model_png = model.png();
+        let vector_max_error_ulps = vectors
+            .inputs
+            .iter()
+            .zip(&model_out)
+            .map(|(&i, &o)| setup.error_ulps(i, o))
+            .fold(0.0, f64::max);
+
+        let mut rtl = None;
+        let mut written = Vec::new();
+        let mut push = |name: &str, bytes: Vec<u8>, written: &mut Vec<String>| {
+            let path = dir.join(name);
+            written.push(path.to_string_lossy().into_owned());
+            files.push((path, bytes));
+        };
+        if options.evals.contains(&Evaluation::Exact) {
+            push("exact.png", exact.png(), &mut written);
+        }
+        if options.evals.contains(&Evaluation::Model) {
+            push("model.png", model_png.clone(), &mut written);
+        }
+        if options.evals.contains(&Evaluation::Rtl) && !vectors.inputs.is_empty() {
+            let out =
+                rtl_outputs(setup, &vectors.inputs, options.simulator).map_err(RenderError::Rtl)?;
+            if out.len() != vectors.inputs.len() {
+                return Err(RenderError::Rtl(format!(
+                    "the simulator returned {} outputs for {} vectors",
+                    out.len(),
+                    vectors.inputs.len()
+                )));
+            }
+            let mismatches = out.iter().zip(&model_out).filter(|(a, b)| a != b).count();
+            let rtl_png = image::tonemap(
+                &scene.image,
+                &specular::scatter(&frame, setup, &vectors, &out),
+            )
+            .png();
+            rtl = Some(RtlCheck {
+                simulator: options.simulator,
+                vector_mismatches: mismatches as u64,
+                png_identical: rtl_png == model_png,
+            });
+            push("rtl.png", rtl_png, &mut written);
+        } else if options.evals.contains(&Evaluation::Rtl) {
+            // Nothing specular to simulate: the RTL image is the model image by construction.
+            rtl = Some(RtlCheck {
+                simulator: options.simulator,
+                vector_mismatches: 0,
+                png_identical: true,
+            });
+            push("rtl.png", model_png.clone(), &mut written);
+        }
+        let model_vs_exact = image::compare(&model, &exact);
+        if options.evals.contains(&Evaluation::Model) || options.evals.contains(&Evaluation::Rtl) {
+            let heat = image::heatmap(&model, &exact, model_vs_exact.max_levels);
+            push("error_model_vs_exact.png", heat.png(), &mut written);
+        }
+        let distinct = vectors.inputs.len() as u64;
+        let materials = scene
+            .materials
+            .iter()
+            .enumerate()
+            .map(|(m, mat)| MaterialSummary {
+                name: mat.name.clone(),
+                n: mat.n,
+                normalized: setup.normalized[m],
+                coef: if setup.spec.normalize {
+                    setup.dp.coef.value(setup.coef_raw[m] as u128)
+                } else {
+                    1.0
+                },
+                coef_hex: format!("{:x}", setup.coef_raw[m]),
+                coef_exact: crate::reference::coef_exact(scene.unit.form, mat.n),
+            })
+            .collect();
+        let ratio = |a: u64| {
+            if distinct == 0 {
+                0.0
+            } else {
+                a as f64 / distinct as f64
+            }
+        };
+        summaries.push(WidthSummary {
+            bits,
+            config_hash: setup.dp.hash.clone(),
+            coef_kind: setup.coef_kind,
+            materials,
+            specialization: setup.spec.clone(),
+            counts: Counts {
+                pixels,
+                hit_pixels: frame.hit_pixels,
+                full_frame_vectors: full_frame,
+                specular_samples: vectors.samples,
+                distinct_pairs: vectors.pairs,
+                distinct_vectors: distinct,
+                vectors_simulated: if rtl.is_some() { distinct } else { 0 },
+                saving_factor: ratio(full_frame),
+                dedup_factor: ratio(vectors.samples),
+            },
+            vector_max_error_ulps,
+            model_vs_exact,
+            rtl,
+            files: written,
+        });
+        if multi {
+            strip_panels.push((model, format!("W={bits}")));
+        }
+    }
+
+    let mut strip_name = None;
+    if multi {
+        strip_panels.push((exact.clone(), "exact".into()));
+        let panels: Vec<(&Rgb8, String)> =
+            strip_panels.iter().map(|(i, l)| (i, l.clone())).collect();
+        let zoom = scene.strip.as_ref().map_or(1, |s| s.zoom);
+        let strip = image::strip(&panels, crop, zoom);
+        files.push((PathBuf::from("strip.png"), strip.png()));
+        strip_name = Some("strip.png".to_string());
+    }
+    let effects = [
+        (scene.effects.specular, "specular"),
+        (scene.effects.diffuse, "diffuse"),
+        (scene.effects.normalization, "normalization"),
+    ]
+    .iter()
+    .filter(|(on, _)| *on)
+    .map(|(_, name)| *name)
+    .collect();
+    let summary = Summary {
+        summary_version: 1,
+        scene: scene_name.to_string(),
+        width: scene.image.width,
+        height: scene.image.height,
+        form: scene.unit.form.name(),
+        effects,
+        evaluations: options.evals.iter().map(|e| e.name()).collect(),
+        widths: summaries,
+        strip: strip_name,
+        strip_crop: multi.then_some(crop),
+    };
+    let mut json = serde_json::to_vec_pretty(&summary).expect("summary serializes");
+    json.push(b'\n');
+    files.push((PathBuf::from("summary.json"), json));
+    Ok(Rendered { summary, files })
+}
+
+/// Writes every file under `dir`, each through a temporary file renamed into place.
+pub fn write_outputs(dir: &Path, rendered: &Rendered) -> std::io::Result<()> {
+    for (path, bytes) in &rendered.files {
+        let target = dir.join(path);
+        let parent = target.parent().unwrap_or(dir);
+        std::fs::create_dir_all(parent)?;
+        let mut tmp = tempfile::NamedTempFile::new_in(parent)?;
+        std::io::Write::write_all(&mut tmp, bytes)?;
+        // Temporary files are private; outputs are ordinary files.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            tmp.as_file()
+                .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+        }
+        tmp.persist(&target).map_err(|e| e.error)?;
+    }
+    Ok(())
+}
