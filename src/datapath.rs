@@ -77,7 +77,11 @@ impl Overrides {
             .parse()
             .map_err(|_| InputError::new(format!("--override {name}"), value, "0..=127"))?;
         if value > 127 {
-            return Err(InputError::new(format!("--override {name}"), value, "0..=127"));
+            return Err(InputError::new(
+                format!("--override {name}"),
+                value,
+                "0..=127",
+            ));
         }
         let slot = match name {
             "scale_frac" => &mut self.scale_frac,
@@ -197,7 +201,9 @@ impl Format {
         if self.frac_bits > 64 || self.int_bits > 64 {
             return None;
         }
-        Some(fixed::types::U64F64::from_bits(raw << (64 - self.frac_bits)))
+        Some(fixed::types::U64F64::from_bits(
+            raw << (64 - self.frac_bits),
+        ))
     }
 
     /// `UQi.f` notation.
@@ -464,8 +470,8 @@ impl Datapath {
         // ---- range analysis ---------------------------------------------------------------
         // d(c) is concave in c and increasing in n: its minimum sits at c ∈ {0, 1}, n = n_min;
         // its maximum at n = n_max, c* = 0.625/n (the vertex), clipped to [0, 1].
-        let d_min = reference::denominator(form, 0.0, n_min)
-            .min(reference::denominator(form, 1.0, n_min));
+        let d_min =
+            reference::denominator(form, 0.0, n_min).min(reference::denominator(form, 1.0, n_min));
         let vertex = (0.625 / n_max).min(1.0);
         let d_max = reference::denominator(form, vertex, n_max);
         let b_max = n_max * (1.0 - vertex * vertex) + 1.25 * vertex;
@@ -531,7 +537,11 @@ impl Datapath {
         let q = Format::new(1, newton_frac);
         // y can round up to exactly 1 when m is a power of two: one integer bit.
         let y = Format::new(1, newton_frac);
-        let final_frac = if newton_steps == 0 { entry_frac } else { newton_frac };
+        let final_frac = if newton_steps == 0 {
+            entry_frac
+        } else {
+            newton_frac
+        };
         // r = y·2^−e < 1 because d ≥ 1.25 keeps r ≤ 0.8; the shift is exact.
         let r = Format::new(0, final_frac + max_exponent);
         let f = Format::new(0, product_frac);
@@ -706,14 +716,14 @@ impl Datapath {
                 "e = floor(log2 d), m = d >> e",
                 vec![self.spec(Signal::E, Exact), self.spec(Signal::M, Truncate)],
             ),
-            stage(
-                "table",
-                "y0 = table[m]",
-                vec![self.spec(Signal::Y0, Table)],
-            ),
+            stage("table", "y0 = table[m]", vec![self.spec(Signal::Y0, Table)]),
         ];
         for k in 1..=self.newton_steps as u8 {
-            let prev = if k == 1 { "y0".to_string() } else { format!("y{}", k - 1) };
+            let prev = if k == 1 {
+                "y0".to_string()
+            } else {
+                format!("y{}", k - 1)
+            };
             stages.push(stage(
                 &format!("newton{k}_mul"),
                 &format!("q{k} = m*{prev}"),
@@ -730,7 +740,11 @@ impl Datapath {
             "r = y >> e",
             vec![self.spec(Signal::R, Exact)],
         ));
-        stages.push(stage("product", "f = s*r", vec![self.spec(Signal::F, Nearest)]));
+        stages.push(stage(
+            "product",
+            "f = s*r",
+            vec![self.spec(Signal::F, Nearest)],
+        ));
         stages.push(stage(
             "output",
             "out = sat(coef*f)",

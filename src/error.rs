@@ -15,7 +15,11 @@ pub struct InputError {
 
 impl InputError {
     /// Builds an error for `field` holding `value`, legal in `legal`.
-    pub fn new(field: impl Into<String>, value: impl fmt::Display, legal: impl Into<String>) -> Self {
+    pub fn new(
+        field: impl Into<String>,
+        value: impl fmt::Display,
+        legal: impl Into<String>,
+    ) -> Self {
         InputError {
             field: field.into(),
             value: value.to_string(),

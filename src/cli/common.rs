@@ -33,7 +33,11 @@ impl DatapathArgs {
             overrides.set(spec)?;
         }
         if !(1..=MAX_N).contains(&self.n_max) {
-            return Err(InputError::new("--n-max", self.n_max, format!("1..={MAX_N}")));
+            return Err(InputError::new(
+                "--n-max",
+                self.n_max,
+                format!("1..={MAX_N}"),
+            ));
         }
         let config = Config {
             bits: self.bits,
@@ -85,7 +89,10 @@ pub fn parse_n(text: &str, dp: &Datapath) -> Result<u64, InputError> {
     let legal = if cfg.n_frac == 0 {
         format!("an integer in {}..={}", cfg.n_min, cfg.n_max)
     } else {
-        format!("{}..={} in steps of 2^-{}", cfg.n_min, cfg.n_max, cfg.n_frac)
+        format!(
+            "{}..={} in steps of 2^-{}",
+            cfg.n_min, cfg.n_max, cfg.n_frac
+        )
     };
     let v: f64 = text
         .trim()
@@ -119,7 +126,11 @@ pub fn parse_n_list(text: &str, dp: &Datapath) -> Result<Vec<u64>, InputError> {
         }
     }
     if out.is_empty() {
-        return Err(InputError::new("--n", text, "a list like 2,10,100 or a range 1..1023"));
+        return Err(InputError::new(
+            "--n",
+            text,
+            "a list like 2,10,100 or a range 1..1023",
+        ));
     }
     Ok(out)
 }
