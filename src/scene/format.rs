@@ -188,19 +188,16 @@ pub struct Material {
     pub normalized: bool,
 }
 
-/// `[[lights]]`.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
+/// `[[lights]]` (`type = "directional"` or `"point"`).
+#[derive(Clone, Debug, PartialEq)]
 pub enum Light {
     /// Parallel light; `direction` is the way the light travels.
     Directional {
         /// Direction of travel (towards the scene).
         direction: Vec3,
         /// Colour.
-        #[serde(default = "white", alias = "color")]
         colour: Rgb,
         /// Irradiance on a surface facing the light.
-        #[serde(default = "one")]
         intensity: f64,
     },
     /// Point light with inverse-square falloff.
@@ -208,17 +205,14 @@ pub enum Light {
         /// Position.
         position: Vec3,
         /// Colour.
-        #[serde(default = "white", alias = "color")]
         colour: Rgb,
         /// Intensity: irradiance at unit distance.
-        #[serde(default = "one")]
         intensity: f64,
     },
 }
 
-/// `[[objects]]`.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
+/// `[[objects]]` (`type = "sphere"` or `"plane"`).
+#[derive(Clone, Debug, PartialEq)]
 pub enum Object {
     /// A sphere.
     Sphere {
@@ -240,6 +234,44 @@ pub enum Object {
     },
 }
 
+// The fields of each `type`, read after the tag is taken off (serde's internally tagged
+// enums lose the key of a wrongly typed value; this keeps it).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DirectionalFields {
+    direction: Vec3,
+    #[serde(default = "white", alias = "color")]
+    colour: Rgb,
+    #[serde(default = "one")]
+    intensity: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointFields {
+    position: Vec3,
+    #[serde(default = "white", alias = "color")]
+    colour: Rgb,
+    #[serde(default = "one")]
+    intensity: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphereFields {
+    center: Vec3,
+    radius: f64,
+    material: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlaneFields {
+    point: Vec3,
+    normal: Vec3,
+    material: String,
+}
+
 impl Object {
     /// The material name it refers to.
     pub fn material(&self) -> &str {
@@ -249,21 +281,26 @@ impl Object {
     }
 }
 
+/// The file's top level: each table kept raw with its header's span, then read into its type
+/// one by one so that every error knows the table (and array index) it comes from.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScene {
     schema: Spanned<u32>,
-    image: Spanned<Image>,
-    camera: Spanned<Camera>,
+    image: Spanned<toml::Table>,
+    camera: Spanned<toml::Table>,
     #[serde(default)]
-    unit: Option<Spanned<Unit>>,
+    unit: Option<Spanned<toml::Table>>,
     #[serde(default)]
-    effects: Option<Spanned<Effects>>,
+    effects: Option<Spanned<toml::Table>>,
     #[serde(default)]
-    strip: Option<Spanned<Strip>>,
-    materials: Vec<Spanned<Material>>,
-    lights: Vec<Spanned<Light>>,
-    objects: Vec<Spanned<Object>>,
+    strip: Option<Spanned<toml::Table>>,
+    #[serde(default)]
+    materials: Vec<Spanned<toml::Table>>,
+    #[serde(default)]
+    lights: Vec<Spanned<toml::Table>>,
+    #[serde(default)]
+    objects: Vec<Spanned<toml::Table>>,
 }
 
 /// A parsed and validated scene.
@@ -424,7 +461,7 @@ fn from_toml(src: &str, err: &toml::de::Error) -> SceneError {
         (false, false) => format!("{table}.{leaf}"),
     };
     let value: String = if text.is_empty() {
-        "(nothing)".into()
+        "(missing)".into()
     } else {
         text.lines().next().unwrap_or("").chars().take(60).collect()
     };
@@ -436,30 +473,136 @@ fn from_toml(src: &str, err: &toml::de::Error) -> SceneError {
     }
 }
 
-/// Collects range errors for one table whose source span is known.
+/// Locates and reports errors inside one table: its source region runs from its header to
+/// the next header.
 struct Checker<'a> {
     src: &'a str,
-    span: std::ops::Range<usize>,
+    region: std::ops::Range<usize>,
     path: String,
 }
 
 impl Checker<'_> {
-    /// The line of `key = …` inside the table, else the table's first line.
-    fn line(&self, key: &str) -> usize {
-        let start = self.span.start.min(self.src.len());
-        let end = self.span.end.min(self.src.len());
-        let body = &self.src[start..end];
-        let mut offset = start;
+    /// Offset of the line `key = …` inside the table.
+    fn find(&self, key: &str) -> Option<usize> {
+        if key.is_empty() {
+            return None;
+        }
+        let body = &self.src[self.region.clone()];
+        let mut offset = self.region.start;
         for text in body.split_inclusive('\n') {
             let t = text.trim_start();
-            if let Some(rest) = t.strip_prefix(key) {
+            let bare = t.strip_prefix(key);
+            let quoted = t.strip_prefix(&format!("\"{key}\"") as &str);
+            if let Some(rest) = bare.or(quoted) {
                 if rest.trim_start().starts_with('=') {
-                    return line_of(self.src, offset);
+                    return Some(offset);
                 }
             }
             offset += text.len();
         }
-        line_of(self.src, start)
+        None
+    }
+
+    /// The line of `key = …` inside the table, else the table's header line.
+    fn line(&self, key: &str) -> usize {
+        line_of(self.src, self.find(key).unwrap_or(self.region.start))
+    }
+
+    /// The value text written for `key`, if the key is present.
+    fn written(&self, key: &str) -> Option<String> {
+        let at = self.find(key)?;
+        let text = self.src[at..].lines().next()?;
+        let value = text.split_once('=')?.1.trim();
+        Some(value.chars().take(60).collect())
+    }
+
+    /// The `type` tag of a table and the table without it.
+    fn tag(&self, table: &toml::Table, legal: &str) -> Result<(String, toml::Table), SceneError> {
+        let mut rest = table.clone();
+        match rest.remove("type") {
+            Some(toml::Value::String(t)) => Ok((t, rest)),
+            Some(other) => Err(self.fail("type", other, legal)),
+            None => Err(self.fail("type", "(missing)", legal)),
+        }
+    }
+
+    fn light(&self, table: &toml::Table) -> Result<Light, SceneError> {
+        let legal = "\"directional\" or \"point\"";
+        let (tag, rest) = self.tag(table, legal)?;
+        match tag.as_str() {
+            "directional" => {
+                let f: DirectionalFields = self.read(&rest)?;
+                Ok(Light::Directional {
+                    direction: f.direction,
+                    colour: f.colour,
+                    intensity: f.intensity,
+                })
+            }
+            "point" => {
+                let f: PointFields = self.read(&rest)?;
+                Ok(Light::Point {
+                    position: f.position,
+                    colour: f.colour,
+                    intensity: f.intensity,
+                })
+            }
+            _ => Err(self.fail("type", format!("{tag:?}"), legal)),
+        }
+    }
+
+    fn object(&self, table: &toml::Table) -> Result<Object, SceneError> {
+        let legal = "\"sphere\" or \"plane\"";
+        let (tag, rest) = self.tag(table, legal)?;
+        match tag.as_str() {
+            "sphere" => {
+                let f: SphereFields = self.read(&rest)?;
+                Ok(Object::Sphere {
+                    center: f.center,
+                    radius: f.radius,
+                    material: f.material,
+                })
+            }
+            "plane" => {
+                let f: PlaneFields = self.read(&rest)?;
+                Ok(Object::Plane {
+                    point: f.point,
+                    normal: f.normal,
+                    material: f.material,
+                })
+            }
+            _ => Err(self.fail("type", format!("{tag:?}"), legal)),
+        }
+    }
+
+    /// Reads the table into its type; serde's errors name the key (`in \`n\``) or the
+    /// unknown/missing field, and are placed on that key's line.
+    fn read<T: serde::de::DeserializeOwned>(&self, table: &toml::Table) -> Result<T, SceneError> {
+        toml::Value::Table(table.clone())
+            .try_into::<T>()
+            .map_err(|e| {
+                let text = e.to_string();
+                let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+                let message = lines.next().unwrap_or("malformed table").to_string();
+                let key_in = lines
+                    .find_map(|l| l.strip_prefix("in `").and_then(|k| k.strip_suffix('`')))
+                    .map(str::to_string);
+                let named = message
+                    .split('`')
+                    .nth(1)
+                    .filter(|_| {
+                        message.starts_with("unknown field") || message.starts_with("missing field")
+                    })
+                    .map(str::to_string);
+                let missing = message.starts_with("missing field");
+                let key = named.or(key_in).unwrap_or_default();
+                let value = if missing {
+                    "(missing)".to_string()
+                } else {
+                    self.written(key.split('.').next().unwrap_or(""))
+                        .unwrap_or_else(|| "(malformed)".into())
+                };
+                self.fail(&key, value, message)
+            })
     }
 
     fn fail(&self, key: &str, value: impl fmt::Display, legal: impl Into<String>) -> SceneError {
@@ -529,9 +672,22 @@ fn show(v: [f64; 3]) -> String {
 }
 
 fn checker<'a, T>(src: &'a str, spanned: &Spanned<T>, path: impl Into<String>) -> Checker<'a> {
+    let start = spanned.span().start.min(src.len());
+    let header_end = spanned.span().end.min(src.len());
+    // The table's body: after its header line, up to the next line that opens a table.
+    let body_start = src[header_end..]
+        .find('\n')
+        .map_or(src.len(), |i| header_end + i + 1);
+    let mut end = body_start;
+    for text in src[body_start..].split_inclusive('\n') {
+        if text.trim_start().starts_with('[') {
+            break;
+        }
+        end += text.len();
+    }
     Checker {
         src,
-        span: spanned.span(),
+        region: start..end,
         path: path.into(),
     }
 }
@@ -554,7 +710,7 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     }
 
     let ck = checker(src, &raw.image, "image");
-    let image = raw.image.into_inner();
+    let image: Image = ck.read(raw.image.get_ref())?;
     for (key, v) in [("width", image.width), ("height", image.height)] {
         if !(1..=MAX_SIDE).contains(&v) {
             return Err(ck.fail(key, v, format!("1..={MAX_SIDE}")));
@@ -565,7 +721,7 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     ck.above("exposure", image.exposure, 0.0, 1e6)?;
 
     let ck = checker(src, &raw.camera, "camera");
-    let camera = raw.camera.into_inner();
+    let camera: Camera = ck.read(raw.camera.get_ref())?;
     ck.point("position", camera.position)?;
     ck.point("look_at", camera.look_at)?;
     ck.direction("up", camera.up)?;
@@ -590,7 +746,7 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     let unit = match &raw.unit {
         Some(spanned) => {
             let ck = checker(src, spanned, "unit");
-            let unit = spanned.get_ref().clone();
+            let unit: Unit = ck.read(spanned.get_ref())?;
             if !(MIN_BITS..=MAX_BITS).contains(&unit.bits) {
                 return Err(ck.fail("bits", unit.bits, format!("{MIN_BITS}..={MAX_BITS}")));
             }
@@ -604,12 +760,15 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
         }
         None => Unit::default(),
     };
-    let effects = raw.effects.map(Spanned::into_inner).unwrap_or_default();
+    let effects: Effects = match &raw.effects {
+        Some(spanned) => checker(src, spanned, "effects").read(spanned.get_ref())?,
+        None => Effects::default(),
+    };
 
-    let strip = match raw.strip {
+    let strip = match &raw.strip {
         Some(spanned) => {
-            let ck = checker(src, &spanned, "strip");
-            let strip = spanned.into_inner();
+            let ck = checker(src, spanned, "strip");
+            let strip: Strip = ck.read(spanned.get_ref())?;
             let [x, y, w, h] = strip.crop;
             let fits = w > 0
                 && h > 0
@@ -638,7 +797,7 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     let n_step = (-(unit.n_frac as f64)).exp2();
     for (i, spanned) in raw.materials.iter().enumerate() {
         let ck = checker(src, spanned, format!("materials[{i}]"));
-        let m = spanned.get_ref().clone();
+        let m: Material = ck.read(spanned.get_ref())?;
         if m.name.is_empty() || names.contains_key(&m.name) {
             return Err(ck.fail(
                 "name",
@@ -664,7 +823,7 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     let mut lights = Vec::new();
     for (i, spanned) in raw.lights.iter().enumerate() {
         let ck = checker(src, spanned, format!("lights[{i}]"));
-        let light = spanned.get_ref().clone();
+        let light = ck.light(spanned.get_ref())?;
         match &light {
             Light::Directional {
                 direction,
@@ -692,7 +851,7 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     let mut object_material = Vec::new();
     for (i, spanned) in raw.objects.iter().enumerate() {
         let ck = checker(src, spanned, format!("objects[{i}]"));
-        let object = spanned.get_ref().clone();
+        let object = ck.object(spanned.get_ref())?;
         match &object {
             Object::Sphere { center, radius, .. } => {
                 ck.point("center", *center)?;
