@@ -144,7 +144,9 @@ pub struct CheckReport {
     pub energy: Option<EnergySummary>,
     /// Wall-clock seconds.
     pub seconds: f64,
-    /// Model evaluations per second, counting the coefficient search's evaluations.
+    /// Model evaluations (with the exact comparison) per second: in exhaustive mode over the
+    /// whole run including the coefficient search; in random mode over the evaluation time,
+    /// input generation excluded.
     pub evaluations_per_second: f64,
     /// Model evaluations in all.
     pub evaluations: u64,
@@ -199,7 +201,15 @@ pub fn check_exhaustive(
         coefs.push(uc);
     }
     let energy = summarize_energy(&coefs);
-    finish("exhaustive", errors, Some(energy), evaluations, start)
+    let seconds = start.elapsed().as_secs_f64();
+    finish(
+        "exhaustive",
+        errors,
+        Some(energy),
+        evaluations,
+        start,
+        seconds,
+    )
 }
 
 /// ρ_q extremes over a list of unit coefficients.
@@ -221,12 +231,15 @@ pub fn summarize_energy(coefs: &[UnitCoefficient]) -> EnergySummary {
     }
 }
 
+/// Builds the report; `eval_seconds` is the time spent evaluating and comparing (input
+/// generation excluded), which the rate is computed from.
 fn finish(
     mode: &str,
     errors: ErrorStats,
     energy: Option<EnergySummary>,
     evaluations: u64,
     start: Instant,
+    eval_seconds: f64,
 ) -> CheckReport {
     let seconds = start.elapsed().as_secs_f64();
     let passed = errors.failures == 0 && energy.is_none_or(|e| e.conserves);
@@ -236,7 +249,7 @@ fn finish(
         errors,
         energy,
         seconds,
-        evaluations_per_second: evaluations as f64 / seconds.max(1e-9),
+        evaluations_per_second: evaluations as f64 / eval_seconds.max(1e-9),
         evaluations,
         passed,
     }
@@ -392,18 +405,25 @@ pub fn check_random(
 ) -> CheckReport {
     let start = Instant::now();
     let hard = hard_cases(dp);
-    let mut errors = check_inputs(dp, &hard, eval);
+    let mut eval_seconds = 0.0;
+    let mut timed = |inputs: &[Input]| {
+        let t = Instant::now();
+        let stats = check_inputs(dp, inputs, eval);
+        eval_seconds += t.elapsed().as_secs_f64();
+        stats
+    };
+    let mut errors = timed(&hard);
     let mut evaluations = hard.len() as u64;
     let batch = 1u64 << 20;
     let mut done = 0;
     while done < count {
         let take = batch.min(count - done);
         let inputs = random_inputs(dp, take, seed.wrapping_add(done));
-        errors = errors.merge(check_inputs(dp, &inputs, eval));
+        errors = errors.merge(timed(&inputs));
         evaluations += take;
         done += take;
     }
-    finish("random", errors, None, evaluations, start)
+    finish("random", errors, None, evaluations, start, eval_seconds)
 }
 
 #[cfg(test)]

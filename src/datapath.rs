@@ -513,6 +513,13 @@ impl Datapath {
             .unwrap_or_else(|| ((-recip_target.log2()).ceil() as u32) + 3);
         let (table_bits, entry_frac, newton_steps) =
             choose_reciprocal(ov, newton_frac, recip_target)?;
+        if newton_frac <= table_bits {
+            return Err(InputError::new(
+                "--override newton_frac",
+                newton_frac,
+                format!("more than table_bits ({table_bits})"),
+            ));
+        }
         let table = reciprocal_table(table_bits, entry_frac);
         let table_error = table_rel_error(&table, table_bits, entry_frac);
         let recip_error = reciprocal_bound(table_error, newton_steps, newton_frac);
@@ -778,23 +785,23 @@ fn choose_reciprocal(
     newton_frac: u32,
     target: f64,
 ) -> Result<(u32, u32, u32), InputError> {
-    if let Some(steps) = ov.newton_steps {
-        if steps > MAX_NEWTON_STEPS {
-            return Err(InputError::new(
-                "--override newton_steps",
-                steps,
-                format!("0..={MAX_NEWTON_STEPS}"),
-            ));
-        }
+    if let Some(steps) = ov.newton_steps
+        && steps > MAX_NEWTON_STEPS
+    {
+        return Err(InputError::new(
+            "--override newton_steps",
+            steps,
+            format!("0..={MAX_NEWTON_STEPS}"),
+        ));
     }
-    if let Some(t) = ov.table_bits {
-        if !(1..=MAX_TABLE_BITS).contains(&t) {
-            return Err(InputError::new(
-                "--override table_bits",
-                t,
-                format!("1..={MAX_TABLE_BITS}"),
-            ));
-        }
+    if let Some(t) = ov.table_bits
+        && !(1..=MAX_TABLE_BITS).contains(&t)
+    {
+        return Err(InputError::new(
+            "--override table_bits",
+            t,
+            format!("1..={MAX_TABLE_BITS}"),
+        ));
     }
     let entry_of = |t: u32| ov.table_entry_frac.unwrap_or(t + 3);
     let steps_range: Vec<u32> = match ov.newton_steps {
