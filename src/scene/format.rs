@@ -359,9 +359,8 @@ impl SceneError {
 
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(line) => write!(f, "line {line}: ")?,
-            None => {}
+        if let Some(line) = self.line {
+            write!(f, "line {line}: ")?;
         }
         write!(
             f,
@@ -487,16 +486,21 @@ impl Checker<'_> {
         if key.is_empty() {
             return None;
         }
+        // The one alias the format has.
+        if let Some(at) = (key == "colour").then(|| self.find("color")).flatten() {
+            return Some(at);
+        }
         let body = &self.src[self.region.clone()];
         let mut offset = self.region.start;
         for text in body.split_inclusive('\n') {
             let t = text.trim_start();
             let bare = t.strip_prefix(key);
             let quoted = t.strip_prefix(&format!("\"{key}\"") as &str);
-            if let Some(rest) = bare.or(quoted) {
-                if rest.trim_start().starts_with('=') {
-                    return Some(offset);
-                }
+            if bare
+                .or(quoted)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+            {
+                return Some(offset);
             }
             offset += text.len();
         }

@@ -219,10 +219,8 @@ pub fn trace(scene: &Scene) -> Frame {
                 let mat = &scene.materials[m];
                 let p = add(view.origin, scale(dir, t));
                 let lift = add(p, scale(nrm, 1e-6 * (1.0 + length(p))));
-                let mut radiance = [0.0; 3];
-                for k in 0..3 {
-                    radiance[k] = scene.image.ambient[k] * mat.diffuse[k];
-                }
+                let mut radiance: Rgb =
+                    std::array::from_fn(|k| scene.image.ambient[k] * mat.diffuse[k]);
                 for light in &scene.lights {
                     let (l, irradiance, dist) = toward_light(light, p);
                     let n_dot_l = dot(nrm, l);
@@ -233,18 +231,15 @@ pub fn trace(scene: &Scene) -> Frame {
                         continue;
                     }
                     if scene.effects.diffuse {
-                        for k in 0..3 {
-                            radiance[k] +=
-                                mat.diffuse[k] / std::f64::consts::PI * irradiance[k] * n_dot_l;
+                        for (k, r) in radiance.iter_mut().enumerate() {
+                            *r += mat.diffuse[k] / std::f64::consts::PI * irradiance[k] * n_dot_l;
                         }
                     }
                     if scene.effects.specular {
                         let c = cosine(mat.lobe, nrm, l, v, n_dot_l);
                         if c > 0.0 {
-                            let mut weight = [0.0; 3];
-                            for k in 0..3 {
-                                weight[k] = mat.specular[k] * irradiance[k] * n_dot_l;
-                            }
+                            let weight: Rgb =
+                                std::array::from_fn(|k| mat.specular[k] * irradiance[k] * n_dot_l);
                             samples.push(Sample {
                                 pixel,
                                 material: m as u32,

@@ -252,8 +252,8 @@ fn compose(frame: &Frame, value: impl Fn(usize, &Sample) -> f64) -> Vec<[f64; 3]
         let f = value(i, s);
         if f != 0.0 {
             let px = &mut image[s.pixel as usize];
-            for k in 0..3 {
-                px[k] += s.weight[k] * f;
+            for (p, w) in px.iter_mut().zip(s.weight) {
+                *p += w * f;
             }
         }
     }
