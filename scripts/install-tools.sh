@@ -7,6 +7,8 @@ command -v iverilog       >/dev/null 2>&1 || need+=(iverilog)
 command -v yosys          >/dev/null 2>&1 || need+=(yosys)
 command -v nextpnr-ice40  >/dev/null 2>&1 || need+=(nextpnr-ice40)
 command -v icepack        >/dev/null 2>&1 || need+=(fpga-icestorm)
+# The sweep's PNG plots draw their text with this font (plotters + ab_glyph).
+[ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need+=(fonts-dejavu-core)
 if [ ${#need[@]} -eq 0 ]; then
   exit 0
 fi

@@ -15,3 +15,7 @@ pub mod model;
 pub mod quadrature;
 pub mod reference;
 pub mod scene;
+pub mod baselines;
+pub mod plots;
+pub mod sweep;
+pub mod synth;

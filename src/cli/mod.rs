@@ -4,6 +4,7 @@ mod check;
 mod coef;
 mod common;
 mod eval;
+mod sweep;
 mod render;
 
 use crate::error::InputError;
@@ -26,6 +27,8 @@ enum Command {
     Coef(coef::Args),
     /// The accuracy contract (and, exhaustively, the energy requirement) at one width.
     Check(check::Args),
+    /// Bit-width sweep: accuracy, area and time per width, beside naive designs.
+    Sweep(sweep::Args),
     /// Render a scene with the exact lobe, the model and the RTL; images, heat-map, summary.
     Render(render::Args),
 }
@@ -81,6 +84,7 @@ pub fn run() -> i32 {
         Command::Eval(args) => eval::run(args),
         Command::Coef(args) => coef::run(args),
         Command::Check(args) => check::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Render(args) => render::run(args),
     };
     match result {

@@ -1,0 +1,415 @@
+//! The designs the generated unit is compared with, each as Verilog (from
+//! `rtl_templates/baseline_*.v`) and, where it computes the lobe, as a bit-accurate model:
+//!
+//! * (a) [`Baseline::NaiveDivide`]: the same function written with a plain `/` — every
+//!   intermediate exact, `out = sat(round(coef·c² / d))`. Its accuracy is the best a divider can
+//!   give (½ ulp); its cost is a full-width combinational divider.
+//! * (b) [`Baseline::NaiveSquare`]: the same, but `c²` rounded to W fraction bits before
+//!   `n·(1 − c²)`: near c = 1 the error of `u` is multiplied by n, losing about log2(n) bits
+//!   (SPEC §6). [`lost_bits_model`] predicts how many; the sweep measures them.
+//! * (c) [`Baseline::Multiplier`]: a lone registered W×W multiplier, the Fmax ceiling of any
+//!   pipeline with such a multiplier in a stage.
+//!
+//! All widths are read from the [`Datapath`] of the same configuration (input, coefficient and
+//! output formats); the baselines' internal widths are the exact widths of their integer
+//! expressions, derived here once and shared by the model and the template.
+
+use crate::contract::Input;
+use crate::datapath::{Datapath, int_bits_for};
+use crate::model::Trace;
+use crate::reference::{self, Form};
+use crate::synth::Design;
+use askama::Template;
+use serde::Serialize;
+
+/// The baseline designs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
+#[serde(rename_all = "snake_case")]
+pub enum Baseline {
+    /// (a) the same function with a plain `/`.
+    NaiveDivide,
+    /// (b) c² rounded to W bits before n·(1 − c²), then `/`.
+    NaiveSquare,
+    /// (c) a lone registered W×W multiplier.
+    Multiplier,
+}
+
+impl Baseline {
+    /// All baselines, in report order.
+    pub const ALL: [Baseline; 3] = [
+        Baseline::NaiveDivide,
+        Baseline::NaiveSquare,
+        Baseline::Multiplier,
+    ];
+
+    /// The name used in files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Baseline::NaiveDivide => "naive_divide",
+            Baseline::NaiveSquare => "naive_square",
+            Baseline::Multiplier => "multiplier",
+        }
+    }
+
+    /// Pipeline latency in clock cycles.
+    pub fn latency(self) -> u32 {
+        2
+    }
+
+    /// Whether it computes the lobe (and so has an accuracy).
+    pub fn computes_lobe(self) -> bool {
+        !matches!(self, Baseline::Multiplier)
+    }
+
+    /// Version of the baseline's model and template; part of its cache keys.
+    pub fn version(self) -> &'static str {
+        "baseline v1"
+    }
+}
+
+/// Exact integer widths and shifts of the divide baselines (see the templates).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct DivideShape {
+    /// Fraction bits of s (2W exact, W for the naive square).
+    pub sf: u32,
+    /// Width of s and u.
+    pub sw: u32,
+    /// Width of a = n·u.
+    pub aw: u32,
+    /// Fraction bits of the denominator D.
+    pub df: u32,
+    /// Width of D.
+    pub dw: u32,
+    /// c is shifted left by this to sit at a's fraction bits.
+    pub c_shift: u32,
+    /// n is shifted left by this for the printed form's n/4.
+    pub n_shift: u32,
+    /// Left shift of coef·s (when the formats ask for it).
+    pub num_shift: u32,
+    /// Left shift of D (when the formats ask for it).
+    pub den_shift: u32,
+    /// Width of the numerator register.
+    pub numw: u32,
+    /// Width of the denominator register.
+    pub denw: u32,
+    /// Width at which the quotient is formed (and at which `/` is built).
+    pub qw: u32,
+}
+
+/// The shape of baseline (a) or (b) for a datapath.
+pub fn divide_shape(dp: &Datapath, rounded_square: bool) -> DivideShape {
+    let w = dp.config.bits;
+    let nf = dp.n.frac_bits;
+    let sf = if rounded_square { w } else { 2 * w };
+    let sw = sf + 1;
+    let aw = dp.n.width() + sw;
+    let f = sf + nf;
+    let c_shift = f - w;
+    let (df, dw) = match dp.config.form {
+        // D = 20a + 25·cterm < 45·2^max: five more bits than the widest term (+1 for the sum).
+        Form::Integral => (f + 4, aw.max(dp.c.width() + c_shift) + 6),
+        Form::Printed => (
+            f + 2,
+            (aw + 2)
+                .max(dp.n.width() + sf)
+                .max(dp.c.width() + c_shift + 3)
+                + 2,
+        ),
+    };
+    let n_shift = sf;
+    let k = df as i64 - dp.coef.frac_bits as i64 - sf as i64 + w as i64;
+    let num_shift = k.max(0) as u32;
+    let den_shift = (-k).max(0) as u32;
+    let numw = dp.coef.width() + sw + num_shift;
+    let denw = dw + den_shift;
+    DivideShape {
+        sf,
+        sw,
+        aw,
+        df,
+        dw,
+        c_shift,
+        n_shift,
+        num_shift,
+        den_shift,
+        numw,
+        denw,
+        qw: numw.max(denw) + 2,
+    }
+}
+
+/// The model of baseline (a) (`rounded_square = false`) or (b) (`true`): the same integer
+/// arithmetic as the template, in u128.
+pub fn divide_output(dp: &Datapath, shape: &DivideShape, input: Input) -> (u128, bool) {
+    let w = dp.config.bits;
+    let c = input.c as u128;
+    let n = input.n as u128;
+    let s = if shape.sf == 2 * w {
+        c * c
+    } else {
+        (c * c + (1u128 << (w - 1))) >> w
+    };
+    let u = (1u128 << shape.sf) - s;
+    let a = n * u;
+    let cterm = c << shape.c_shift;
+    let d = match dp.config.form {
+        Form::Integral => 20 * a + 25 * cterm,
+        Form::Printed => 4 * a + (n << shape.n_shift) + 5 * cterm,
+    };
+    let num = (input.coef as u128 * s) << shape.num_shift;
+    let den = d << shape.den_shift;
+    let q = (2 * num + den) / (2 * den);
+    let max = dp.out.max_raw();
+    (q.min(max), q > max)
+}
+
+/// A baseline as an evaluator for the contract checks (only `out` and `saturated` are set).
+pub fn evaluator(dp: &Datapath, baseline: Baseline) -> impl Fn(&Datapath, Input) -> Trace + Sync {
+    let shape = divide_shape(dp, baseline == Baseline::NaiveSquare);
+    move |dp: &Datapath, input: Input| {
+        let (out, saturated) = divide_output(dp, &shape, input);
+        Trace {
+            out,
+            saturated,
+            ..Trace::default()
+        }
+    }
+}
+
+/// The model of bits the naive square loses at exponent `n` (value) with coefficient `coef`
+/// (value): rounding s costs δs ≤ 2^−(W+1); it enters d as κ·n·δs and the output as
+/// F·(δs/s + κ·n·δs/d); the largest over c (on a grid of 4096 points and at c = 1), in output
+/// ulps, and log2 of that (0 when under one ulp).
+pub fn lost_bits_model(dp: &Datapath, n: f64, coef: f64) -> (f64, f64) {
+    let form = dp.config.form;
+    let kappa = match form {
+        Form::Integral => 1.25,
+        Form::Printed => 1.0,
+    };
+    let w = dp.config.bits as f64;
+    let ds = (-(w + 1.0)).exp2();
+    let mut worst: f64 = 0.0;
+    for i in 1..=4096 {
+        let c = i as f64 / 4096.0;
+        let s = c * c;
+        let d = reference::denominator(form, c, n);
+        let big_f = coef * reference::lobe(form, c, n);
+        let err = big_f * (ds / s + kappa * n * ds / d);
+        worst = worst.max(err);
+    }
+    let ulps = worst * w.exp2();
+    (ulps, ulps.max(1.0).log2())
+}
+
+#[derive(Template)]
+#[template(path = "baseline_divide.v", escape = "none")]
+struct DivideTemplate {
+    top: String,
+    w: u32,
+    form: String,
+    integral: bool,
+    denominator: String,
+    cw: u32,
+    nw: u32,
+    kw: u32,
+    ow: u32,
+    sf: u32,
+    sw: u32,
+    aw: u32,
+    dw: u32,
+    one_s: String,
+    c_shift: u32,
+    n_shift: u32,
+    num_shift: u32,
+    den_shift: u32,
+    numw: u32,
+    denw: u32,
+    qw: u32,
+    out_max: String,
+}
+
+#[derive(Template)]
+#[template(path = "baseline_square.v", escape = "none")]
+struct SquareTemplate {
+    top: String,
+    w: u32,
+    form: String,
+    integral: bool,
+    denominator: String,
+    cw: u32,
+    nw: u32,
+    kw: u32,
+    ow: u32,
+    half: String,
+    sw: u32,
+    aw: u32,
+    dw: u32,
+    one_s: String,
+    c_shift: u32,
+    n_shift: u32,
+    num_shift: u32,
+    den_shift: u32,
+    numw: u32,
+    denw: u32,
+    qw: u32,
+    out_max: String,
+}
+
+#[derive(Template)]
+#[template(path = "baseline_multiplier.v", escape = "none")]
+struct MultiplierTemplate {
+    top: String,
+    w: u32,
+}
+
+/// The Verilog of a baseline at the datapath's width and formats. The module is named
+/// `baseline_<name>_w<W>`.
+pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
+    let w = dp.config.bits;
+    let top = format!("baseline_{}_w{w}", baseline.name());
+    let integral = dp.config.form == Form::Integral;
+    let denominator = if integral {
+        "1.25*(n*(1 - s) + 1.25*c)"
+    } else {
+        "1.25*n - n*s + 1.25*c"
+    }
+    .to_string();
+    let text = match baseline {
+        Baseline::Multiplier => MultiplierTemplate {
+            top: top.clone(),
+            w,
+        }
+        .render(),
+        Baseline::NaiveDivide => {
+            let sh = divide_shape(dp, false);
+            DivideTemplate {
+                top: top.clone(),
+                w,
+                form: dp.config.form.name().into(),
+                integral,
+                denominator,
+                cw: dp.c.width(),
+                nw: dp.n.width(),
+                kw: dp.coef.width(),
+                ow: dp.out.width(),
+                sf: sh.sf,
+                sw: sh.sw,
+                aw: sh.aw,
+                dw: sh.dw,
+                one_s: (1u128 << sh.sf).to_string(),
+                c_shift: sh.c_shift,
+                n_shift: sh.n_shift,
+                num_shift: sh.num_shift,
+                den_shift: sh.den_shift,
+                numw: sh.numw,
+                denw: sh.denw,
+                qw: sh.qw,
+                out_max: dp.out.max_raw().to_string(),
+            }
+            .render()
+        }
+        Baseline::NaiveSquare => {
+            let sh = divide_shape(dp, true);
+            SquareTemplate {
+                top: top.clone(),
+                w,
+                form: dp.config.form.name().into(),
+                integral,
+                denominator,
+                cw: dp.c.width(),
+                nw: dp.n.width(),
+                kw: dp.coef.width(),
+                ow: dp.out.width(),
+                half: (1u128 << (w - 1)).to_string(),
+                sw: sh.sw,
+                aw: sh.aw,
+                dw: sh.dw,
+                one_s: (1u128 << sh.sf).to_string(),
+                c_shift: sh.c_shift,
+                n_shift: sh.n_shift,
+                num_shift: sh.num_shift,
+                den_shift: sh.den_shift,
+                numw: sh.numw,
+                denw: sh.denw,
+                qw: sh.qw,
+                out_max: dp.out.max_raw().to_string(),
+            }
+            .render()
+        }
+    }
+    .expect("baseline templates render");
+    Design {
+        top: top.clone(),
+        files: vec![(format!("{top}.v"), text)],
+    }
+}
+
+/// Largest value the quotient register must hold, as a check on [`divide_shape`]: the shape's
+/// widths bound every intermediate for every legal input.
+pub fn shape_holds(dp: &Datapath, shape: &DivideShape) -> bool {
+    let d_max = reference::denominator(
+        dp.config.form,
+        (0.625 / dp.config.n_max as f64).min(1.0),
+        dp.config.n_max as f64,
+    );
+    let d_bits = int_bits_for(d_max * 1.01) + shape.df;
+    d_bits <= shape.dw && shape.qw < 127
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contract::{check_codes, model_eval};
+    use crate::datapath::Config;
+    use crate::energy;
+
+    fn dp(w: u32, form: Form) -> Datapath {
+        Datapath::new(&Config::new(w, form).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn naive_divide_is_faithful_and_naive_square_is_not_at_large_n() {
+        for form in [Form::Integral, Form::Printed] {
+            let d = dp(10, form);
+            for n in [1u64, 7, 300, 1023] {
+                let coef = energy::coef_code(&d, reference::coef_exact(form, n as f64));
+                let div = check_codes(&d, n, coef, &evaluator(&d, Baseline::NaiveDivide));
+                assert!(div.max_ulps <= 0.5 + 1e-9, "{form:?} n={n}: {div:?}");
+                let unit = check_codes(&d, n, coef, &model_eval);
+                assert_eq!(unit.failures, 0);
+                if n == 1023 {
+                    // The integral form's lobe is narrow at large n: the lost bits show most.
+                    let sq = check_codes(&d, n, coef, &evaluator(&d, Baseline::NaiveSquare));
+                    let floor = if form == Form::Integral { 8.0 } else { 1.0 };
+                    assert!(sq.max_ulps > floor, "{form:?}: {sq:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn shapes_bound_every_width() {
+        for form in [Form::Integral, Form::Printed] {
+            for w in 6..=32 {
+                let d = dp(w, form);
+                for rounded in [false, true] {
+                    assert!(shape_holds(&d, &divide_shape(&d, rounded)), "W={w}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn templates_render_with_their_widths() {
+        let d = dp(8, Form::Integral);
+        for b in Baseline::ALL {
+            let design = design(&d, b);
+            assert!(
+                design.files[0]
+                    .1
+                    .contains(&format!("module {}", design.top))
+            );
+            assert!(!design.files[0].1.contains("{{"));
+        }
+    }
+}

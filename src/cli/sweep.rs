@@ -1,0 +1,101 @@
+//! `schlick-rtl sweep`: accuracy, area and time per width, beside the naive designs.
+
+use super::Failure;
+use crate::datapath::{MAX_N, Overrides};
+use crate::error::InputError;
+use crate::reference::Form;
+use crate::sweep::{self, SweepOptions};
+use std::path::PathBuf;
+
+/// Arguments of `sweep`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Widths: a range LO..HI (both ends included), LO..=HI, one width, or a list 8,12,16.
+    #[arg(long, value_name = "RANGE", default_value = "6..32")]
+    bits: String,
+    /// Which reading of the lobe: integral (default) or printed.
+    #[arg(long, value_name = "FORM", default_value = "integral")]
+    form: Form,
+    /// Largest legal exponent n (1..=4095).
+    #[arg(long, value_name = "N", default_value_t = 1023)]
+    n_max: u32,
+    /// Per-stage width override NAME=VALUE applied at every width (repeatable).
+    #[arg(long = "override", value_name = "NAME=VALUE")]
+    overrides: Vec<String>,
+    /// Also synthesize (Yosys), place and route (nextpnr-ice40 HX8K) and simulate (Verilator).
+    #[arg(long)]
+    synth: bool,
+    /// Synthesis runs in parallel (1..=64).
+    #[arg(long, value_name = "J", default_value_t = 1)]
+    jobs: usize,
+    /// Widest W checked exhaustively (6..=16); sampled above.
+    #[arg(long, value_name = "W", default_value_t = 16)]
+    exhaustive_max_bits: u32,
+    /// Random inputs per width above the exhaustive limit (besides the hard cases).
+    #[arg(long, value_name = "K", default_value_t = 10_000_000)]
+    random: u64,
+    /// Seed of the random inputs.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Clock cycles of each Verilator throughput run (1000..=100000000).
+    #[arg(long, value_name = "CYCLES", default_value_t = 200_000)]
+    sim_cycles: u64,
+    /// Output directory (sweep.csv, sweep.json, report.md, plots, cache/).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+}
+
+/// Runs `sweep`.
+pub fn run(args: Args) -> Result<i32, Failure> {
+    let bits = sweep::parse_bits(&args.bits)?;
+    let mut overrides = Overrides::default();
+    for spec in &args.overrides {
+        overrides.set(spec)?;
+    }
+    if !(1..=MAX_N).contains(&args.n_max) {
+        return Err(InputError::new("--n-max", args.n_max, format!("1..={MAX_N}")).into());
+    }
+    if !(1..=64).contains(&args.jobs) {
+        return Err(InputError::new("--jobs", args.jobs, "1..=64").into());
+    }
+    if !(6..=16).contains(&args.exhaustive_max_bits) {
+        return Err(
+            InputError::new("--exhaustive-max-bits", args.exhaustive_max_bits, "6..=16").into(),
+        );
+    }
+    if !(1000..=100_000_000).contains(&args.sim_cycles) {
+        return Err(InputError::new("--sim-cycles", args.sim_cycles, "1000..=100000000").into());
+    }
+    if args.synth && !crate::synth::tools().yosys {
+        return Err(InputError::new(
+            "--synth",
+            "yosys not found",
+            "yosys (and nextpnr-ice40, verilator) on PATH; scripts/install-tools.sh installs them",
+        )
+        .into());
+    }
+    let mut options = SweepOptions::new(bits, args.out);
+    options.form = args.form;
+    options.n_max = args.n_max;
+    options.overrides = overrides;
+    options.synth = args.synth;
+    options.jobs = args.jobs;
+    options.exhaustive_max_bits = args.exhaustive_max_bits;
+    options.random_inputs = args.random;
+    options.seed = args.seed;
+    options.sim_cycles = args.sim_cycles;
+    // Every width's configuration is checked before anything runs.
+    for &w in &options.bits {
+        crate::datapath::Datapath::new(&options.config(w)?)?;
+    }
+    let summary = sweep::run(&options).map_err(Failure::Other)?;
+    println!(
+        "sweep: {} rows over {} widths ({} results computed, {} from cache) -> {}",
+        summary.rows.len(),
+        summary.widths.len(),
+        summary.computed,
+        summary.cached,
+        options.out.join("report.md").display()
+    );
+    Ok(0)
+}

@@ -1,0 +1,427 @@
+//! The sweep's plots, each as SVG and PNG (plotters): correct bits vs width, LUTs vs width,
+//! Fmax and latency (ns) vs width, and the accuracy–cost Pareto front with the baselines.
+//!
+//! Text needs a font: the PNG (bitmap) backend rasterizes glyphs with `ab_glyph`, so a TrueType
+//! file is loaded at run time — `$SCHLICK_FONT` if set, else DejaVu Sans from the Debian package
+//! `fonts-dejavu-core` (which `scripts/install-tools.sh` installs). Without a font no plot is
+//! drawn and the report says why.
+
+use crate::sweep::Row;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// Font files tried in order after `$SCHLICK_FONT`.
+pub const FONT_CANDIDATES: [&str; 4] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation2/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+];
+
+/// Registers a font for plotters once; returns the file used, or why none could be.
+pub fn ensure_font() -> Result<String, String> {
+    static FONT: OnceLock<Result<String, String>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        let env = std::env::var("SCHLICK_FONT").ok();
+        let candidates = env.iter().map(String::as_str).chain(FONT_CANDIDATES);
+        for path in candidates {
+            let Ok(bytes) = std::fs::read(path) else { continue };
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
+                return Ok(path.to_string());
+            }
+        }
+        Err("no TrueType font found (install fonts-dejavu-core or set SCHLICK_FONT): plots not drawn".into())
+    })
+    .clone()
+}
+
+/// The plot files written (title, file name of the PNG) and a note on anything skipped.
+#[derive(Clone, Debug, Default)]
+pub struct PlotFiles {
+    /// (title, PNG file name relative to the output directory).
+    pub files: Vec<(String, String)>,
+    /// Plots skipped and why.
+    pub note: String,
+}
+
+/// Line style of a series.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Look {
+    Line,
+    Dashed,
+}
+
+struct Series {
+    name: String,
+    color: RGBColor,
+    points: Vec<(f64, f64)>,
+    look: Look,
+    /// Text drawn beside each point (empty: none).
+    tags: Vec<String>,
+}
+
+struct Panel {
+    title: String,
+    x_label: String,
+    y_label: String,
+    log_y: bool,
+    log_x: bool,
+    series: Vec<Series>,
+}
+
+/// Colour of a design in every plot.
+fn color(design: &str) -> RGBColor {
+    match design {
+        "unit" => RGBColor(31, 90, 180),
+        "naive_divide" => RGBColor(200, 40, 40),
+        "naive_square" => RGBColor(230, 140, 0),
+        _ => RGBColor(60, 140, 60),
+    }
+}
+
+/// A person's name for a design.
+fn label(design: &str) -> &'static str {
+    match design {
+        "unit" => "generated unit",
+        "naive_divide" => "(a) naive divide",
+        "naive_square" => "(b) naive square",
+        _ => "(c) lone W×W multiplier",
+    }
+}
+
+fn series_of(rows: &[Row], design: &str, y: impl Fn(&Row) -> Option<f64>) -> Series {
+    Series {
+        name: label(design).into(),
+        color: color(design),
+        points: rows
+            .iter()
+            .filter(|r| r.design == design)
+            .filter_map(|r| y(r).map(|v| (f64::from(r.bits), v)))
+            .collect(),
+        look: Look::Line,
+        tags: Vec::new(),
+    }
+}
+
+fn nice(v: f64) -> String {
+    if v >= 10_000.0 {
+        format!("{:.0}k", v / 1000.0)
+    } else if v >= 100.0 {
+        format!("{v:.0}")
+    } else if v >= 10.0 {
+        format!("{v:.0}")
+    } else if v >= 1.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+fn bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    lo.is_finite().then_some((lo, hi))
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let tx = |v: f64| if panel.log_x { v.max(1e-9).log10() } else { v };
+    let ty = |v: f64| if panel.log_y { v.max(1e-9).log10() } else { v };
+    let all = || panel.series.iter().flat_map(|s| s.points.iter());
+    let (x0, x1) = bounds(all().map(|p| tx(p.0))).unwrap_or((0.0, 1.0));
+    let (y0, y1) = bounds(all().map(|p| ty(p.1))).unwrap_or((0.0, 1.0));
+    let pad = |lo: f64, hi: f64, log: bool| {
+        if log {
+            (lo.floor() - 0.05, hi.ceil() + 0.05)
+        } else {
+            let span = (hi - lo).max(1e-9);
+            (lo - 0.08 * span, hi + 0.12 * span)
+        }
+    };
+    let (x0, x1) = if panel.log_x {
+        pad(x0, x1, true)
+    } else {
+        (x0 - 0.5, x1 + 0.5)
+    };
+    let (y0, y1) = pad(y0, y1, panel.log_y);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 26))
+        .margin(14)
+        .x_label_area_size(56)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    let log_x = panel.log_x;
+    let log_y = panel.log_y;
+    let xf = move |v: &f64| {
+        if log_x {
+            nice(10f64.powf(*v))
+        } else if (v - v.round()).abs() < 1e-6 {
+            format!("{v:.0}")
+        } else {
+            String::new()
+        }
+    };
+    let yf = move |v: &f64| {
+        if log_y {
+            nice(10f64.powf(*v))
+        } else {
+            nice(*v)
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
+        .x_labels(12)
+        .y_labels(10)
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    for s in &panel.series {
+        if s.points.is_empty() {
+            continue;
+        }
+        let pts: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (tx(x), ty(y))).collect();
+        let color = s.color;
+        let style = ShapeStyle::from(&color).stroke_width(3);
+        let anno = match s.look {
+            Look::Line => {
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 5, color.filled())))
+                    .map_err(err)?;
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), style))
+                    .map_err(err)?
+            }
+            Look::Dashed => chart
+                .draw_series(DashedLineSeries::new(pts.clone(), 10, 6, style))
+                .map_err(err)?,
+        };
+        anno.label(s.name.clone()).legend(move |(x, y)| {
+            PathElement::new(
+                vec![(x, y), (x + 24, y)],
+                ShapeStyle::from(&color).stroke_width(3),
+            )
+        });
+        for (&p, tag) in pts.iter().zip(&s.tags) {
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    tag.clone(),
+                    p,
+                    ("sans-serif", 15).into_font().color(&color),
+                )))
+                .map_err(err)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 18))
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let areas = root.split_evenly((1, panels.len()));
+    for (area, panel) in areas.iter().zip(panels) {
+        draw_panel(area, panel)?;
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+/// Writes `stem.svg` and `stem.png` into `dir` (each through a temporary name and a rename).
+fn write_plot(dir: &Path, stem: &str, panels: &[Panel]) -> Result<(), String> {
+    let size = (1100 * panels.len() as u32, 700);
+    let svg_tmp = dir.join(format!(".{stem}.tmp.svg"));
+    let png_tmp = dir.join(format!(".{stem}.tmp.png"));
+    render(SVGBackend::new(&svg_tmp, size).into_drawing_area(), panels)?;
+    render(
+        BitMapBackend::new(&png_tmp, size).into_drawing_area(),
+        panels,
+    )?;
+    std::fs::rename(&svg_tmp, dir.join(format!("{stem}.svg"))).map_err(|e| e.to_string())?;
+    std::fs::rename(&png_tmp, dir.join(format!("{stem}.png"))).map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Draws every plot of the sweep into `out`; plots without data are skipped (and named in
+/// the note).
+pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
+    let mut files = PlotFiles::default();
+    if let Err(e) = ensure_font() {
+        files.note = e;
+        return Ok(files);
+    }
+    let lobe_designs = ["unit", "naive_divide", "naive_square"];
+    let all_designs = ["unit", "naive_divide", "naive_square", "multiplier"];
+    let mut skipped = Vec::new();
+
+    // 1. Correct bits vs width.
+    let mut series: Vec<Series> = lobe_designs
+        .iter()
+        .map(|d| series_of(rows, d, |r| r.correct_bits))
+        .collect();
+    let widths: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.design == "unit")
+        .map(|r| f64::from(r.bits))
+        .collect();
+    series.push(Series {
+        name: "W (faithful: error ≤ 1 ulp)".into(),
+        color: RGBColor(90, 90, 90),
+        points: widths.iter().map(|&w| (w, w)).collect(),
+        look: Look::Dashed,
+        tags: Vec::new(),
+    });
+    let mut plots: Vec<(&str, &str, Vec<Panel>)> = vec![(
+        "error_bits",
+        "Correct bits vs width",
+        vec![Panel {
+            title: "Correct fraction bits = −log2(max |error|)".into(),
+            x_label: "W (input UQ1.W, output W fraction bits)".into(),
+            y_label: "correct bits".into(),
+            log_y: false,
+            log_x: false,
+            series,
+        }],
+    )];
+
+    // 2. LUTs vs width.
+    let luts: Vec<Series> = all_designs
+        .iter()
+        .map(|d| series_of(rows, d, |r| r.luts.map(|v| v as f64)))
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    if luts.is_empty() {
+        skipped.push("LUTs vs width (no synthesis data: run with --synth)");
+    } else {
+        let mut luts = luts;
+        if let Some((lo, hi)) = bounds(rows.iter().map(|r| f64::from(r.bits))) {
+            luts.push(Series {
+                name: "HX8K: 7680 logic cells".into(),
+                color: RGBColor(120, 120, 120),
+                points: vec![(lo, 7680.0), (hi, 7680.0)],
+                look: Look::Dashed,
+                tags: Vec::new(),
+            });
+        }
+        plots.push((
+            "luts",
+            "LUTs vs width",
+            vec![Panel {
+                title: "Area: SB_LUT4 cells (Yosys synth_ice40)".into(),
+                x_label: "W".into(),
+                y_label: "LUTs (log scale)".into(),
+                log_y: true,
+                log_x: false,
+                series: luts,
+            }],
+        ));
+    }
+
+    // 3. Fmax and latency in ns vs width.
+    let fmax: Vec<Series> = all_designs
+        .iter()
+        .map(|d| series_of(rows, d, |r| r.fmax_mhz))
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    let lat: Vec<Series> = all_designs
+        .iter()
+        .map(|d| series_of(rows, d, |r| r.latency_ns))
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    if fmax.is_empty() {
+        skipped.push("Fmax and latency vs width (no place-and-route data)");
+    } else {
+        plots.push((
+            "fmax_latency",
+            "Fmax and latency vs width",
+            vec![
+                Panel {
+                    title: "Fmax on iCE40 HX8K (nextpnr, registered I/O)".into(),
+                    x_label: "W".into(),
+                    y_label: "Fmax (MHz)".into(),
+                    log_y: false,
+                    log_x: false,
+                    series: fmax,
+                },
+                Panel {
+                    title: "Latency = cycles / Fmax".into(),
+                    x_label: "W".into(),
+                    y_label: "latency (ns, log scale)".into(),
+                    log_y: true,
+                    log_x: false,
+                    series: lat,
+                },
+            ],
+        ));
+    }
+
+    // 4. Pareto: correct bits vs LUTs.
+    let pareto: Vec<Series> = lobe_designs
+        .iter()
+        .map(|d| {
+            let mut pts: Vec<(f64, f64, u32)> = rows
+                .iter()
+                .filter(|r| r.design == *d)
+                .filter_map(|r| Some((r.luts? as f64, r.correct_bits?, r.bits)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            Series {
+                name: label(d).into(),
+                color: color(d),
+                points: pts.iter().map(|p| (p.0, p.1)).collect(),
+                look: Look::Line,
+                tags: pts.iter().map(|p| format!(" W={}", p.2)).collect(),
+            }
+        })
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    if pareto.is_empty() {
+        skipped.push("accuracy–cost Pareto (no synthesis data)");
+    } else {
+        plots.push((
+            "pareto",
+            "Accuracy–cost Pareto front",
+            vec![Panel {
+                title: "Accuracy vs area: up and left is better (one point per W)".into(),
+                x_label: "LUTs (log scale)".into(),
+                y_label: "correct bits".into(),
+                log_y: false,
+                log_x: true,
+                series: pareto,
+            }],
+        ));
+    }
+
+    for (stem, title, panels) in plots {
+        write_plot(out, stem, &panels)?;
+        files.files.push((title.to_string(), format!("{stem}.png")));
+    }
+    if !skipped.is_empty() {
+        files.note = format!("Not drawn: {}.", skipped.join("; "));
+    }
+    Ok(files)
+}

@@ -1,0 +1,771 @@
+//! Measuring a Verilog design the way the sweep needs it: Yosys `synth_ice40` resource counts,
+//! `nextpnr-ice40` Fmax on an HX8K (`--hx8k --package ct256`) and Verilator build time and
+//! simulation throughput.
+//!
+//! # Timing the unit itself
+//! The ct256 package has far fewer pins than a wide unit has port bits, and unregistered pins
+//! would put pad delays on the critical path. Every design is therefore placed inside a wrapper
+//! ([`wrapper`]) with five pins (`clk`, `rst_pin`, `sin`, `load`, `sout`): the inputs are
+//! shifted in serially and loaded in parallel into registers that drive every unit input; every
+//! unit output is captured in a register and shifted out. All unit ports are registered, the
+//! wrapper's own paths are one LUT deep, so the Fmax nextpnr reports is the unit's.
+//!
+//! # Counting the unit's cells
+//! The unit module carries `keep_hierarchy` during synthesis, so the `stat` section of that
+//! module counts the unit alone (its own submodules flattened into it), without the wrapper's
+//! shift registers. The netlist is flattened only afterwards, for place and route.
+
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// Logic cells (one LUT4 + one flip-flop + carry each) of an iCE40 HX8K.
+pub const HX8K_LOGIC_CELLS: u64 = 7680;
+/// 4-kbit block RAMs of an iCE40 HX8K.
+pub const HX8K_RAM_BLOCKS: u64 = 32;
+/// Bits of one SB_RAM40_4K.
+pub const RAM_BLOCK_BITS: u64 = 4096;
+/// Clock target given to nextpnr (MHz); only steers the timing-driven placer, the achieved
+/// Fmax is reported whatever it is.
+pub const PNR_TARGET_MHZ: u32 = 100;
+/// Placement seed, fixed so that a configuration gives the same Fmax every time.
+pub const PNR_SEED: u32 = 1;
+/// Version of this flow; part of every cache key, so changing the flow recomputes.
+pub const FLOW_VERSION: &str = "synth-flow v1: yosys synth_ice40 keep_hierarchy unit; nextpnr-ice40 --hx8k --package ct256 --freq 100 --seed 1; 5-pin shift wrapper";
+
+/// A Verilog design: its top module and its files (name, text). Non-Verilog files (for
+/// example `$readmemh` tables) are written beside the sources.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Design {
+    /// Name of the top module.
+    pub top: String,
+    /// Files as (file name, contents).
+    pub files: Vec<(String, String)>,
+}
+
+impl Design {
+    /// A hex SHA-256 prefix of the top name and every file: the design's identity in caches.
+    pub fn digest(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        h.update(self.top.as_bytes());
+        for (name, text) in &self.files {
+            h.update([0u8]);
+            h.update(name.as_bytes());
+            h.update([0u8]);
+            h.update(text.as_bytes());
+        }
+        h.finalize()
+            .iter()
+            .take(8)
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+
+    /// Writes every file into `dir` and returns the paths of the Verilog sources.
+    pub fn write_to(&self, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir)?;
+        let mut sources = Vec::new();
+        for (name, text) in &self.files {
+            let path = dir.join(name);
+            std::fs::write(&path, text)?;
+            if name.ends_with(".v") || name.ends_with(".sv") {
+                sources.push(path);
+            }
+        }
+        Ok(sources)
+    }
+}
+
+/// Which external tools are on the PATH.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq)]
+pub struct Tools {
+    /// `yosys`.
+    pub yosys: bool,
+    /// `nextpnr-ice40`.
+    pub nextpnr: bool,
+    /// `verilator`.
+    pub verilator: bool,
+}
+
+fn on_path(tool: &str) -> bool {
+    Command::new(tool)
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+/// Looks the tools up (runs each with `--version`).
+pub fn tools() -> Tools {
+    Tools {
+        yosys: on_path("yosys"),
+        nextpnr: on_path("nextpnr-ice40"),
+        verilator: on_path("verilator"),
+    }
+}
+
+/// The first line of `tool --version`, or `missing`.
+pub fn tool_version(tool: &str) -> String {
+    Command::new(tool)
+        .arg("--version")
+        .output()
+        .ok()
+        .map(|o| {
+            let text = String::from_utf8_lossy(&o.stdout).to_string()
+                + &String::from_utf8_lossy(&o.stderr);
+            text.lines().next().unwrap_or("").trim().to_string()
+        })
+        .unwrap_or_else(|| "missing".into())
+}
+
+/// One port of a module.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Port {
+    /// Port name.
+    pub name: String,
+    /// True for inputs.
+    pub input: bool,
+    /// Width in bits.
+    pub width: u32,
+}
+
+/// What a port is for, as far as the wrapper and the simulation harness care.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PortRole {
+    /// The clock.
+    Clock,
+    /// A synchronous active-high reset.
+    Reset,
+    /// Any other input.
+    Data,
+    /// An output.
+    Output,
+}
+
+/// Classifies a port by name and direction.
+pub fn role(port: &Port) -> PortRole {
+    let name = port.name.to_ascii_lowercase();
+    if !port.input {
+        PortRole::Output
+    } else if port.width == 1 && (name == "clk" || name == "clock") {
+        PortRole::Clock
+    } else if port.width == 1 && (name == "rst" || name == "reset" || name == "srst") {
+        PortRole::Reset
+    } else {
+        PortRole::Data
+    }
+}
+
+/// Runs a command in `dir` with a time limit; returns (success, stdout + stderr, seconds).
+fn run_logged(
+    mut cmd: Command,
+    dir: &Path,
+    log: &Path,
+    limit: Duration,
+) -> Result<(bool, String, f64), String> {
+    let start = Instant::now();
+    let log_file = std::fs::File::create(log).map_err(|e| format!("{}: {e}", log.display()))?;
+    let err_file = log_file.try_clone().map_err(|e| e.to_string())?;
+    let program = format!("{:?}", cmd.get_program());
+    let mut child = cmd
+        .current_dir(dir)
+        .stdout(log_file)
+        .stderr(err_file)
+        .spawn()
+        .map_err(|e| format!("cannot run {program}: {e}"))?;
+    let status = loop {
+        if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
+            break Some(status);
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let text = std::fs::read_to_string(log).unwrap_or_default();
+    let seconds = start.elapsed().as_secs_f64();
+    match status {
+        Some(s) => Ok((s.success(), text, seconds)),
+        None => Err(format!(
+            "{program} did not finish within {} s (log: {})",
+            limit.as_secs(),
+            log.display()
+        )),
+    }
+}
+
+/// The last line of a log that starts with `ERROR` (or its last non-empty line).
+fn error_line(log: &str) -> String {
+    log.lines()
+        .rev()
+        .find(|l| l.trim_start().starts_with("ERROR"))
+        .or_else(|| log.lines().rev().find(|l| !l.trim().is_empty()))
+        .unwrap_or("no output")
+        .trim()
+        .to_string()
+}
+
+/// The ports of `design`'s top module, read back by Yosys (so any Verilog style works).
+pub fn ports(design: &Design, dir: &Path) -> Result<Vec<Port>, String> {
+    let sources = design.write_to(dir).map_err(|e| e.to_string())?;
+    let script = format!(
+        "read_verilog -sv {}; hierarchy -top {}; proc; write_json ports.json",
+        join_paths(&sources),
+        design.top
+    );
+    let mut cmd = Command::new("yosys");
+    cmd.args(["-q", "-p", &script]);
+    let (ok, log, _) = run_logged(cmd, dir, &dir.join("ports.log"), Duration::from_secs(600))?;
+    if !ok {
+        return Err(format!(
+            "yosys could not read the design: {}",
+            error_line(&log)
+        ));
+    }
+    let text = std::fs::read_to_string(dir.join("ports.json")).map_err(|e| e.to_string())?;
+    parse_ports(&text, &design.top)
+}
+
+/// Parses the ports of module `top` from a Yosys JSON netlist (in declaration order).
+pub fn parse_ports(json: &str, top: &str) -> Result<Vec<Port>, String> {
+    let value: serde_json::Value = serde_json::from_str(json).map_err(|e| e.to_string())?;
+    let module = value["modules"]
+        .get(top)
+        .ok_or_else(|| format!("module {top} not in the netlist"))?;
+    let ports = module["ports"]
+        .as_object()
+        .ok_or_else(|| format!("module {top} has no ports"))?;
+    Ok(ports
+        .iter()
+        .map(|(name, p)| Port {
+            name: name.clone(),
+            input: p["direction"] == "input",
+            width: p["bits"].as_array().map_or(1, |b| b.len() as u32),
+        })
+        .collect())
+}
+
+fn join_paths(paths: &[PathBuf]) -> String {
+    paths
+        .iter()
+        .map(|p| {
+            p.file_name()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Name of the wrapper module.
+pub const WRAPPER_TOP: &str = "sweep_wrap";
+
+/// The registered-I/O wrapper of [`WRAPPER_TOP`] around a module with `ports` (see the module
+/// documentation). Errors when the design has no clock.
+pub fn wrapper(top: &str, ports: &[Port]) -> Result<String, String> {
+    if !ports.iter().any(|p| role(p) == PortRole::Clock) {
+        return Err(format!("{top} has no input named clk"));
+    }
+    let in_bits: u32 = ports
+        .iter()
+        .filter(|p| role(p) == PortRole::Data)
+        .map(|p| p.width)
+        .sum::<u32>()
+        .max(1);
+    let out_bits: u32 = ports
+        .iter()
+        .filter(|p| role(p) == PortRole::Output)
+        .map(|p| p.width)
+        .sum::<u32>()
+        .max(1);
+    let mut conns = Vec::new();
+    let (mut in_at, mut out_at) = (0u32, 0u32);
+    for p in ports {
+        let expr = match role(p) {
+            PortRole::Clock => "clk".to_string(),
+            PortRole::Reset => "rst_q".to_string(),
+            PortRole::Data => {
+                let e = format!("in_q[{}:{}]", in_at + p.width - 1, in_at);
+                in_at += p.width;
+                e
+            }
+            PortRole::Output => {
+                let e = format!("out_w[{}:{}]", out_at + p.width - 1, out_at);
+                out_at += p.width;
+                e
+            }
+        };
+        conns.push(format!("        .{}({expr})", p.name));
+    }
+    Ok(format!(
+        "// Registered-I/O wrapper for timing {top} on a five-pin budget (generated by the sweep).\n\
+         module {WRAPPER_TOP} (\n    input wire clk,\n    input wire rst_pin,\n    input wire sin,\n    input wire load,\n    output wire sout\n);\n\
+         \x20   reg rst_q;\n\
+         \x20   reg [{ib}:0] shift_in;\n\
+         \x20   reg [{ib}:0] in_q;\n\
+         \x20   wire [{ob}:0] out_w;\n\
+         \x20   reg [{ob}:0] out_q;\n\
+         \x20   always @(posedge clk) begin\n\
+         \x20       rst_q <= rst_pin;\n\
+         \x20       shift_in <= {{shift_in, sin}};\n\
+         \x20       if (load) in_q <= shift_in;\n\
+         \x20       if (load) out_q <= out_w;\n\
+         \x20       else out_q <= {{1'b0, out_q[{ob}:1]}};\n\
+         \x20   end\n\
+         \x20   assign sout = out_q[0];\n\
+         \x20   {top} unit (\n{}\n    );\n\
+         endmodule\n",
+        conns.join(",\n"),
+        ib = in_bits - 1,
+        ob = out_bits - 1,
+    ))
+}
+
+/// Cell counts of one module after `synth_ice40`.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Resources {
+    /// SB_LUT4 cells.
+    pub luts: u64,
+    /// Flip-flops (every SB_DFF* cell).
+    pub ffs: u64,
+    /// SB_CARRY cells.
+    pub carries: u64,
+    /// SB_RAM40_4K blocks.
+    pub ram_blocks: u64,
+    /// Block RAM bits used (blocks × 4096).
+    pub ram_bits: u64,
+    /// Every cell.
+    pub cells: u64,
+}
+
+/// Parses the `stat` section of `module` (or, when absent, the design total).
+pub fn parse_stat(text: &str, module: &str) -> Option<Resources> {
+    let mut sections: Vec<(String, Vec<&str>)> = Vec::new();
+    for line in text.lines() {
+        let t = line.trim();
+        if let Some(name) = t.strip_prefix("=== ").and_then(|r| r.strip_suffix(" ===")) {
+            sections.push((name.to_string(), Vec::new()));
+        } else if let Some(last) = sections.last_mut() {
+            last.1.push(t);
+        }
+    }
+    let chosen = sections
+        .iter()
+        .find(|(name, _)| name == module)
+        .or_else(|| sections.iter().find(|(name, _)| name.contains(module)))
+        .or_else(|| sections.iter().find(|(name, _)| name == "design hierarchy"))?;
+    let mut r = Resources::default();
+    for line in &chosen.1 {
+        let mut parts = line.split_whitespace();
+        let (Some(cell), Some(count)) = (parts.next(), parts.next()) else {
+            continue;
+        };
+        let Ok(count) = count.parse::<u64>() else {
+            // "Number of cells: N" lines.
+            if line.starts_with("Number of cells:") {
+                r.cells = line.rsplit(' ').next()?.parse().ok()?;
+            }
+            continue;
+        };
+        match cell {
+            "SB_LUT4" => r.luts += count,
+            "SB_CARRY" => r.carries += count,
+            c if c.starts_with("SB_DFF") => r.ffs += count,
+            c if c.starts_with("SB_RAM40_4K") => r.ram_blocks += count,
+            _ => {}
+        }
+    }
+    r.ram_bits = r.ram_blocks * RAM_BLOCK_BITS;
+    Some(r)
+}
+
+/// The post-route Fmax (MHz): the last "Max frequency for clock" line of a nextpnr log.
+pub fn parse_fmax(log: &str) -> Option<f64> {
+    log.lines().rev().find_map(|l| {
+        let at = l.find("Max frequency for clock")?;
+        let rest = &l[at..];
+        let colon = rest.find("': ")?;
+        rest[colon + 3..].split_whitespace().next()?.parse().ok()
+    })
+}
+
+/// Logic cells used on the device, from nextpnr's utilisation table.
+pub fn parse_logic_cells(log: &str) -> Option<u64> {
+    log.lines().rev().find_map(|l| {
+        let rest = l.split("ICESTORM_LC:").nth(1)?;
+        rest.split('/').next()?.trim().parse().ok()
+    })
+}
+
+/// The outcome of place and route.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// Whether the design (in its wrapper) was placed and routed on the HX8K.
+    pub fits: bool,
+    /// Post-route Fmax in MHz (when it fits).
+    pub fmax_mhz: Option<f64>,
+    /// Logic cells nextpnr used (wrapper included).
+    pub logic_cells: Option<u64>,
+    /// Seconds nextpnr took (0 when skipped).
+    pub seconds: f64,
+    /// Why it does not fit, or what went wrong; empty when all went well.
+    pub note: String,
+}
+
+/// Everything synthesis and place-and-route measured for one design.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SynthReport {
+    /// Cells of the unit alone.
+    pub unit: Resources,
+    /// Cells of the wrapper with the unit (what is placed).
+    pub total: Resources,
+    /// Seconds Yosys took.
+    pub yosys_seconds: f64,
+    /// Place and route; `None` when nextpnr is not installed.
+    pub timing: Option<Timing>,
+}
+
+/// Options of [`synthesize`].
+#[derive(Clone, Debug)]
+pub struct SynthOptions {
+    /// Run nextpnr after Yosys.
+    pub place_and_route: bool,
+    /// Time limit of each tool run.
+    pub limit: Duration,
+}
+
+impl Default for SynthOptions {
+    fn default() -> Self {
+        SynthOptions {
+            place_and_route: true,
+            limit: Duration::from_secs(3600),
+        }
+    }
+}
+
+/// Synthesizes `design` in its wrapper with Yosys and (optionally) places and routes it with
+/// nextpnr on the HX8K. A design that does not fit is reported as such (`fits: false` with
+/// the reason), not as an error; errors are tool failures.
+pub fn synthesize(
+    design: &Design,
+    dir: &Path,
+    options: &SynthOptions,
+) -> Result<SynthReport, String> {
+    let ports = ports(design, dir)?;
+    let wrap = wrapper(&design.top, &ports)?;
+    std::fs::write(dir.join("sweep_wrap.v"), wrap).map_err(|e| e.to_string())?;
+    let mut sources = design.write_to(dir).map_err(|e| e.to_string())?;
+    sources.push(dir.join("sweep_wrap.v"));
+    let script = format!(
+        "read_verilog -sv {src}; hierarchy -top {WRAPPER_TOP}; setattr -mod -set keep_hierarchy 1 {top}; \
+         synth_ice40 -top {WRAPPER_TOP}; tee -q -o stat.txt stat; flatten; write_json wrap.json",
+        src = join_paths(&sources),
+        top = design.top
+    );
+    let mut cmd = Command::new("yosys");
+    cmd.args(["-q", "-p", &script]);
+    let (ok, log, yosys_seconds) = run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
+    if !ok {
+        return Err(format!("yosys failed: {}", error_line(&log)));
+    }
+    let stat = std::fs::read_to_string(dir.join("stat.txt")).map_err(|e| e.to_string())?;
+    let unit = parse_stat(&stat, &design.top).ok_or("no stat output from yosys")?;
+    let total = parse_stat(&stat, "design hierarchy").unwrap_or_else(|| unit.clone());
+    let timing = if options.place_and_route {
+        Some(place_and_route(&total, dir, options)?)
+    } else {
+        None
+    };
+    Ok(SynthReport {
+        unit,
+        total,
+        yosys_seconds,
+        timing,
+    })
+}
+
+fn place_and_route(
+    total: &Resources,
+    dir: &Path,
+    options: &SynthOptions,
+) -> Result<Timing, String> {
+    // Lower bound on logic cells: each holds one LUT and one flip-flop.
+    let lc_lower = total.luts.max(total.ffs);
+    if lc_lower > HX8K_LOGIC_CELLS || total.ram_blocks > HX8K_RAM_BLOCKS {
+        return Ok(Timing {
+            fits: false,
+            fmax_mhz: None,
+            logic_cells: None,
+            seconds: 0.0,
+            note: format!(
+                "does not fit the HX8K: needs at least {lc_lower} logic cells (has {HX8K_LOGIC_CELLS}) and {} RAM blocks (has {HX8K_RAM_BLOCKS}); place and route skipped",
+                total.ram_blocks
+            ),
+        });
+    }
+    let mut cmd = Command::new("nextpnr-ice40");
+    cmd.args([
+        "--hx8k",
+        "--package",
+        "ct256",
+        "--json",
+        "wrap.json",
+        "--freq",
+        &PNR_TARGET_MHZ.to_string(),
+        "--seed",
+        &PNR_SEED.to_string(),
+        "--timing-allow-fail",
+        "--asc",
+        "wrap.asc",
+    ]);
+    let (ok, log, seconds) = run_logged(cmd, dir, &dir.join("nextpnr.log"), options.limit)?;
+    let logic_cells = parse_logic_cells(&log);
+    if !ok {
+        return Ok(Timing {
+            fits: false,
+            fmax_mhz: None,
+            logic_cells,
+            seconds,
+            note: format!("nextpnr could not place and route it: {}", error_line(&log)),
+        });
+    }
+    let fmax_mhz = parse_fmax(&log);
+    Ok(Timing {
+        fits: true,
+        fmax_mhz,
+        logic_cells,
+        seconds,
+        note: if fmax_mhz.is_none() {
+            "nextpnr reported no Fmax".into()
+        } else {
+            String::new()
+        },
+    })
+}
+
+/// Verilator build time and simulation speed of one design.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimReport {
+    /// Seconds `verilator --cc --exe --build -O3` took.
+    pub build_seconds: f64,
+    /// Clock cycles simulated (one vector each).
+    pub cycles: u64,
+    /// Simulated vectors (clock cycles) per second.
+    pub vectors_per_second: f64,
+}
+
+/// Builds `design` with Verilator and a generic C++ harness that applies one pseudo-random
+/// vector per clock (1-bit inputs held at 1, reset at 0 after one cycle) and measures the
+/// simulation rate over `cycles` clocks.
+pub fn verilator_bench(
+    design: &Design,
+    ports: &[Port],
+    dir: &Path,
+    cycles: u64,
+    limit: Duration,
+) -> Result<SimReport, String> {
+    let sources = design.write_to(dir).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("bench.cpp"), harness(&design.top, ports))
+        .map_err(|e| e.to_string())?;
+    let obj = dir.join("obj_bench");
+    let _ = std::fs::remove_dir_all(&obj);
+    let mut cmd = Command::new("verilator");
+    cmd.args([
+        "--cc",
+        "--exe",
+        "--build",
+        "-O3",
+        "-Wno-fatal",
+        "-Wno-lint",
+        "-Wno-style",
+    ])
+    .args([
+        "--top-module",
+        &design.top,
+        "--Mdir",
+        "obj_bench",
+        "-o",
+        "bench",
+    ])
+    .args(
+        sources
+            .iter()
+            .map(|p| p.file_name().unwrap_or_default().to_owned()),
+    )
+    .arg("bench.cpp");
+    let (ok, log, build_seconds) = run_logged(cmd, dir, &dir.join("verilator.log"), limit)?;
+    if !ok {
+        return Err(format!("verilator build failed: {}", error_line(&log)));
+    }
+    let out = Command::new(obj.join("bench"))
+        .arg(cycles.to_string())
+        .current_dir(dir)
+        .output()
+        .map_err(|e| format!("cannot run the Verilator model: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut words = text.split_whitespace();
+    let simulated: u64 = words
+        .next()
+        .and_then(|w| w.parse().ok())
+        .ok_or("no harness output")?;
+    let seconds: f64 = words
+        .next()
+        .and_then(|w| w.parse().ok())
+        .ok_or("no harness time")?;
+    let _ = std::fs::remove_dir_all(&obj);
+    Ok(SimReport {
+        build_seconds,
+        cycles: simulated,
+        vectors_per_second: simulated as f64 / seconds.max(1e-9),
+    })
+}
+
+/// The C++ harness of [`verilator_bench`].
+fn harness(top: &str, ports: &[Port]) -> String {
+    let mut set_inputs = String::new();
+    let mut fold_outputs = String::new();
+    let mut reset = String::new();
+    let mut clock = "clk".to_string();
+    for p in ports {
+        let name = &p.name;
+        match role(p) {
+            PortRole::Clock => clock = name.clone(),
+            PortRole::Reset => reset = name.clone(),
+            PortRole::Data if p.width == 1 => {
+                set_inputs += &format!("        t->{name} = 1;\n");
+            }
+            PortRole::Data if p.width <= 64 => {
+                let mask = if p.width == 64 {
+                    u64::MAX
+                } else {
+                    (1u64 << p.width) - 1
+                };
+                set_inputs += &format!("        t->{name} = next() & 0x{mask:x}ull;\n");
+            }
+            PortRole::Data => {
+                let words = p.width.div_ceil(32);
+                let top_bits = p.width - 32 * (words - 1);
+                let top_mask = if top_bits == 32 {
+                    u32::MAX
+                } else {
+                    (1u32 << top_bits) - 1
+                };
+                for w in 0..words {
+                    let mask = if w == words - 1 { top_mask } else { u32::MAX };
+                    set_inputs +=
+                        &format!("        t->{name}[{w}] = (uint32_t)next() & 0x{mask:x}u;\n");
+                }
+            }
+            PortRole::Output if p.width <= 64 => {
+                fold_outputs += &format!("        acc ^= (uint64_t)t->{name};\n");
+            }
+            PortRole::Output => {
+                fold_outputs += &format!("        acc ^= (uint64_t)t->{name}[0];\n");
+            }
+        }
+    }
+    let (reset_on, reset_off) = if reset.is_empty() {
+        (String::new(), String::new())
+    } else {
+        (
+            format!("    t->{reset} = 1;\n"),
+            format!("    t->{reset} = 0;\n"),
+        )
+    };
+    format!(
+        r#"// Throughput harness generated by the sweep: one pseudo-random vector per clock.
+#include "V{top}.h"
+#include "verilated.h"
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+
+int main(int argc, char** argv) {{
+    const uint64_t cycles = argc > 1 ? strtoull(argv[1], nullptr, 10) : 100000;
+    VerilatedContext* ctx = new VerilatedContext;
+    V{top}* t = new V{top}{{ctx}};
+    uint64_t x = 0x9E3779B97F4A7C15ull, acc = 0;
+    auto next = [&]() {{ x ^= x << 13; x ^= x >> 7; x ^= x << 17; return x; }};
+{reset_on}    t->{clock} = 0; t->eval(); t->{clock} = 1; t->eval(); t->{clock} = 0;
+{reset_off}    t->eval();
+    auto start = std::chrono::steady_clock::now();
+    for (uint64_t i = 0; i < cycles; ++i) {{
+{set_inputs}        t->{clock} = 1;
+        t->eval();
+{fold_outputs}        t->{clock} = 0;
+        t->eval();
+    }}
+    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    printf("%llu %.9f %llx\n", (unsigned long long)cycles, s, (unsigned long long)acc);
+    t->final();
+    delete t;
+    delete ctx;
+    return 0;
+}}
+"#
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stat_sections_are_parsed_per_module() {
+        let text = "=== mul ===\n   Number of cells: 748\n     SB_CARRY   24\n     SB_DFF   64\n     SB_LUT4   660\n\
+                    === wrap ===\n     SB_DFFE  32\n     SB_LUT4 32\n     SB_RAM40_4K 2\n\
+                    === design hierarchy ===\n     SB_CARRY 24\n     SB_DFF 64\n     SB_DFFE 32\n     SB_LUT4 692\n";
+        let m = parse_stat(text, "mul").unwrap();
+        assert_eq!((m.luts, m.ffs, m.carries, m.cells), (660, 64, 24, 748));
+        let w = parse_stat(text, "wrap").unwrap();
+        assert_eq!((w.ram_blocks, w.ram_bits), (2, 8192));
+        let t = parse_stat(text, "design hierarchy").unwrap();
+        assert_eq!((t.luts, t.ffs), (692, 96));
+    }
+
+    #[test]
+    fn fmax_is_the_last_report() {
+        let log = "Info: Max frequency for clock 'clk$SB_IO_IN_$glb_clk': 65.01 MHz (FAIL at 100.00 MHz)\n\
+                   Info: \t         ICESTORM_LC:   792/ 7680    10%\n\
+                   Warning: Max frequency for clock 'clk$SB_IO_IN_$glb_clk': 67.77 MHz (FAIL at 100.00 MHz)\n";
+        assert_eq!(parse_fmax(log), Some(67.77));
+        assert_eq!(parse_logic_cells(log), Some(792));
+    }
+
+    #[test]
+    fn wrapper_registers_every_port() {
+        let ports = vec![
+            Port {
+                name: "clk".into(),
+                input: true,
+                width: 1,
+            },
+            Port {
+                name: "rst".into(),
+                input: true,
+                width: 1,
+            },
+            Port {
+                name: "a".into(),
+                input: true,
+                width: 8,
+            },
+            Port {
+                name: "p".into(),
+                input: false,
+                width: 16,
+            },
+        ];
+        let v = wrapper("mul", &ports).unwrap();
+        assert!(v.contains(".a(in_q[7:0])"));
+        assert!(v.contains(".p(out_w[15:0])"));
+        assert!(v.contains(".rst(rst_q)"));
+        assert!(wrapper("x", &ports[2..]).is_err());
+    }
+}
