@@ -1,0 +1,79 @@
+{%- include "header.v" %}
+//
+// Interface: one result per clock. `ce` low freezes the whole pipeline; `rst` (synchronous,
+// active high) clears every valid; a data register loads only when its valid input is high.
+// Bits that rounding drops are routed into wires named *_unused_* (kept for lint, removed by
+// synthesis); *_unused_hi bits are zero for every legal input (range analysis).
+
+`default_nettype none
+
+module {{ top }} (
+{%- for port in ports %}
+    {{ port }}{% if !loop.last %},{% endif %}
+{%- endfor %}
+);
+{%- for c in constants %}
+
+    {{ c }}
+{%- endfor %}
+{% for st in stages %}
+    // ---------------------------------------------------------------------------------
+    // stage {{ st.index }}: {{ st.name }} -- {{ st.computes }}  ({{ st.formats }})
+    // ---------------------------------------------------------------------------------
+{%- for line in st.ops %}
+{%- match line.op %}
+{%- when Op::Mul { dst, a, b } %}
+    wire {{ dst.range() }}{{ dst.name }} = {{ a }} * {{ b }}; // {{ line.comment }}
+{%- when Op::Add { dst, a, b } %}
+    wire {{ dst.range() }}{{ dst.name }} = {{ a }} + {{ b }}; // {{ line.comment }}
+{%- when Op::Sub { dst, a, b } %}
+    wire {{ dst.range() }}{{ dst.name }} = {{ a }} - {{ b }}; // {{ line.comment }}
+{%- when Op::Shl { dst, a, amount } %}
+    wire {{ dst.range() }}{{ dst.name }} = {{ a }} << {{ amount }}; // {{ line.comment }}
+{%- when Op::Wire { dst, expr } %}
+    wire {{ dst.range() }}{{ dst.name }} = {{ expr }}; // {{ line.comment }}
+{%- when Op::Split { pieces, src } %}
+    // {{ line.comment }}
+{%- for piece in pieces %}
+    wire {{ piece.range() }}{{ piece.name }};
+{%- endfor %}
+    assign { {%- for piece in pieces %}{{ piece.name }}{% if !loop.last %}, {% endif %}{% endfor -%} } = {{ src }};
+{%- when Op::Saturate { dst, overflow, value, ones } %}
+    // {{ line.comment }}
+    wire {{ dst.range() }}{{ dst.name }} = (|{{ overflow }}) ? {{ ones }} : {{ value }};
+{%- when Op::Lzc { module, input, output } %}
+    wire {{ output.range() }}{{ output.name }};
+    {{ module }} {{ st.name }}_lzc (.x({{ input }}), .count({{ output.name }})); // {{ line.comment }}
+{%- when Op::Rom { module, index, output } %}
+    wire {{ output.range() }}{{ output.name }};
+    {{ module }} {{ st.name }}_rom (.index({{ index }}), .y0({{ output.name }})); // {{ line.comment }}
+{%- endmatch %}
+{%- endfor %}
+
+    reg {{ st.valid }};
+{%- for reg in st.regs %}
+    reg {{ reg.net.range() }}{{ reg.net.name }};{% if reg.carried %} // carried{% endif %}
+{%- endfor %}
+
+    always @(posedge clk) begin
+        if (rst) begin
+            {{ st.valid }} <= 1'b0;
+        end else if (ce) begin
+            {{ st.valid }} <= {{ st.valid_in }};
+        end
+    end
+
+    always @(posedge clk) begin
+        if (ce && {{ st.valid_in }}) begin
+{%- for reg in st.regs %}
+            {{ reg.net.name }} <= {{ reg.next }};
+{%- endfor %}
+        end
+    end
+{% endfor %}
+    assign out_valid = {{ out_valid_reg }};
+    assign out = {{ out_reg }};
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,130 @@
+//! Arguments shared by `gen`, `vectors` and `cosim`: which vectors, and how the coefficient
+//! enters the design.
+
+use super::common::{parse_n, parse_n_list};
+use crate::datapath::Datapath;
+use crate::energy;
+use crate::error::InputError;
+use crate::rtl::{CoefMode, RtlOptions};
+use crate::vectors::{self, Selection};
+
+/// Which vectors (at most one of --exhaustive, --random, --hard; --hard by default).
+#[derive(clap::Args, Debug, Clone)]
+pub struct SelectionArgs {
+    /// Every c code for each n of --n (default: every n when that stays under 2^20 vectors,
+    /// else 1, 2, n_max/2, n_max-1, n_max), with the unit's coefficient of each n.
+    #[arg(long, conflicts_with_all = ["random", "hard"])]
+    pub exhaustive: bool,
+    /// The hard cases plus K random inputs (random c, n and coefficient).
+    #[arg(long, value_name = "K", conflicts_with = "hard")]
+    pub random: Option<u64>,
+    /// The hard cases of SPEC §6 (the default).
+    #[arg(long)]
+    pub hard: bool,
+    /// Exponents for --exhaustive: a list like 1,2,1000,1023 or a range 1..1023.
+    #[arg(long, value_name = "LIST")]
+    pub n: Option<String>,
+    /// Seed of the random vectors and of the bubble/stall pattern.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl SelectionArgs {
+    /// The selection.
+    pub fn selection(&self, dp: &Datapath) -> Result<Selection, InputError> {
+        if self.n.is_some() && !self.exhaustive {
+            return Err(InputError::new(
+                "--n",
+                self.n.clone().unwrap_or_default(),
+                "only with --exhaustive",
+            ));
+        }
+        if self.exhaustive {
+            let ns = match &self.n {
+                Some(text) => parse_n_list(text, dp)?,
+                None => vectors::default_exhaustive_ns(dp),
+            };
+            Ok(Selection::Exhaustive { ns })
+        } else if let Some(count) = self.random {
+            Ok(Selection::Random {
+                count,
+                seed: self.seed,
+            })
+        } else {
+            Ok(Selection::Hard)
+        }
+    }
+
+    /// A short name of the selection.
+    pub fn label(&self) -> &'static str {
+        if self.exhaustive {
+            "exhaustive"
+        } else if self.random.is_some() {
+            "random"
+        } else {
+            "hard"
+        }
+    }
+}
+
+/// How the coefficient enters the design.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CoefArgs {
+    /// `input`: a coef_in port (per-material value); `const`: a constant parameter.
+    #[arg(long = "coef", value_name = "input|const", default_value = "input")]
+    pub coef_mode: String,
+    /// The constant coefficient (value, rounded toward zero into its format); default: the
+    /// unit's coefficient of --coef-n.
+    #[arg(long, value_name = "VALUE", allow_hyphen_values = true)]
+    pub coef_value: Option<String>,
+    /// The exponent whose unit coefficient the constant takes (default n_max).
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    pub coef_n: Option<String>,
+}
+
+impl CoefArgs {
+    /// The design options.
+    pub fn options(&self, dp: &Datapath) -> Result<RtlOptions, InputError> {
+        let coef = match self.coef_mode.as_str() {
+            "input" => {
+                if self.coef_value.is_some() || self.coef_n.is_some() {
+                    return Err(InputError::new(
+                        "--coef-value/--coef-n",
+                        "given",
+                        "only with --coef const",
+                    ));
+                }
+                CoefMode::Input
+            }
+            "const" | "constant" => {
+                let raw = match (&self.coef_value, &self.coef_n) {
+                    (Some(text), _) => {
+                        let max = dp.coef.value(dp.coef.max_raw());
+                        let legal = format!("a number in [0, {max}]");
+                        let v: f64 = text
+                            .trim()
+                            .parse()
+                            .map_err(|_| InputError::new("--coef-value", text, legal.clone()))?;
+                        if !v.is_finite() || !(0.0..=max).contains(&v) {
+                            return Err(InputError::new("--coef-value", text, legal));
+                        }
+                        energy::coef_code(dp, v)
+                    }
+                    (None, Some(text)) => energy::unit_coefficient(dp, parse_n(text, dp)?).unit.raw,
+                    (None, None) => {
+                        let n = (dp.config.n_max as u64) << dp.config.n_frac;
+                        energy::unit_coefficient(dp, n).unit.raw
+                    }
+                };
+                CoefMode::Constant(raw)
+            }
+            other => return Err(InputError::new("--coef", other, "input or const")),
+        };
+        let options = RtlOptions {
+            coef,
+            ..RtlOptions::default()
+        };
+        options.validate(dp)?;
+        Ok(options)
+    }
+}

@@ -1,0 +1,307 @@
+//! Test vectors (SPEC §7): inputs, every stage's value and the output, from the bit-accurate
+//! model, one vector per line in hex.
+//!
+//! Line 1 names the format and the full configuration:
+//! `# schlick-rtl-vectors v1 hash=… bits=… form=… n_min=… n_max=… n_frac_bits=… overrides=…
+//! latency=… count=… columns=name:format,…`; then one line per vector, the columns in that
+//! order, lower-case hex without prefix, separated by one space. The same configuration and
+//! selection give a byte-identical file.
+
+use crate::contract::{self, Input};
+use crate::datapath::{Datapath, Format, Signal};
+use crate::energy;
+use crate::error::InputError;
+use crate::rtl::RtlOptions;
+use rayon::prelude::*;
+use std::io::Write;
+use std::path::Path;
+
+/// Widest W for which every c code may be enumerated.
+pub const MAX_EXHAUSTIVE_BITS: u32 = 20;
+/// Most vectors an exhaustive default n list may produce before it falls back to the hard
+/// exponents.
+const EXHAUSTIVE_DEFAULT_LIMIT: u64 = 1 << 20;
+
+/// One column of a vectors file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Column {
+    /// `c`, `n`, `coef`, or the register name `<stage>_<signal>`.
+    pub name: String,
+    /// The model signal, for stage columns.
+    pub signal: Option<Signal>,
+    /// The 0-based stage that registers it, for stage columns.
+    pub stage: Option<usize>,
+    /// Its format.
+    pub format: Format,
+}
+
+/// The columns of a datapath's vectors: the three inputs, then every registered signal in
+/// pipeline order (the output last).
+pub fn columns(dp: &Datapath) -> Vec<Column> {
+    let mut cols = vec![
+        Column {
+            name: "c".into(),
+            signal: None,
+            stage: None,
+            format: dp.c,
+        },
+        Column {
+            name: "n".into(),
+            signal: None,
+            stage: None,
+            format: dp.n,
+        },
+        Column {
+            name: "coef".into(),
+            signal: None,
+            stage: None,
+            format: dp.coef,
+        },
+    ];
+    for (name, signal, format, stage) in crate::rtl::registers(dp) {
+        cols.push(Column {
+            name,
+            signal: Some(signal),
+            stage: Some(stage),
+            format,
+        });
+    }
+    cols
+}
+
+/// Which inputs a vectors file holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Selection {
+    /// Every c code for each exponent code in the list, with the unit's coefficient of that n.
+    Exhaustive {
+        /// Raw exponent codes.
+        ns: Vec<u64>,
+    },
+    /// The hard cases and `count` random inputs from `contract::random_inputs`.
+    Random {
+        /// How many random inputs.
+        count: u64,
+        /// Seed.
+        seed: u64,
+    },
+    /// The hard cases of SPEC §6 (`contract::hard_cases`).
+    Hard,
+}
+
+/// The default exponent list of an exhaustive run: every n when that stays below 2^20
+/// vectors, otherwise n_min, 2, n_max/2, n_max − 1 and n_max.
+pub fn default_exhaustive_ns(dp: &Datapath) -> Vec<u64> {
+    let cfg = &dp.config;
+    let codes = (1u64 << cfg.bits) + 1;
+    let step = 1u64 << cfg.n_frac;
+    let lo = (cfg.n_min as u64) << cfg.n_frac;
+    let hi = (cfg.n_max as u64) << cfg.n_frac;
+    let count = (hi - lo) / step + 1;
+    if codes * count <= EXHAUSTIVE_DEFAULT_LIMIT {
+        return (lo..=hi).step_by(step as usize).collect();
+    }
+    let mut ns: Vec<u64> = [cfg.n_min, 2, cfg.n_max / 2, cfg.n_max - 1, cfg.n_max]
+        .iter()
+        .map(|&n| ((n as u64) << cfg.n_frac).clamp(lo, hi))
+        .collect();
+    ns.sort_unstable();
+    ns.dedup();
+    ns
+}
+
+/// The inputs of a selection. Exhaustive selections need W ≤ 20.
+pub fn inputs(dp: &Datapath, selection: &Selection) -> Result<Vec<Input>, InputError> {
+    match selection {
+        Selection::Hard => Ok(contract::hard_cases(dp)),
+        Selection::Random { count, seed } => {
+            let mut all = contract::hard_cases(dp);
+            all.extend(contract::random_inputs(dp, *count, *seed));
+            Ok(all)
+        }
+        Selection::Exhaustive { ns } => {
+            if dp.config.bits > MAX_EXHAUSTIVE_BITS {
+                return Err(InputError::new(
+                    "--exhaustive --bits",
+                    dp.config.bits,
+                    format!("6..={MAX_EXHAUSTIVE_BITS} (use --random K or --hard above)"),
+                ));
+            }
+            let one = 1u64 << dp.config.bits;
+            let mut all = Vec::with_capacity(ns.len() * (one as usize + 1));
+            for &n in ns {
+                let coef = energy::unit_coefficient(dp, n).unit.raw;
+                all.extend((0..=one).map(|c| Input { c, n, coef }));
+            }
+            Ok(all)
+        }
+    }
+}
+
+/// Applies the design's constants to inputs: a constant coefficient or exponent replaces the
+/// input's own, and a design without the coefficient multiplier sees coef = 1.0.
+pub fn apply_options(dp: &Datapath, options: &RtlOptions, inputs: &mut [Input]) {
+    for input in inputs {
+        input.coef = options.effective_coef(dp, input.coef);
+        input.n = options.effective_n(input.n);
+    }
+}
+
+/// The header line (without newline).
+pub fn header(dp: &Datapath, count: usize) -> String {
+    let cfg = &dp.config;
+    let ov = serde_json::to_string(&cfg.overrides).expect("overrides serialize");
+    let cols: Vec<String> = columns(dp)
+        .iter()
+        .map(|c| format!("{}:{}", c.name, c.format.notation()))
+        .collect();
+    format!(
+        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} latency={} count={} columns={}",
+        dp.hash,
+        cfg.bits,
+        cfg.form.name(),
+        cfg.n_min,
+        cfg.n_max,
+        cfg.n_frac,
+        ov,
+        dp.latency(),
+        count,
+        cols.join(",")
+    )
+}
+
+/// A model value that does not fit its own format: the range analysis is wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RangeViolation {
+    /// Vector index.
+    pub index: usize,
+    /// Column name.
+    pub column: String,
+    /// The value (hex).
+    pub value: String,
+}
+
+impl std::fmt::Display for RangeViolation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "vector {}: model value 0x{} of {} exceeds its format",
+            self.index, self.value, self.column
+        )
+    }
+}
+
+/// The values of one vector, column by column.
+pub fn row(dp: &Datapath, input: Input) -> Vec<u128> {
+    let trace = crate::model::evaluate(dp, input.c, input.n, input.coef);
+    let mut out = vec![input.c as u128, input.n as u128, input.coef as u128];
+    out.extend(dp.signals().map(|s| trace.get(s.signal)));
+    out
+}
+
+/// Renders one vector line (with newline), checking that every value fits its column.
+fn line(dp: &Datapath, cols: &[Column], index: usize, input: Input) -> Result<String, RangeViolation> {
+    let values = row(dp, input);
+    let mut text = String::with_capacity(values.len() * 12);
+    for (i, (v, col)) in values.iter().zip(cols).enumerate() {
+        if *v > col.format.max_raw() {
+            return Err(RangeViolation {
+                index,
+                column: col.name.clone(),
+                value: format!("{v:x}"),
+            });
+        }
+        if i > 0 {
+            text.push(' ');
+        }
+        use std::fmt::Write as _;
+        let _ = write!(text, "{v:x}");
+    }
+    text.push('\n');
+    Ok(text)
+}
+
+/// Writes the whole vectors text (header and lines) to `out`; lines are computed in parallel,
+/// written in order.
+pub fn write_to(dp: &Datapath, inputs: &[Input], out: &mut impl Write) -> Result<(), VectorsError> {
+    let cols = columns(dp);
+    writeln!(out, "{}", header(dp, inputs.len()))?;
+    for (chunk_index, chunk) in inputs.chunks(1 << 16).enumerate() {
+        let base = chunk_index << 16;
+        let lines: Result<Vec<String>, RangeViolation> = chunk
+            .par_iter()
+            .enumerate()
+            .map(|(i, &input)| line(dp, &cols, base + i, input))
+            .collect();
+        for l in lines.map_err(VectorsError::Range)? {
+            out.write_all(l.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+/// A failure writing vectors.
+#[derive(Debug)]
+pub enum VectorsError {
+    /// A model value outside its format.
+    Range(RangeViolation),
+    /// I/O.
+    Io(std::io::Error),
+}
+
+impl std::fmt::Display for VectorsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            VectorsError::Range(r) => write!(f, "range analysis violated: {r}"),
+            VectorsError::Io(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for VectorsError {}
+
+impl From<std::io::Error> for VectorsError {
+    fn from(e: std::io::Error) -> Self {
+        VectorsError::Io(e)
+    }
+}
+
+/// Writes a vectors file atomically: to a temporary file in the same directory, then renamed.
+pub fn write_file(dp: &Datapath, inputs: &[Input], path: &Path) -> Result<(), VectorsError> {
+    write_atomic(path, |w| write_to(dp, inputs, w))
+}
+
+/// Writes `path` through `fill` into a temporary file beside it, renamed into place only when
+/// `fill` succeeds: no half-written output.
+pub fn write_atomic<E: From<std::io::Error>>(
+    path: &Path,
+    fill: impl FnOnce(&mut std::io::BufWriter<&mut std::fs::File>) -> Result<(), E>,
+) -> Result<(), E> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir)?;
+    let mut tmp = tempfile::NamedTempFile::new_in(&dir)?;
+    {
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+        fill(&mut w)?;
+        w.flush()?;
+    }
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// Reads a vectors file back: the header line and the values of each line.
+pub fn read(path: &Path) -> std::io::Result<(String, Vec<Vec<u128>>)> {
+    let text = std::fs::read_to_string(path)?;
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default().to_string();
+    let rows = lines
+        .map(|l| {
+            l.split_whitespace()
+                .map(|t| u128::from_str_radix(t, 16).unwrap_or(u128::MAX))
+                .collect()
+        })
+        .collect();
+    Ok((header, rows))
+}
