@@ -8,12 +8,15 @@
 
 pub mod cli;
 pub mod contract;
+pub mod cosim;
 pub mod datapath;
 pub mod energy;
 pub mod error;
 pub mod model;
 pub mod quadrature;
 pub mod reference;
+pub mod rtl;
+pub mod vectors;
 pub mod scene;
 pub mod baselines;
 pub mod plots;

@@ -6,6 +6,11 @@ mod common;
 mod eval;
 mod sweep;
 mod render;
+#[path = "gen.rs"]
+mod gen_cmd;
+mod vectors;
+mod cosim;
+mod rtlargs;
 
 use crate::error::InputError;
 use clap::{Parser, Subcommand};
@@ -31,6 +36,12 @@ enum Command {
     Sweep(sweep::Args),
     /// Render a scene with the exact lobe, the model and the RTL; images, heat-map, summary.
     Render(render::Args),
+    /// Write the Verilog, a vectors file and a JSON manifest of one configuration.
+    Gen(gen_cmd::Args),
+    /// Write test vectors with every stage value, from the model.
+    Vectors(vectors::Args),
+    /// Co-simulate the generated RTL against the model (Verilator or Icarus).
+    Cosim(cosim::Args),
 }
 
 /// A failure of a subcommand: bad input (exit 2) or anything else (exit 1).
@@ -86,6 +97,9 @@ pub fn run() -> i32 {
         Command::Check(args) => check::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Render(args) => render::run(args),
+        Command::Gen(args) => gen_cmd::run(args),
+        Command::Vectors(args) => vectors::run(args),
+        Command::Cosim(args) => cosim::run(args),
     };
     match result {
         Ok(code) => code,
