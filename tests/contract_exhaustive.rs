@@ -87,3 +87,13 @@ fn random_above_16_with_hard_cases() {
         }
     }
 }
+
+#[test]
+fn ten_million_random_inputs_at_w32() {
+    // SPEC §4 above W = 16: at least 10⁷ random inputs plus all the hard cases.
+    let dp = Datapath::new(&Config::new(32, Form::Integral).unwrap()).unwrap();
+    let report = contract::check_random(&dp, 10_000_000, 7, &contract::model_eval);
+    assert!(report.errors.inputs >= 10_000_000);
+    assert_eq!(report.errors.failures, 0, "{:?}", report.errors.worst);
+    assert!(report.passed);
+}
