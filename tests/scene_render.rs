@@ -74,6 +74,7 @@ fn options(bits: &[u32], evals: &[Evaluation]) -> RenderOptions {
         evals: evals.iter().copied().collect::<BTreeSet<_>>(),
         crop: None,
         simulator: Simulator::Verilator,
+        specialize: true,
     }
 }
 

@@ -27,6 +27,10 @@ pub struct Args {
     /// Simulator for the RTL evaluation: verilator or icarus.
     #[arg(long, value_name = "SIM", default_value = "verilator")]
     sim: String,
+    /// Keep the general unit (coefficient and n as inputs) instead of specializing it to the
+    /// scene's materials and effects.
+    #[arg(long)]
+    no_specialize: bool,
 }
 
 fn parse_bits(text: &str) -> Result<Vec<u32>, InputError> {
@@ -90,6 +94,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         evals: parse_evals(&args.eval)?,
         crop: args.crop.as_deref().map(parse_crop).transpose()?,
         simulator,
+        specialize: !args.no_specialize,
     };
     let name = args.scene.to_string_lossy().into_owned();
     let text = std::fs::read_to_string(&args.scene)

@@ -41,6 +41,8 @@ pub struct RenderOptions {
     pub crop: Option<[u32; 4]>,
     /// Simulator for the RTL evaluation.
     pub simulator: Simulator,
+    /// Specialize the unit to the scene (default); `false` keeps the general design.
+    pub specialize: bool,
 }
 
 /// Why a render failed.
@@ -177,18 +179,45 @@ pub struct Rendered {
     pub files: Vec<(PathBuf, Vec<u8>)>,
 }
 
+impl Simulator {
+    fn cosim(self) -> crate::cosim::Simulator {
+        match self {
+            Simulator::Verilator => crate::cosim::Simulator::Verilator,
+            Simulator::Icarus => crate::cosim::Simulator::Icarus,
+        }
+    }
+}
+
+/// The generator's options for the design specialized to the scene.
+pub fn rtl_options(spec: &Specialization) -> crate::rtl::RtlOptions {
+    crate::rtl::RtlOptions {
+        coef: match spec.constant_coef {
+            Some(raw) if spec.normalize => crate::rtl::CoefMode::Constant(raw),
+            _ => crate::rtl::CoefMode::Input,
+        },
+        constant_n: spec.constant_n,
+        normalize: spec.normalize,
+    }
+}
+
 /// The RTL outputs for `inputs`, through the co-simulation of the design specialized to the
-/// scene.
+/// scene. A missing simulator or a bad option is bad input (exit 2); anything else exit 1.
 fn rtl_outputs(
     setup: &UnitSetup,
     inputs: &[crate::contract::Input],
     simulator: Simulator,
-) -> Result<Vec<u128>, String> {
-    let _ = (setup, inputs, simulator);
-    Err(
-        "the RTL evaluation needs the generator and co-simulation (issue 3), not yet in this build"
-            .into(),
+) -> Result<Vec<u128>, RenderError> {
+    use crate::cosim::{CosimError, simulate_outputs};
+    simulate_outputs(
+        &setup.dp,
+        &rtl_options(&setup.spec),
+        inputs,
+        simulator.cosim(),
     )
+    .map_err(|e| match e {
+        CosimError::MissingSimulator(e) | CosimError::Input(e) => RenderError::Input(e),
+        other => RenderError::Rtl(other.to_string()),
+    })
 }
 
 /// Renders a scene: every requested evaluation at every width, the heat-map, the strip and
@@ -212,8 +241,15 @@ pub fn render(
     // Build every datapath first: a bad width fails before any work.
     let setups: Vec<UnitSetup> = widths
         .iter()
-        .map(|&w| UnitSetup::new(scene, w))
-        .collect::<Result<_, _>>()?;
+        .map(|&w| {
+            let setup = UnitSetup::new(scene, w)?;
+            if options.specialize {
+                Ok(setup)
+            } else {
+                setup.general()
+            }
+        })
+        .collect::<Result<_, InputError>>()?;
     let crop = options
         .crop
         .or(scene.strip.as_ref().map(|s| s.crop))
@@ -281,8 +317,7 @@ pub fn render(
             push("model.png", model_png.clone(), &mut written);
         }
         if options.evals.contains(&Evaluation::Rtl) && !vectors.inputs.is_empty() {
-            let out =
-                rtl_outputs(setup, &vectors.inputs, options.simulator).map_err(RenderError::Rtl)?;
+            let out = rtl_outputs(setup, &vectors.inputs, options.simulator)?;
             if out.len() != vectors.inputs.len() {
                 return Err(RenderError::Rtl(format!(
                     "the simulator returned {} outputs for {} vectors",
@@ -302,6 +337,19 @@ pub fn render(
                 png_identical: rtl_png == model_png,
             });
             push("rtl.png", rtl_png, &mut written);
+            // The design that made the image, with its manifest (what was left out).
+            let design = crate::rtl::generate(&setup.dp, &rtl_options(&setup.spec));
+            for (name, text) in &design.files {
+                push(
+                    &format!("rtl/{name}"),
+                    text.clone().into_bytes(),
+                    &mut written,
+                );
+            }
+            let mut manifest =
+                serde_json::to_vec_pretty(&design.manifest).expect("manifest serializes");
+            manifest.push(b'\n');
+            push("rtl/manifest.json", manifest, &mut written);
         } else if options.evals.contains(&Evaluation::Rtl) {
             // Nothing specular to simulate: the RTL image is the model image by construction.
             rtl = Some(RtlCheck {

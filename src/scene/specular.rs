@@ -149,6 +149,24 @@ impl UnitSetup {
         })
     }
 
+    /// The same unit without specialization: the general design (coefficient and n as
+    /// inputs, the multiplier kept), with unnormalized materials loading 1.0.
+    pub fn general(mut self) -> Result<Self, InputError> {
+        if (1u128 << self.dp.coef.frac_bits) > self.dp.coef.max_raw() {
+            return Err(InputError::new(
+                "unit.n_max",
+                self.dp.config.n_max,
+                "a range whose coefficient format holds 1.0 (needed by the general design)",
+            ));
+        }
+        self.spec = Specialization {
+            normalize: true,
+            constant_coef: None,
+            constant_n: None,
+        };
+        Ok(self)
+    }
+
     /// The UQ1.W code of a cosine, rounded to nearest.
     pub fn c_code(&self, c: f64) -> u64 {
         let one = 1u64 << self.dp.config.bits;
