@@ -11,8 +11,9 @@ echo
 echo "== accuracy contract and energy, exhaustive at W=16"
 $BIN check --bits 16 --exhaustive
 echo
-echo "== scenes: spheres n = 1, 10, 100, 1000 at W=12 (exact lobe and model), and a width strip"
-$BIN render scenes/spheres.toml --bits 12 --eval exact,model --out out/spheres
+echo "== scenes: spheres n = 1, 10, 100, 1000 at W=12: exact lobe, model, RTL in Verilator; a width strip"
+$BIN render scenes/spheres.toml --bits 12 --eval all --out out/spheres
 $BIN render scenes/spheres.toml --bits 6,8,10,12,16 --eval model --out out/strip
-echo "images: out/spheres/exact.png out/spheres/model.png, heat-map out/spheres/error_model_vs_exact.png,"
+echo "images: out/spheres/exact.png out/spheres/model.png out/spheres/rtl.png (identical to model.png),"
+echo "        heat-map out/spheres/error_model_vs_exact.png, the design out/spheres/rtl/,"
 echo "        summary out/spheres/summary.json, width strip out/strip/strip.png"
