@@ -225,6 +225,31 @@ pub fn require(sim: Simulator) -> Result<(), CosimError> {
     Ok(())
 }
 
+/// `program --version`'s first line (empty when it cannot run).
+fn tool_version(program: &str) -> String {
+    Command::new(program)
+        .arg("--version")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).lines().next().unwrap_or("").to_string())
+        .unwrap_or_default()
+}
+
+/// Keeps the Verilator runtime objects of a build for later builds (atomically renamed).
+fn save_runtime(obj: &Path, runtime: &Path, root: &Path) -> std::io::Result<()> {
+    let tmp = tempfile::Builder::new().prefix(".runtime-").tempdir_in(root)?;
+    for entry in std::fs::read_dir(obj)?.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        if name.starts_with("verilated") && (name.ends_with(".o") || name.ends_with(".d")) {
+            std::fs::copy(entry.path(), tmp.path().join(&name))?;
+        }
+    }
+    let path = tmp.keep();
+    if std::fs::rename(&path, runtime).is_err() {
+        let _ = std::fs::remove_dir_all(&path);
+    }
+    Ok(())
+}
+
 /// Words (32-bit) a signal of `width` bits takes in the testbench's vector layout.
 fn words(width: u32) -> u32 {
     if width <= 32 {
@@ -279,6 +304,7 @@ struct IcarusColumn {
 }
 
 struct IcarusStage {
+    index: usize,
     name: String,
     /// (register, format)
     regs: Vec<(String, String)>,
@@ -488,12 +514,39 @@ pub fn build_verilator(
         tmp.path().join("manifest.json"),
         serde_json::to_string_pretty(&design.manifest).expect("manifest serializes") + "\n",
     )?;
+    // Verilator's runtime objects (verilated.o, ...) depend only on the tool and the flags:
+    // reuse them from an earlier build so `make` compiles only this design and the testbench.
+    let runtime_key: String = {
+        let mut h = Sha256::new();
+        h.update(tool_version("verilator").as_bytes());
+        h.update(options.cxx_opt.as_bytes());
+        h.update([u8::from(trace)]);
+        h.finalize().iter().take(6).map(|b| format!("{b:02x}")).collect()
+    };
+    let runtime = options.build_dir.join(format!("runtime-{runtime_key}"));
+    let obj = tmp.path().join("obj");
+    std::fs::create_dir_all(&obj)?;
+    let mut make_args = Vec::new();
+    if let Ok(entries) = std::fs::read_dir(&runtime) {
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().to_string();
+            if std::fs::copy(entry.path(), obj.join(&name)).is_ok() && name.ends_with(".o") {
+                // `make --old-file`: keep it although the generated makefile is newer.
+                make_args.push("-MAKEFLAGS".to_string());
+                make_args.push(format!("--old-file={name}"));
+            }
+        }
+    }
     let start = Instant::now();
     let output = Command::new("verilator")
+        .args(&make_args)
         .args(&args)
         .current_dir(tmp.path())
         .output()?;
     let seconds = start.elapsed().as_secs_f64();
+    if output.status.success() && !runtime.is_dir() {
+        let _ = save_runtime(&obj, &runtime, &options.build_dir);
+    }
     if !output.status.success() {
         let mut log = String::from_utf8_lossy(&output.stdout).to_string();
         log.push_str(&String::from_utf8_lossy(&output.stderr));
@@ -767,6 +820,7 @@ fn icarus_tb(
         .iter()
         .enumerate()
         .map(|(i, st)| IcarusStage {
+            index: i + 1,
             name: st.name.clone(),
             regs: cols
                 .iter()

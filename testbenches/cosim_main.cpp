@@ -229,7 +229,9 @@ void run_shard(const Options& o, int index, Shard& sh, const char* trace_path, l
             bad[0] = false;
             if (valid) ++next;
         }
-        for (int k = 0; k < TB_LATENCY; ++k) {
+        // Fast path: everything matches. Otherwise re-check stage by stage to find and report.
+        const bool all_match = tb_check_all(t.get(), slot, data) == 0;
+        for (int k = 0; k < TB_LATENCY && !all_match; ++k) {
             const bool want = slot[k] >= 0;
             const bool got = tb_stage_valid(t.get(), k);
             int col = -2;

@@ -81,13 +81,13 @@ module cosim_tb;
             {{ loop.index0 }}: begin
                 got = dut.{{ s.name }}_valid;
                 if (got !== (j >= 0)) begin
-                    $display("MISMATCH at cycle %0d: stage {{ loop.index }} ({{ s.name }}) valid is %0d, expected %0d", cycle, got, j >= 0);
+                    $display("MISMATCH at cycle %0d: stage {{ s.index }} ({{ s.name }}) valid is %0d, expected %0d", cycle, got, j >= 0);
                     if (j >= 0) show_inputs(j);
                     stop = 1;
                 end
 {%- for r in s.regs %}
                 else if (j >= 0 && dut.{{ r.0 }} !== v_{{ r.0 }}[j]) begin
-                    $display("MISMATCH at vector %0d (cycle %0d): first differing stage {{ loop.index }} of %0d, {{ s.name }}", j, cycle, LAT);
+                    $display("MISMATCH at vector %0d (cycle %0d): first differing stage {{ s.index }} of %0d, {{ s.name }}", j, cycle, LAT);
                     show_inputs(j);
                     $display("  {{ r.0 }} ({{ r.1 }}): expected 0x%0h actual 0x%0h", v_{{ r.0 }}[j], dut.{{ r.0 }});
                     stop = 1;

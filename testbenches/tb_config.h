@@ -77,3 +77,25 @@ static inline void tb_read(TbModel* t, int col, uint32_t* o) {
 // The output port.
 static inline bool tb_out_valid(TbModel* t) { return t->out_valid != 0; }
 static inline void tb_read_out(TbModel* t, uint32_t* o) { tb_rd(t->out, o); }
+
+// Fast path: checks every stage's valid and registers and the output port in one pass.
+// Returns 0 when everything matches, else 1 (the caller re-checks stage by stage to report).
+static inline int tb_check_all(TbModel* t, const long* slot, const uint32_t* data) {
+    auto* r = t->rootp;
+    long s;
+    const uint32_t* v;
+{%- for s in stages %}
+    s = slot[{{ loop.index0 }}];
+    if ((r->{{ prefix }}{{ s.name }}_valid != 0) != (s >= 0)) return 1;
+    if (s >= 0) {
+        v = data + static_cast<size_t>(s) * TB_WORDS;
+{%- for r in s.regs %}
+        if (!tb_eq(r->{{ prefix }}{{ r.0 }}, v + {{ r.1 }})) return 1;
+{%- endfor %}
+    }
+{%- endfor %}
+    s = slot[TB_LATENCY - 1];
+    if ((t->out_valid != 0) != (s >= 0)) return 1;
+    if (s >= 0 && !tb_eq(t->out, data + static_cast<size_t>(s) * TB_WORDS + TB_COLUMN[TB_OUT_COLUMN].offset)) return 1;
+    return 0;
+}
