@@ -117,6 +117,8 @@ pub struct RtlCheck {
     pub vector_mismatches: u64,
     /// Whether the two PNG files are byte-identical.
     pub png_identical: bool,
+    /// The simulated design's options in words (what it keeps as ports or constants).
+    pub design: String,
 }
 
 /// Everything the summary says about one width.
@@ -335,6 +337,7 @@ pub fn render(
                 simulator: options.simulator,
                 vector_mismatches: mismatches as u64,
                 png_identical: rtl_png == model_png,
+                design: rtl_options(&setup.spec).describe(),
             });
             push("rtl.png", rtl_png, &mut written);
             // The design that made the image, with its manifest (what was left out).
@@ -356,6 +359,7 @@ pub fn render(
                 simulator: options.simulator,
                 vector_mismatches: 0,
                 png_identical: true,
+                design: "none: nothing specular to simulate".into(),
             });
             push("rtl.png", model_png.clone(), &mut written);
         }
