@@ -461,7 +461,7 @@ fn last_use(dp: &Datapath, options: &RtlOptions) -> std::collections::BTreeMap<S
             },
         );
     }
-    if options.has_coef_port() {
+    if options.normalize {
         uses.insert("coef".to_string(), idx("output"));
     }
     uses.insert("s".to_string(), idx("product"));
@@ -552,6 +552,12 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
         None => {
             ports.push(format!("input  wire [{}:0] n_in", dp.n.width() - 1));
             ops.now.insert("n".into(), Val::new("n_in", dp.n.width()));
+        }
+        Some(raw) if dp.config.form == Form::Integral => {
+            constants.push(format!(
+                "// n = {} (constant raw 0x{raw:x}): folded into the shift-and-add terms of stage 2",
+                dp.n.value(raw as u128)
+            ));
         }
         Some(raw) => {
             constants.push(format!(
