@@ -201,8 +201,11 @@ fn width_strip_puts_the_crop_side_by_side() {
         .unwrap();
     let png = png::Decoder::new(std::io::Cursor::new(strip.1.clone()));
     let reader = png.read_info().unwrap();
-    // Four panels (three widths and exact) of 20 px, five gaps of 4.
+    // Four panels (three widths and exact) of 20 px, five gaps of 4; two rows (images and
+    // their errors), each 12 px plus gaps and a label.
     assert_eq!(reader.info().width, 4 * 20 + 5 * 4);
+    let row = 12 + 2 * 4 + 5 * 3 + 2 * 4;
+    assert_eq!(reader.info().height, 2 * row);
     assert!(r.files.iter().any(|(p, _)| p.ends_with("w06/model.png")));
     // Coarser widths are further from exact.
     let e: Vec<f64> = r

@@ -203,10 +203,21 @@ pub fn strip(panels: &[(&Rgb8, String)], crop: [u32; 4], zoom: u32) -> Rgb8 {
     out
 }
 
+/// `top` above `bottom` (same width).
+pub fn stack(top: &Rgb8, bottom: &Rgb8) -> Rgb8 {
+    let mut data = top.data.clone();
+    data.extend_from_slice(&bottom.data);
+    Rgb8 {
+        width: top.width,
+        height: top.height + bottom.height,
+        data,
+    }
+}
+
 /// Pixel size of one label font dot.
 const LABEL_SCALE: u32 = 3;
 
-/// A 3×5 dot font for the labels the strip needs (digits, `W`, `=`, `exact`).
+/// A 3×5 dot font for the labels the strip needs (digits, `W`, `=`, `exact`, `err`).
 fn glyph(ch: char) -> [u8; 5] {
     match ch.to_ascii_uppercase() {
         '0' => [7, 5, 5, 5, 7],
@@ -226,6 +237,7 @@ fn glyph(ch: char) -> [u8; 5] {
         'A' => [2, 5, 7, 5, 5],
         'C' => [7, 4, 4, 4, 7],
         'T' => [7, 2, 2, 2, 2],
+        'R' => [6, 5, 6, 5, 5],
         _ => [0; 5],
     }
 }

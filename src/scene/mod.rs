@@ -20,6 +20,9 @@ use specular::{Evaluation, Specialization, UnitSetup, Vectors};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
+/// Full scale of the strip's error row, in 8-bit levels (larger differences saturate).
+pub const STRIP_ERROR_SCALE: u8 = 4;
+
 /// Which simulator runs the RTL.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -426,7 +429,19 @@ pub fn render(
         let panels: Vec<(&Rgb8, String)> =
             strip_panels.iter().map(|(i, l)| (i, l.clone())).collect();
         let zoom = scene.strip.as_ref().map_or(1, |s| s.zoom);
-        let strip = image::strip(&panels, crop, zoom);
+        // Below each panel its error against exact on one fixed scale, so widths compare.
+        let heats: Vec<(Rgb8, String)> = strip_panels
+            .iter()
+            .map(|(i, _)| {
+                let heat = image::heatmap(i, &exact, STRIP_ERROR_SCALE);
+                (heat, format!("ERR {STRIP_ERROR_SCALE}"))
+            })
+            .collect();
+        let heat_panels: Vec<(&Rgb8, String)> = heats.iter().map(|(i, l)| (i, l.clone())).collect();
+        let strip = image::stack(
+            &image::strip(&panels, crop, zoom),
+            &image::strip(&heat_panels, crop, zoom),
+        );
         files.push((PathBuf::from("strip.png"), strip.png()));
         strip_name = Some("strip.png".to_string());
     }
