@@ -343,6 +343,24 @@ pub struct ErrorBudget {
     pub total_ulps: f64,
 }
 
+/// Which of the datapath's products fit in 63 bits, so the model can form them in 64-bit
+/// arithmetic (the value is the same; only the speed differs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct NarrowProducts {
+    /// c·c.
+    pub square: bool,
+    /// n·u.
+    pub scale: bool,
+    /// m·y.
+    pub newton_mul: bool,
+    /// y·(2 − q).
+    pub newton_update: bool,
+    /// s·r.
+    pub product: bool,
+    /// coef·f.
+    pub output: bool,
+}
+
 /// The whole datapath: formats of every signal, the table, the stages, the latency.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Datapath {
@@ -396,6 +414,8 @@ pub struct Datapath {
     pub stages: Vec<Stage>,
     /// Whether every signal fits in 64 bits (see [`Datapath::signals_fit_u64`]).
     pub word64: bool,
+    /// Which products fit in 63 bits.
+    pub narrow: NarrowProducts,
     /// Hex SHA-256 prefix of everything above.
     pub hash: String,
 }
@@ -623,10 +643,21 @@ impl Datapath {
             budget,
             stages: Vec::new(),
             word64: false,
+            narrow: NarrowProducts::default(),
             hash: String::new(),
         };
         datapath.stages = datapath.build_stages();
         datapath.word64 = datapath.compute_word64();
+        let fits = |width: u32| datapath.word64 && width <= 63;
+        let y_width = y.width().max(y0.width());
+        datapath.narrow = NarrowProducts {
+            square: fits(2 * c.width()),
+            scale: fits(n.width() + u.width()),
+            newton_mul: fits(m.width() + y_width),
+            newton_update: fits(y_width + q.width()),
+            product: fits(s.width() + r.width()),
+            output: fits(coef.width() + f.width()),
+        };
         datapath.hash = datapath.compute_hash();
         Ok(datapath)
     }

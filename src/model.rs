@@ -85,12 +85,18 @@ pub fn truncate(x: u128, from: u32, to: u32) -> u128 {
 trait Word: Copy {
     fn wide(self) -> u128;
     fn narrow(x: u128) -> Self;
+    /// Position of the leading one (the value is non-zero).
+    fn leading_one(self) -> u32;
 }
 
 impl Word for u64 {
     #[inline(always)]
     fn wide(self) -> u128 {
         self as u128
+    }
+    #[inline(always)]
+    fn leading_one(self) -> u32 {
+        63 - self.leading_zeros()
     }
     #[inline(always)]
     fn narrow(x: u128) -> Self {
@@ -106,6 +112,38 @@ impl Word for u128 {
     #[inline(always)]
     fn narrow(x: u128) -> Self {
         x
+    }
+    #[inline(always)]
+    fn leading_one(self) -> u32 {
+        127 - self.leading_zeros()
+    }
+}
+
+/// x·y moved from `from` to `to` fraction bits, rounding to nearest or truncating. When the
+/// datapath says the product fits in 63 bits it is formed in 64-bit arithmetic: same value,
+/// fewer instructions.
+#[inline(always)]
+fn product<T: Word>(x: T, y: T, from: u32, to: u32, narrow: bool, nearest: bool) -> u128 {
+    if narrow {
+        let p = (x.wide() as u64) * (y.wide() as u64);
+        let v = if to >= from {
+            p << (to - from)
+        } else {
+            let shift = from - to;
+            if nearest {
+                (p + (1u64 << (shift - 1))) >> shift
+            } else {
+                p >> shift
+            }
+        };
+        v as u128
+    } else {
+        let p = x.wide() * y.wide();
+        if nearest {
+            round_nearest(p, from, to)
+        } else {
+            truncate(p, from, to)
+        }
     }
 }
 
@@ -126,17 +164,20 @@ fn evaluate_in<T: Word>(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
     let w = dp.config.bits;
     let c = T::narrow(c as u128);
     let n = T::narrow(n as u128);
-    let mul = |x: T, y: T| x.wide() * y.wide();
+    let np = dp.narrow;
 
     // square: exact.
-    let s = T::narrow(mul(c, c));
+    let s = T::narrow(product(c, c, 0, 0, np.square, false));
     let u = T::narrow((1u128 << (2 * w)) - s.wide());
 
     // scale: one multiplier, rounded to G fraction bits.
-    let a = T::narrow(round_nearest(
-        mul(n, u),
+    let a = T::narrow(product(
+        n,
+        u,
         dp.u.frac_bits + dp.n.frac_bits,
         dp.a.frac_bits,
+        np.scale,
+        true,
     ));
 
     // shift_add_c: b = a + (c + c/4); c + c/4 = 5c at W+2 fraction bits, exact.
@@ -153,7 +194,7 @@ fn evaluate_in<T: Word>(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
     });
 
     // normalize: d ≥ 1, so its leading one is at or above the binary point.
-    let lead = 127 - d.wide().leading_zeros();
+    let lead = d.leading_one();
     let e = lead - df;
     let m = T::narrow(truncate(d.wide(), df + e, dp.m.frac_bits));
 
@@ -168,9 +209,9 @@ fn evaluate_in<T: Word>(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
     let mut y = y0;
     let mut y_frac = dp.y0.frac_bits;
     for k in 0..dp.newton_steps as usize {
-        let q = T::narrow(mul(m, y) >> y_frac);
+        let q = T::narrow(product(m, y, y_frac, 0, np.newton_mul, false));
         let two_minus_q = T::narrow((2u128 << p) - q.wide());
-        y = T::narrow(mul(y, two_minus_q) >> y_frac);
+        y = T::narrow(product(y, two_minus_q, y_frac, 0, np.newton_update, false));
         y_frac = p;
         q_trace[k] = q.wide();
         y_trace[k] = y.wide();
@@ -180,17 +221,23 @@ fn evaluate_in<T: Word>(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
     let r = T::narrow(y.wide() << (dp.max_exponent - e));
 
     // product: f = s·r, rounded to nearest.
-    let f = T::narrow(round_nearest(
-        mul(s, r),
+    let f = T::narrow(product(
+        s,
+        r,
         dp.s.frac_bits + dp.r.frac_bits,
         dp.f.frac_bits,
+        np.product,
+        true,
     ));
 
     // output: coef·f rounded to nearest, clamped at the format's maximum.
-    let full = round_nearest(
-        mul(T::narrow(coef as u128), f),
+    let full = product(
+        T::narrow(coef as u128),
+        f,
         dp.coef.frac_bits + dp.f.frac_bits,
         dp.out.frac_bits,
+        np.output,
+        true,
     );
     let max = dp.out.max_raw();
     Trace {
