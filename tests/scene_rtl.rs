@@ -90,7 +90,6 @@ fn tiny_scene_rtl_image_equals_model_image() {
 }
 
 #[test]
-#[ignore = "the generator's constant-n/constant-coef design does not build yet (issue 3)"]
 fn single_exponent_specialized_design_is_bit_exact() {
     // One material: n and the coefficient become constants of the design.
     let text = SCENE.replace("material = \"b\"", "material = \"a\"");
@@ -117,4 +116,25 @@ fn single_exponent_specialized_design_is_bit_exact() {
     let manifest: serde_json::Value =
         serde_json::from_slice(file(&r, "rtl/manifest.json")).unwrap();
     assert_eq!(manifest["constant_n"], 200);
+}
+
+#[test]
+fn unnormalized_scene_drops_the_coefficient_and_stays_bit_exact() {
+    let text = SCENE.replace("[unit]", "[effects]\nnormalization = false\n\n[unit]");
+    let scene = parse(&text).unwrap();
+    let r = render(&scene, "raw.toml", &all(true)).unwrap();
+    let w = &r.summary.widths[0];
+    assert!(!w.specialization.normalize);
+    assert_eq!(w.specialization.constant_n, None, "two exponents");
+    let rtl = w.rtl.as_ref().unwrap();
+    assert_eq!(rtl.vector_mismatches, 0);
+    assert_eq!(file(&r, "rtl.png"), file(&r, "model.png"));
+    let manifest: serde_json::Value =
+        serde_json::from_slice(file(&r, "rtl/manifest.json")).unwrap();
+    assert_eq!(manifest["normalize"], false);
+    let ports = manifest["ports"].to_string();
+    assert!(
+        ports.contains("n_in") && !ports.contains("coef_in"),
+        "{ports}"
+    );
 }
