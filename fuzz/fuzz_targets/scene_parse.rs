@@ -14,7 +14,10 @@ fuzz_target!(|data: &[u8]| {
             // Tracing cost grows with the image: keep each run short.
             if scene.image.width * scene.image.height <= 4096 && scene.objects.len() <= 16 {
                 let frame = geometry::trace(&scene);
-                assert_eq!(frame.base.len() as u32, scene.image.width * scene.image.height);
+                assert_eq!(
+                    frame.base.len() as u32,
+                    scene.image.width * scene.image.height
+                );
                 assert!(frame.samples.iter().all(|s| s.c > 0.0 && s.c <= 1.0));
                 if let Ok(setup) = specular::UnitSetup::new(&scene, 6) {
                     let vectors = specular::collect(&frame, &setup);
