@@ -161,7 +161,7 @@ fn constant_n_and_unnormalized_designs_match_the_model() {
                 ..RtlOptions::default()
             };
             let design = schlick_rtl::rtl::generate(&d, &rtl);
-            let top = &design.files.last().unwrap().1;
+            let top = schlick_rtl::rtl::strip_comments(&design.files.last().unwrap().1);
             assert!(!top.contains("n_in"), "the n port is removed");
             assert!(!top.contains("square_n"), "n is not carried");
             if !normalize {

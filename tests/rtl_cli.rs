@@ -55,7 +55,8 @@ fn gen_with_a_constant_coefficient_has_no_coef_port() {
         .unwrap();
     assert!(st.success());
     let top = std::fs::read_to_string(dir.path().join("schlick_unit.v")).unwrap();
-    assert!(!top.contains("coef_in"));
+    let code = schlick_rtl::rtl::strip_comments(&top);
+    assert!(!code.contains("coef_in"));
     assert!(top.contains("COEF_CONST"));
 }
 
