@@ -17,3 +17,7 @@ $BIN render scenes/spheres.toml --bits 6,8,10,12,16 --eval model --out out/strip
 echo "images: out/spheres/exact.png out/spheres/model.png out/spheres/rtl.png (identical to model.png),"
 echo "        heat-map out/spheres/error_model_vs_exact.png, the design out/spheres/rtl/,"
 echo "        summary out/spheres/summary.json, width strip out/strip/strip.png"
+echo
+echo "== RTL: generated Verilog, bit-exact cycle-accurate co-simulation on Verilator (every c code, W=16)"
+$BIN gen --bits 16 --out out/rtl16
+$BIN cosim --bits 16 --exhaustive --n 1,2,1000,1023
