@@ -130,7 +130,8 @@ pub struct CosimOptions {
     pub keep_going: bool,
     /// Root of the cached builds (`build/cosim` by default).
     pub build_dir: PathBuf,
-    /// C++ optimization of the Verilator build (`-O2` by default; tests use `-O1`).
+    /// C++ optimization of the Verilator build (`-O3` by default; tests use `-O1`/`-O0` to
+    /// build faster).
     pub cxx_opt: String,
 }
 
@@ -145,7 +146,7 @@ impl Default for CosimOptions {
             jobs: 1,
             keep_going: false,
             build_dir: default_build_dir(),
-            cxx_opt: "-O2".into(),
+            cxx_opt: "-O3".into(),
         }
     }
 }
@@ -230,13 +231,21 @@ fn tool_version(program: &str) -> String {
     Command::new(program)
         .arg("--version")
         .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).lines().next().unwrap_or("").to_string())
+        .map(|o| {
+            String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .next()
+                .unwrap_or("")
+                .to_string()
+        })
         .unwrap_or_default()
 }
 
 /// Keeps the Verilator runtime objects of a build for later builds (atomically renamed).
 fn save_runtime(obj: &Path, runtime: &Path, root: &Path) -> std::io::Result<()> {
-    let tmp = tempfile::Builder::new().prefix(".runtime-").tempdir_in(root)?;
+    let tmp = tempfile::Builder::new()
+        .prefix(".runtime-")
+        .tempdir_in(root)?;
     for entry in std::fs::read_dir(obj)?.flatten() {
         let name = entry.file_name().to_string_lossy().to_string();
         if name.starts_with("verilated") && (name.ends_with(".o") || name.ends_with(".d")) {
@@ -381,7 +390,10 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
     let drives: Vec<(String, u32)> = driven_ports(options)
         .iter()
         .map(|(port, col)| {
-            let c = tb_cols.iter().find(|c| c.name == *col).expect("input column");
+            let c = tb_cols
+                .iter()
+                .find(|c| c.name == *col)
+                .expect("input column");
             (port.to_string(), c.offset)
         })
         .collect();
@@ -471,7 +483,10 @@ pub fn build_verilator(
         "-j".into(),
         "2".into(),
         "-MAKEFLAGS".into(),
-        format!("OPT_FAST={} OPT_SLOW=-O0 OPT_GLOBAL={}", options.cxx_opt, options.cxx_opt),
+        format!(
+            "OPT_FAST={} OPT_SLOW=-O0 OPT_GLOBAL={}",
+            options.cxx_opt, options.cxx_opt
+        ),
         "-CFLAGS".into(),
         format!("-std=c++17 -DTB_TRACE={}", u8::from(trace)),
         "-LDFLAGS".into(),
@@ -493,7 +508,12 @@ pub fn build_verilator(
         hasher.update([0]);
     }
     hasher.update(args.join(" ").as_bytes());
-    let key: String = hasher.finalize().iter().take(6).map(|b| format!("{b:02x}")).collect();
+    let key: String = hasher
+        .finalize()
+        .iter()
+        .take(6)
+        .map(|b| format!("{b:02x}"))
+        .collect();
     let dir = options.build_dir.join(format!("{}-{key}", dp.hash));
     let binary = dir.join("obj").join("cosim_tb");
     if binary.is_file() {
@@ -521,7 +541,11 @@ pub fn build_verilator(
         h.update(tool_version("verilator").as_bytes());
         h.update(options.cxx_opt.as_bytes());
         h.update([u8::from(trace)]);
-        h.finalize().iter().take(6).map(|b| format!("{b:02x}")).collect()
+        h.finalize()
+            .iter()
+            .take(6)
+            .map(|b| format!("{b:02x}"))
+            .collect()
     };
     let runtime = options.build_dir.join(format!("runtime-{runtime_key}"));
     let obj = tmp.path().join("obj");
@@ -609,10 +633,8 @@ fn run_streaming(
         if line.starts_with(start) && t0.is_none() {
             t0 = Some(Instant::now());
         }
-        if line.starts_with(stop) {
-            if let Some(t) = t0 {
-                elapsed = Some(t.elapsed().as_secs_f64());
-            }
+        if let (true, Some(t)) = (line.starts_with(stop), t0) {
+            elapsed = Some(t.elapsed().as_secs_f64());
         }
         if echo && parse_summary(&line).is_none() {
             println!("{line}");
@@ -631,6 +653,7 @@ fn run_streaming(
     Ok((lines, elapsed, status.code().unwrap_or(-1)))
 }
 
+#[allow(clippy::too_many_arguments)]
 fn report_from(
     sim: Simulator,
     lines: Vec<String>,
@@ -704,7 +727,9 @@ fn cosim_file_with_outputs(
 ) -> Result<CosimReport, CosimError> {
     require(options.simulator)?;
     if !(0.0..1.0).contains(&options.bubbles) {
-        return Err(InputError::new("--bubbles", options.bubbles, "a probability in [0, 1)").into());
+        return Err(
+            InputError::new("--bubbles", options.bubbles, "a probability in [0, 1)").into(),
+        );
     }
     if !(0.0..1.0).contains(&options.stalls) {
         return Err(InputError::new("--stalls", options.stalls, "a probability in [0, 1)").into());

@@ -77,14 +77,18 @@ impl RtlOptions {
     /// Checks the options against the datapath: constants must fit their formats and lie in
     /// the legal range.
     pub fn validate(&self, dp: &Datapath) -> Result<(), crate::error::InputError> {
-        if let CoefMode::Constant(raw) = self.coef {
-            if raw as u128 > dp.coef.max_raw() {
-                return Err(crate::error::InputError::new(
-                    "--coef-value",
-                    raw,
-                    format!("a raw code in 0..={} ({})", dp.coef.max_raw(), dp.coef.notation()),
-                ));
-            }
+        if let CoefMode::Constant(raw) = self.coef
+            && raw as u128 > dp.coef.max_raw()
+        {
+            return Err(crate::error::InputError::new(
+                "--coef-value",
+                raw,
+                format!(
+                    "a raw code in 0..={} ({})",
+                    dp.coef.max_raw(),
+                    dp.coef.notation()
+                ),
+            ));
         }
         if let Some(n) = self.constant_n {
             let lo = (dp.config.n_min as u64) << dp.config.n_frac;
@@ -275,7 +279,12 @@ fn lit(value: u128, width: u32) -> String {
 
 /// `v` zero-extended to `width` bits (no-op when already that wide).
 fn zext(v: &Val, width: u32) -> String {
-    assert!(v.width <= width, "zext of {} ({}) to {width}", v.expr, v.width);
+    assert!(
+        v.width <= width,
+        "zext of {} ({}) to {width}",
+        v.expr,
+        v.width
+    );
     if v.width == width {
         v.expr.clone()
     } else {
@@ -406,6 +415,7 @@ impl Builder {
 
     /// `src` (with `from` fraction bits) moved to `to` fraction bits in a `width`-bit wire,
     /// rounding to nearest (add half, truncate: ties up) or truncating.
+    #[allow(clippy::too_many_arguments)]
     fn requant(
         &mut self,
         src: &Val,
@@ -467,10 +477,17 @@ fn last_use(dp: &Datapath, options: &RtlOptions) -> std::collections::BTreeMap<S
     uses.insert("s".to_string(), idx("product"));
     uses.insert("e".to_string(), idx("denormalize"));
     if dp.newton_steps > 0 {
-        uses.insert("m".to_string(), idx(&format!("newton{}_mul", dp.newton_steps)));
+        uses.insert(
+            "m".to_string(),
+            idx(&format!("newton{}_mul", dp.newton_steps)),
+        );
     }
     for k in 1..=dp.newton_steps {
-        let prev = if k == 1 { "y0".to_string() } else { format!("y{}", k - 1) };
+        let prev = if k == 1 {
+            "y0".to_string()
+        } else {
+            format!("y{}", k - 1)
+        };
         uses.insert(prev, idx(&format!("newton{k}_update")));
     }
     uses
@@ -571,7 +588,8 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     }
     if options.has_coef_port() {
         ports.push(format!("input  wire [{}:0] coef_in", dp.coef.width() - 1));
-        ops.now.insert("coef".into(), Val::new("coef_in", dp.coef.width()));
+        ops.now
+            .insert("coef".into(), Val::new("coef_in", dp.coef.width()));
     } else if let (true, CoefMode::Constant(raw)) = (options.normalize, options.coef) {
         constants.push(format!(
             "localparam [{}:0] COEF_CONST = {}; // coef = {} ({})",
@@ -644,7 +662,12 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                 let bf = dp.b.frac_bits;
                 // c + c/4 at W+2 fraction bits is 5c = (c << 2) + c: one adder, no multiplier.
                 let c4 = shl_const(&c, 2);
-                let c5 = b.add("shift_add_c_c5", &c4, &c, "c + (c >> 2) = 5c at W+2 fraction bits");
+                let c5 = b.add(
+                    "shift_add_c_c5",
+                    &c4,
+                    &c,
+                    "c + (c >> 2) = 5c at W+2 fraction bits",
+                );
                 let a_al = shl_const(&a, bf - dp.a.frac_bits);
                 let c5_al = shl_const(&c5, bf - (w + 2));
                 let sum = b.add("shift_add_c_sum", &a_al, &c5_al, "a + c + (c >> 2)");
@@ -659,7 +682,12 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                     Form::Integral => {
                         // b + b/4 = 5b at two more fraction bits.
                         let b4 = shl_const(&bv, 2);
-                        b.add("shift_add_d_sum", &b4, &bv, "b + (b >> 2) = 5b at 2 more fraction bits")
+                        b.add(
+                            "shift_add_d_sum",
+                            &b4,
+                            &bv,
+                            "b + (b >> 2) = 5b at 2 more fraction bits",
+                        )
                     }
                     Form::Printed => {
                         let n = match options.constant_n {
@@ -711,7 +739,13 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                 );
                 let mw = dp.m.width();
                 let m = if dw >= mw {
-                    b.fit(&norm.val(), dw - mw, "normalize_m_next", mw, "m = d >> e, truncated")
+                    b.fit(
+                        &norm.val(),
+                        dw - mw,
+                        "normalize_m_next",
+                        mw,
+                        "m = d >> e, truncated",
+                    )
                 } else {
                     let padded = shl_const(&norm.val(), mw - dw);
                     b.wire("normalize_m_next", &padded, "m = d >> e (exact)")
@@ -762,7 +796,13 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                     },
                     format!("{fin} << (max_exponent - e)"),
                 );
-                let r = b.fit(&wide.val(), 0, "denormalize_r_next", rw, "r = y * 2^-e (exact)");
+                let r = b.fit(
+                    &wide.val(),
+                    0,
+                    "denormalize_r_next",
+                    rw,
+                    "r = y * 2^-e (exact)",
+                );
                 produced.push(("r".into(), r));
             }
             "product" => {
@@ -811,7 +851,11 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                 };
                 let int_w = rounded.width - lo;
                 if int_w > ow {
-                    let src = if rounded.expr.chars().all(|ch| ch.is_alphanumeric() || ch == '_') {
+                    let src = if rounded
+                        .expr
+                        .chars()
+                        .all(|ch| ch.is_alphanumeric() || ch == '_')
+                    {
                         rounded.expr.clone()
                     } else {
                         b.wire("output_full", &rounded, "rounded product").expr
@@ -823,7 +867,10 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                     if lo > 0 {
                         pieces.push(Builder::net("output_out_unused_lo", lo));
                     }
-                    b.push(Op::Split { pieces, src }, "split: bits above the format, value, rounded-off bits");
+                    b.push(
+                        Op::Split { pieces, src },
+                        "split: bits above the format, value, rounded-off bits",
+                    );
                     let out = Builder::net("output_out_next", ow);
                     b.push(
                         Op::Saturate {
@@ -836,7 +883,13 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                     );
                     produced.push(("out".into(), out.val()));
                 } else {
-                    let out = b.fit(&rounded, lo, "output_out_next", ow, "out (cannot exceed its format)");
+                    let out = b.fit(
+                        &rounded,
+                        lo,
+                        "output_out_next",
+                        ow,
+                        "out (cannot exceed its format)",
+                    );
                     produced.push(("out".into(), out));
                 }
             }
@@ -844,7 +897,11 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                 if let Some(rest) = other.strip_prefix("newton") {
                     let (k, kind) = rest.split_once('_').expect("newtonK_kind");
                     let k: u32 = k.parse().expect("step number");
-                    let prev = if k == 1 { "y0".to_string() } else { format!("y{}", k - 1) };
+                    let prev = if k == 1 {
+                        "y0".to_string()
+                    } else {
+                        format!("y{}", k - 1)
+                    };
                     let prev_frac = if k == 1 { dp.y0.frac_bits } else { p };
                     let yp = get(&ops, &prev);
                     if kind == "mul" {
@@ -949,7 +1006,11 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     }
     let out_reg = "output_out".to_string();
 
-    let header = header_lines(dp, options, &format!("{TOP}: normalized modified Schlick lobe, fully pipelined"));
+    let header = header_lines(
+        dp,
+        options,
+        &format!("{TOP}: normalized modified Schlick lobe, fully pipelined"),
+    );
     let top_text = TopTemplate {
         header: &header,
         top: TOP,
@@ -977,13 +1038,25 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
             (format!("{iw}'b{pattern}"), lit(j as u128, dp.e_bits))
         })
         .collect();
-    let lzc_header = header_lines(dp, options, &format!("{lzc_module}: leading-zero count of d's integer part"));
+    let lzc_header = header_lines(
+        dp,
+        options,
+        &format!("{lzc_module}: leading-zero count of d's integer part"),
+    );
     let lzc_text = LzcTemplate {
         header: &lzc_header[..6],
         module: &lzc_module,
         in_width: iw,
-        in_range: Net { name: String::new(), width: iw }.range(),
-        out_range: Net { name: String::new(), width: dp.e_bits }.range(),
+        in_range: Net {
+            name: String::new(),
+            width: iw,
+        }
+        .range(),
+        out_range: Net {
+            name: String::new(),
+            width: dp.e_bits,
+        }
+        .range(),
         rows,
         default: lit(dp.max_exponent as u128, dp.e_bits),
     }
@@ -1001,16 +1074,32 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
             (
                 lit(i as u128, t),
                 lit(y as u128, dp.y0.width()),
-                format!("m in [{lo:.6}, {:.6}): y0 = {}", lo + 1.0 / dp.table.len() as f64, dp.y0.value(y as u128)),
+                format!(
+                    "m in [{lo:.6}, {:.6}): y0 = {}",
+                    lo + 1.0 / dp.table.len() as f64,
+                    dp.y0.value(y as u128)
+                ),
             )
         })
         .collect();
-    let rom_header = header_lines(dp, options, &format!("{rom_module}: reciprocal seed table, contents from datapath::reciprocal_table"));
+    let rom_header = header_lines(
+        dp,
+        options,
+        &format!("{rom_module}: reciprocal seed table, contents from datapath::reciprocal_table"),
+    );
     let rom_text = RomTemplate {
         header: &rom_header[..6],
         module: &rom_module,
-        index_range: Net { name: String::new(), width: t }.range(),
-        out_range: Net { name: String::new(), width: dp.y0.width() }.range(),
+        index_range: Net {
+            name: String::new(),
+            width: t,
+        }
+        .range(),
+        out_range: Net {
+            name: String::new(),
+            width: dp.y0.width(),
+        }
+        .range(),
         entries,
         entry_format: dp.y0.notation(),
     }
@@ -1053,10 +1142,19 @@ fn shift_add_constant(b: &mut Builder, n: u64, u: &Val, n_width: u32) -> Val {
         );
         acc = dst.val();
     }
-    b.wire("scale_prod", &acc, &format!("n*u for constant n = {n} by shift-and-add"))
+    b.wire(
+        "scale_prod",
+        &acc,
+        &format!("n*u for constant n = {n} by shift-and-add"),
+    )
 }
 
-fn manifest(dp: &Datapath, options: &RtlOptions, files: &[(String, String)], ports: &[String]) -> serde_json::Value {
+fn manifest(
+    dp: &Datapath,
+    options: &RtlOptions,
+    files: &[(String, String)],
+    ports: &[String],
+) -> serde_json::Value {
     let fmt = |f: Format| json!({"notation": f.notation(), "int_bits": f.int_bits, "frac_bits": f.frac_bits, "width": f.width()});
     let stages: Vec<_> = dp
         .stages
@@ -1079,7 +1177,9 @@ fn manifest(dp: &Datapath, options: &RtlOptions, files: &[(String, String)], por
     let coef_mode = match (options.normalize, options.coef) {
         (false, _) => json!({"mode": "none"}),
         (true, CoefMode::Input) => json!({"mode": "input"}),
-        (true, CoefMode::Constant(raw)) => json!({"mode": "constant", "raw": raw, "value": dp.coef.value(raw as u128)}),
+        (true, CoefMode::Constant(raw)) => {
+            json!({"mode": "constant", "raw": raw, "value": dp.coef.value(raw as u128)})
+        }
     };
     json!({
         "generator": "schlick-rtl",
@@ -1107,8 +1207,19 @@ fn manifest(dp: &Datapath, options: &RtlOptions, files: &[(String, String)], por
 
 /// The model output the RTL must produce for an input under these options (the coefficient
 /// and exponent the design actually uses).
-pub fn expected_trace(dp: &Datapath, options: &RtlOptions, c: u64, n: u64, coef: u64) -> crate::model::Trace {
-    crate::model::evaluate(dp, c, options.effective_n(n), options.effective_coef(dp, coef))
+pub fn expected_trace(
+    dp: &Datapath,
+    options: &RtlOptions,
+    c: u64,
+    n: u64,
+    coef: u64,
+) -> crate::model::Trace {
+    crate::model::evaluate(
+        dp,
+        c,
+        options.effective_n(n),
+        options.effective_coef(dp, coef),
+    )
 }
 
 /// Every registered model signal with its register name, in pipeline order.

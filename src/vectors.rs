@@ -199,7 +199,12 @@ pub fn row(dp: &Datapath, input: Input) -> Vec<u128> {
 }
 
 /// Renders one vector line (with newline), checking that every value fits its column.
-fn line(dp: &Datapath, cols: &[Column], index: usize, input: Input) -> Result<String, RangeViolation> {
+fn line(
+    dp: &Datapath,
+    cols: &[Column],
+    index: usize,
+    input: Input,
+) -> Result<String, RangeViolation> {
     let values = row(dp, input);
     let mut text = String::with_capacity(values.len() * 12);
     for (i, (v, col)) in values.iter().zip(cols).enumerate() {

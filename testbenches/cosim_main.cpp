@@ -217,9 +217,16 @@ void run_shard(const Options& o, int index, Shard& sh, const char* trace_path, l
         if (!o.keep_going && g_stop.load(std::memory_order_relaxed)) break;
         const bool ce = rng.next() >= stall_thr;
         const bool valid = next < hi && rng.next() >= bubble_thr;
-        // On bubbles and stalls the inputs carry another vector's values: they must be ignored.
-        const long drive = valid ? next : lo + static_cast<long>(rng.next() % static_cast<uint32_t>(n));
+        // On bubbles and stalls the inputs carry another (nearby, so cached) vector's values:
+        // they must be ignored.
+        long drive = next;
+        if (!valid) {
+            drive = next + static_cast<long>(rng.next() & 63u) - 32;
+            if (drive < lo) drive = lo;
+            if (drive >= hi) drive = hi - 1;
+        }
         tb_drive(t.get(), data + static_cast<size_t>(drive) * TB_WORDS);
+        __builtin_prefetch(data + static_cast<size_t>(next + 16) * TB_WORDS);
         t->in_valid = valid;
         t->ce = ce;
         tick();

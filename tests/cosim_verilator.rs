@@ -102,7 +102,13 @@ fn hard_cases_at_every_width_both_forms() {
         .filter_map(|&(w, form)| {
             let d = dp(w, form);
             let report = run(&d, &RtlOptions::default(), &contract::hard_cases(&d), &o);
-            (!report.ok()).then(|| format!("W={w} {form:?}: {}\n{}", report.summary(), report.lines.join("\n")))
+            (!report.ok()).then(|| {
+                format!(
+                    "W={w} {form:?}: {}\n{}",
+                    report.summary(),
+                    report.lines.join("\n")
+                )
+            })
         })
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -111,7 +117,14 @@ fn hard_cases_at_every_width_both_forms() {
 #[test]
 fn heavy_bubbles_and_stalls_keep_every_stage_exact() {
     let d = dp(10, Form::Integral);
-    let inputs = vectors::inputs(&d, &Selection::Random { count: 50_000, seed: 3 }).unwrap();
+    let inputs = vectors::inputs(
+        &d,
+        &Selection::Random {
+            count: 50_000,
+            seed: 3,
+        },
+    )
+    .unwrap();
     for (bubbles, stalls, seed) in [(0.5, 0.5, 11), (0.9, 0.0, 12), (0.0, 0.9, 13)] {
         let o = CosimOptions {
             bubbles,
@@ -121,7 +134,10 @@ fn heavy_bubbles_and_stalls_keep_every_stage_exact() {
         };
         let report = run(&d, &RtlOptions::default(), &inputs, &o);
         assert_all_pass(&d, &report, "bubbles/stalls");
-        assert!(report.cycles > inputs.len() as u64, "bubbles and stalls add cycles");
+        assert!(
+            report.cycles > inputs.len() as u64,
+            "bubbles and stalls add cycles"
+        );
     }
 }
 
@@ -144,7 +160,13 @@ fn constant_coefficient_design_matches_the_model() {
             coef: CoefMode::Constant(raw),
             ..RtlOptions::default()
         };
-        let inputs = vectors::inputs(&d, &Selection::Exhaustive { ns: vec![1, n, 1023] }).unwrap();
+        let inputs = vectors::inputs(
+            &d,
+            &Selection::Exhaustive {
+                ns: vec![1, n, 1023],
+            },
+        )
+        .unwrap();
         let report = run(&d, &rtl, &inputs, &opts());
         assert_all_pass(&d, &report, "constant coef");
     }
@@ -169,7 +191,11 @@ fn constant_n_and_unnormalized_designs_match_the_model() {
             }
             let inputs = vectors::inputs(&d, &Selection::Exhaustive { ns: vec![n] }).unwrap();
             let report = run(&d, &rtl, &inputs, &opts());
-            assert_all_pass(&d, &report, &format!("constant n={n} normalize={normalize}"));
+            assert_all_pass(
+                &d,
+                &report,
+                &format!("constant n={n} normalize={normalize}"),
+            );
         }
     }
 }
@@ -178,7 +204,8 @@ fn constant_n_and_unnormalized_designs_match_the_model() {
 fn simulate_outputs_returns_the_rtl_output_per_input() {
     let d = dp(9, Form::Integral);
     let inputs = contract::random_inputs(&d, 3000, 5);
-    let outs = cosim::simulate_outputs(&d, &RtlOptions::default(), &inputs, Simulator::Verilator).unwrap();
+    let outs =
+        cosim::simulate_outputs(&d, &RtlOptions::default(), &inputs, Simulator::Verilator).unwrap();
     assert_eq!(outs.len(), inputs.len());
     for (i, o) in inputs.iter().zip(&outs) {
         assert_eq!(*o, schlick_rtl::model::evaluate(&d, i.c, i.n, i.coef).out);
@@ -222,7 +249,10 @@ fn a_corrupted_vector_makes_the_run_fail_and_names_the_stage() {
         assert!(!report.ok(), "{col_name}: the corrupted vector must fail");
         assert_eq!(report.failed, 1);
         let text = report.lines.join("\n");
-        assert!(text.contains(&format!("MISMATCH at vector {index}")), "{text}");
+        assert!(
+            text.contains(&format!("MISMATCH at vector {index}")),
+            "{text}"
+        );
         assert!(text.contains(col_name), "{text}");
         assert!(report.lines.last().unwrap().ends_with("passed, 1 failed"));
     }
@@ -246,5 +276,8 @@ fn trace_dumps_the_failing_window() {
     let report = cosim::cosim_file(&d, &RtlOptions::default(), &path, &o, false).unwrap();
     assert!(!report.ok());
     let text = std::fs::read_to_string(&vcd).unwrap();
-    assert!(text.contains("$enddefinitions") && text.contains("shift_add_d_d"), "a VCD of the design");
+    assert!(
+        text.contains("$enddefinitions") && text.contains("shift_add_d_d"),
+        "a VCD of the design"
+    );
 }

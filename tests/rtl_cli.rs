@@ -25,7 +25,10 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
             .unwrap()
             .map(|e| {
                 let e = e.unwrap();
-                (e.file_name().to_string_lossy().to_string(), std::fs::read(e.path()).unwrap())
+                (
+                    e.file_name().to_string_lossy().to_string(),
+                    std::fs::read(e.path()).unwrap(),
+                )
             })
             .collect();
         files.sort();
@@ -35,7 +38,13 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
     let names: Vec<&str> = outputs[0].iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(
         names,
-        ["manifest.json", "schlick_unit.v", "schlick_unit_lzc.v", "schlick_unit_recip_rom.v", "vectors.txt"]
+        [
+            "manifest.json",
+            "schlick_unit.v",
+            "schlick_unit_lzc.v",
+            "schlick_unit_recip_rom.v",
+            "vectors.txt"
+        ]
     );
     let manifest: serde_json::Value = serde_json::from_slice(&outputs[0][0].1).unwrap();
     assert!(manifest["latency_cycles"].as_u64().unwrap() >= 11);
@@ -49,7 +58,16 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
 fn gen_with_a_constant_coefficient_has_no_coef_port() {
     let dir = tempfile::tempdir().unwrap();
     let st = bin()
-        .args(["gen", "--bits", "8", "--coef", "const", "--coef-value", "2.5", "--out"])
+        .args([
+            "gen",
+            "--bits",
+            "8",
+            "--coef",
+            "const",
+            "--coef-value",
+            "2.5",
+            "--out",
+        ])
         .arg(dir.path())
         .status()
         .unwrap();
@@ -67,7 +85,15 @@ fn vectors_are_byte_identical_and_hold_every_stage() {
     let b = dir.path().join("b.txt");
     for p in [&a, &b] {
         let st = bin()
-            .args(["vectors", "--bits", "8", "--exhaustive", "--n", "1,2,1023", "--out"])
+            .args([
+                "vectors",
+                "--bits",
+                "8",
+                "--exhaustive",
+                "--n",
+                "1,2,1023",
+                "--out",
+            ])
             .arg(p)
             .status()
             .unwrap();
@@ -97,23 +123,77 @@ fn one_line_exit_2(args: &[&str], path: Option<&str>, needle: &str) {
 
 #[test]
 fn bad_input_gets_one_line_and_exit_2() {
-    one_line_exit_2(&["cosim", "--bits", "12", "--hard"], Some("/nonexistent"), "--sim");
-    one_line_exit_2(&["cosim", "--bits", "12", "--sim", "icarus"], Some("/nonexistent"), "iverilog");
+    one_line_exit_2(
+        &["cosim", "--bits", "12", "--hard"],
+        Some("/nonexistent"),
+        "--sim",
+    );
+    one_line_exit_2(
+        &["cosim", "--bits", "12", "--sim", "icarus"],
+        Some("/nonexistent"),
+        "iverilog",
+    );
     one_line_exit_2(&["cosim", "--bits", "40"], None, "--bits");
-    one_line_exit_2(&["vectors", "--bits", "24", "--exhaustive", "--out", "/tmp/x"], None, "--exhaustive");
+    one_line_exit_2(
+        &["vectors", "--bits", "24", "--exhaustive", "--out", "/tmp/x"],
+        None,
+        "--exhaustive",
+    );
     one_line_exit_2(&["cosim", "--sim", "modelsim"], None, "--sim");
-    one_line_exit_2(&["gen", "--bits", "8", "--coef", "const", "--coef-value", "1e9", "--out", "/tmp/x"], None, "--coef-value");
-    one_line_exit_2(&["vectors", "--bits", "8", "--exhaustive", "--n", "0", "--out", "/tmp/x"], None, "--n");
+    one_line_exit_2(
+        &[
+            "gen",
+            "--bits",
+            "8",
+            "--coef",
+            "const",
+            "--coef-value",
+            "1e9",
+            "--out",
+            "/tmp/x",
+        ],
+        None,
+        "--coef-value",
+    );
+    one_line_exit_2(
+        &[
+            "vectors",
+            "--bits",
+            "8",
+            "--exhaustive",
+            "--n",
+            "0",
+            "--out",
+            "/tmp/x",
+        ],
+        None,
+        "--n",
+    );
 }
 
 #[test]
 fn cosim_command_ends_with_the_summary_line() {
     let out = bin()
-        .args(["cosim", "--bits", "8", "--exhaustive", "--n", "1,1023", "--jobs", "1", "--cxx-opt", "-O1"])
+        .args([
+            "cosim",
+            "--bits",
+            "8",
+            "--exhaustive",
+            "--n",
+            "1,1023",
+            "--jobs",
+            "1",
+            "--cxx-opt",
+            "-O1",
+        ])
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(text.lines().last().unwrap(), "514 passed, 0 failed");
     assert!(text.contains("vectors/s"));
 }

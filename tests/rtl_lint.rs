@@ -64,7 +64,12 @@ fn generation_is_deterministic_and_synthesizable_text_has_no_forbidden_construct
             for st in &d.stages {
                 assert!(top.contains(&format!("reg {}_valid;", st.name)));
                 for s in &st.signals {
-                    assert!(top.contains(&format!("{}_{};", st.name, s.name)), "{}_{}", st.name, s.name);
+                    assert!(
+                        top.contains(&format!("{}_{};", st.name, s.name)),
+                        "{}_{}",
+                        st.name,
+                        s.name
+                    );
                 }
             }
         }

@@ -43,7 +43,7 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     build_dir: Option<PathBuf>,
     /// C++ optimization flag of the Verilator build.
-    #[arg(long, default_value = "-O2", allow_hyphen_values = true)]
+    #[arg(long, default_value = "-O3", allow_hyphen_values = true)]
     cxx_opt: String,
 }
 
@@ -64,7 +64,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let options = args.coef.options(&dp)?;
     if !["-O0", "-O1", "-O2", "-O3", "-Os"].contains(&args.cxx_opt.as_str()) {
-        return Err(InputError::new("--cxx-opt", &args.cxx_opt, "-O0, -O1, -O2, -O3 or -Os").into());
+        return Err(
+            InputError::new("--cxx-opt", &args.cxx_opt, "-O0, -O1, -O2, -O3 or -Os").into(),
+        );
     }
     if args.trace.is_some() && sim != Simulator::Verilator {
         return Err(InputError::new("--trace", "given", "only with --sim verilator").into());
@@ -83,7 +85,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         trace: args.trace.clone(),
         jobs,
         keep_going: args.keep_going,
-        build_dir: args.build_dir.clone().unwrap_or_else(cosim::default_build_dir),
+        build_dir: args
+            .build_dir
+            .clone()
+            .unwrap_or_else(cosim::default_build_dir),
         cxx_opt: args.cxx_opt.clone(),
     };
     println!(
@@ -101,7 +106,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         None => {
             let selection = args.selection.selection(&dp)?;
             if let vectors::Selection::Exhaustive { ns } = &selection {
-                let shown: Vec<String> = ns.iter().map(|&n| format!("{}", dp.n.value(n as u128))).collect();
+                let shown: Vec<String> = ns
+                    .iter()
+                    .map(|&n| format!("{}", dp.n.value(n as u128)))
+                    .collect();
                 println!(
                     "vectors: every c code ({}) for n in {{{}}}",
                     (1u64 << dp.config.bits) + 1,

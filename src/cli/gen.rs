@@ -45,7 +45,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         "columns": vectors::columns(&dp).iter().map(|c| format!("{}:{}", c.name, c.format.notation())).collect::<Vec<_>>(),
     });
     let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes") + "\n";
-    vectors::write_atomic(&args.out.join("manifest.json"), |w| w.write_all(text.as_bytes()))?;
+    vectors::write_atomic(&args.out.join("manifest.json"), |w| {
+        w.write_all(text.as_bytes())
+    })?;
     println!(
         "W={} form={} hash={} latency={} cycles, {}-entry table, {} Newton step(s); {}",
         dp.config.bits,
@@ -57,7 +59,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         options.describe()
     );
     for (name, text) in &design.files {
-        println!("  {}  ({} lines)", args.out.join(name).display(), text.lines().count());
+        println!(
+            "  {}  ({} lines)",
+            args.out.join(name).display(),
+            text.lines().count()
+        );
     }
     println!(
         "  {}  ({} {} vectors)",
