@@ -107,10 +107,10 @@ fn series_of(rows: &[Row], design: &str, y: impl Fn(&Row) -> Option<f64>) -> Ser
 }
 
 fn nice(v: f64) -> String {
-    if v >= 10_000.0 {
+    if v.abs() < 1e-12 {
+        "0".into()
+    } else if v >= 10_000.0 {
         format!("{:.0}k", v / 1000.0)
-    } else if v >= 100.0 {
-        format!("{v:.0}")
     } else if v >= 10.0 {
         format!("{v:.0}")
     } else if v >= 1.0 {
@@ -145,7 +145,8 @@ where
             (lo.floor() - 0.05, hi.ceil() + 0.05)
         } else {
             let span = (hi - lo).max(1e-9);
-            (lo - 0.08 * span, hi + 0.12 * span)
+            let low = lo - 0.08 * span;
+            (if lo >= 0.0 { low.max(0.0) } else { low }, hi + 0.12 * span)
         }
     };
     let (x0, x1) = if panel.log_x {

@@ -77,6 +77,10 @@ pub struct SweepOptions {
     pub tool_limit: Duration,
     /// Show a progress bar (only ever on a terminal).
     pub progress: bool,
+    /// The designs to include (a subset of [`DESIGNS`]).
+    pub designs: Vec<String>,
+    /// Run nextpnr after Yosys (off: cell counts only, much faster).
+    pub place_and_route: bool,
 }
 
 impl SweepOptions {
@@ -94,8 +98,10 @@ impl SweepOptions {
             random_inputs: 10_000_000,
             seed: 1,
             sim_cycles: 200_000,
-            tool_limit: Duration::from_secs(3600),
+            tool_limit: Duration::from_secs(900),
             progress: true,
+            designs: DESIGNS.iter().map(|d| d.to_string()).collect(),
+            place_and_route: true,
         }
     }
 
@@ -540,11 +546,19 @@ pub struct Cost {
     pub sim_error: Option<String>,
     /// The design's Verilog digest.
     pub design_digest: String,
+    /// The time limit of each tool run, seconds (0 in results written before it was kept).
+    #[serde(default)]
+    pub tool_limit_s: u64,
 }
 
-/// The generated unit's Verilog, when the RTL generator is available.
-pub fn unit_design(_dp: &Datapath) -> Option<Design> {
-    None
+/// The generated unit's Verilog ([`crate::rtl::generate`] with its default options: the
+/// coefficient and n as input ports, normalized).
+pub fn unit_design(dp: &Datapath) -> Option<Design> {
+    let d = crate::rtl::generate(dp, &crate::rtl::RtlOptions::default());
+    Some(Design {
+        top: d.top,
+        files: d.files,
+    })
 }
 
 /// Measures one design (Yosys, nextpnr, Verilator) in `dir`.
@@ -556,6 +570,7 @@ pub fn measure_cost(
 ) -> Cost {
     let mut cost = Cost {
         design_digest: design.digest(),
+        tool_limit_s: options.tool_limit.as_secs(),
         ..Cost::default()
     };
     let synth_options = SynthOptions {
@@ -833,7 +848,11 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     let cache = out.join("cache");
     std::fs::create_dir_all(&cache).map_err(|e| format!("{}: {e}", cache.display()))?;
     let tools = if options.synth {
-        synth::tools()
+        let t = synth::tools();
+        synth::Tools {
+            nextpnr: t.nextpnr && options.place_and_route,
+            ..t
+        }
     } else {
         synth::Tools {
             yosys: false,
@@ -864,7 +883,11 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     for dp in &datapaths {
         let w = dp.config.bits;
         let mut row_costs = Vec::new();
-        for design in DESIGNS {
+        for design in DESIGNS
+            .iter()
+            .copied()
+            .filter(|d| options.designs.iter().any(|x| x == d))
+        {
             let source = match design {
                 "unit" => unit_design(dp),
                 "naive_divide" => Some(baselines::design(dp, Baseline::NaiveDivide)),
@@ -884,7 +907,26 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
                 &format!("{:?}", tools),
             ]);
             let path = cache.join(format!("cost-{design}-w{w}-{key}.json"));
-            if let Some(c) = load_cached::<Cost>(&path) {
+            // A cached tool failure (a crash) is retried; a measured result is kept, and so is a
+            // run stopped at a time limit at least as long as this run's.
+            let limit = options.tool_limit.as_secs();
+            let usable = |c: &Cost| {
+                let kept = |e: &Option<String>| {
+                    e.as_deref().is_none_or(|e| {
+                        e == "verilator not installed"
+                            || (e.contains(synth::TIMED_OUT) && c.tool_limit_s >= limit)
+                    })
+                };
+                let pnr_timeout = c
+                    .synth
+                    .as_ref()
+                    .and_then(|s| s.timing.as_ref())
+                    .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
+                kept(&c.synth_error)
+                    && kept(&c.sim_error)
+                    && (!pnr_timeout || c.tool_limit_s >= limit)
+            };
+            if let Some(c) = load_cached::<Cost>(&path).filter(usable) {
                 row_costs.push((design.to_string(), Some(c), true));
             } else {
                 row_costs.push((design.to_string(), None, false));
@@ -900,6 +942,8 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
         costs.push(row_costs);
     }
 
+    // The default width first: its headline comparisons are available earliest.
+    tasks.sort_by_key(|t| (t.bits != 16, t.bits));
     let bar = if options.progress && std::io::stderr().is_terminal() {
         let bar = indicatif::ProgressBar::new((datapaths.len() + tasks.len()) as u64);
         bar.set_style(
@@ -1105,7 +1149,9 @@ fn make_row(
                             notes.push(t.note.clone());
                         }
                     }
-                    None => notes.push("nextpnr-ice40 not installed: no Fmax".into()),
+                    None => notes.push(
+                        "no place and route (--no-pnr or nextpnr-ice40 missing): no Fmax".into(),
+                    ),
                 }
             }
             if let Some(e) = &c.synth_error {

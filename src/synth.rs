@@ -158,13 +158,25 @@ pub fn role(port: &Port) -> PortRole {
     }
 }
 
-/// Runs a command in `dir` with a time limit; returns (success, stdout + stderr, seconds).
+/// How a tool run ended.
+struct Outcome {
+    /// Exit status 0.
+    ok: bool,
+    /// Killed at the time limit.
+    timed_out: bool,
+    /// stdout + stderr.
+    log: String,
+    /// Wall-clock seconds.
+    seconds: f64,
+}
+
+/// Runs a command in `dir` with a time limit, its output going to `log`.
 fn run_logged(
     mut cmd: Command,
     dir: &Path,
     log: &Path,
     limit: Duration,
-) -> Result<(bool, String, f64), String> {
+) -> Result<Outcome, String> {
     let start = Instant::now();
     let log_file = std::fs::File::create(log).map_err(|e| format!("{}: {e}", log.display()))?;
     let err_file = log_file.try_clone().map_err(|e| e.to_string())?;
@@ -186,16 +198,20 @@ fn run_logged(
         }
         std::thread::sleep(Duration::from_millis(50));
     };
-    let text = std::fs::read_to_string(log).unwrap_or_default();
-    let seconds = start.elapsed().as_secs_f64();
-    match status {
-        Some(s) => Ok((s.success(), text, seconds)),
-        None => Err(format!(
-            "{program} did not finish within {} s (log: {})",
-            limit.as_secs(),
-            log.display()
-        )),
-    }
+    Ok(Outcome {
+        ok: status.is_some_and(|s| s.success()),
+        timed_out: status.is_none(),
+        log: std::fs::read_to_string(log).unwrap_or_default(),
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The marker of a tool run stopped at its time limit (such results are kept in the cache:
+/// rerunning with the same limit would only time out again).
+pub const TIMED_OUT: &str = "did not finish within";
+
+fn timed_out(tool: &str, limit: Duration) -> String {
+    format!("{tool} {TIMED_OUT} {} s (--tool-limit)", limit.as_secs())
 }
 
 /// The last line of a log that starts with `ERROR` (or its last non-empty line).
@@ -219,11 +235,11 @@ pub fn ports(design: &Design, dir: &Path) -> Result<Vec<Port>, String> {
     );
     let mut cmd = Command::new("yosys");
     cmd.args(["-q", "-p", &script]);
-    let (ok, log, _) = run_logged(cmd, dir, &dir.join("ports.log"), Duration::from_secs(600))?;
-    if !ok {
+    let run = run_logged(cmd, dir, &dir.join("ports.log"), Duration::from_secs(600))?;
+    if !run.ok {
         return Err(format!(
             "yosys could not read the design: {}",
-            error_line(&log)
+            error_line(&run.log)
         ));
     }
     let text = std::fs::read_to_string(dir.join("ports.json")).map_err(|e| e.to_string())?;
@@ -405,7 +421,8 @@ pub fn parse_logic_cells(log: &str) -> Option<u64> {
 /// The outcome of place and route.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Timing {
-    /// Whether the design (in its wrapper) was placed and routed on the HX8K.
+    /// Whether the design (in its wrapper) was placed and routed on the HX8K within the time
+    /// limit.
     pub fits: bool,
     /// Post-route Fmax in MHz (when it fits).
     pub fmax_mhz: Option<f64>,
@@ -469,10 +486,14 @@ pub fn synthesize(
     );
     let mut cmd = Command::new("yosys");
     cmd.args(["-q", "-p", &script]);
-    let (ok, log, yosys_seconds) = run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
-    if !ok {
-        return Err(format!("yosys failed: {}", error_line(&log)));
+    let run = run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
+    if run.timed_out {
+        return Err(timed_out("yosys", options.limit));
     }
+    if !run.ok {
+        return Err(format!("yosys failed: {}", error_line(&run.log)));
+    }
+    let yosys_seconds = run.seconds;
     let stat = std::fs::read_to_string(dir.join("stat.txt")).map_err(|e| e.to_string())?;
     let unit = parse_stat(&stat, &design.top).ok_or("no stat output from yosys")?;
     let total = parse_stat(&stat, "design hierarchy").unwrap_or_else(|| unit.clone());
@@ -523,9 +544,30 @@ fn place_and_route(
         "--asc",
         "wrap.asc",
     ]);
-    let (ok, log, seconds) = run_logged(cmd, dir, &dir.join("nextpnr.log"), options.limit)?;
+    let run = run_logged(cmd, dir, &dir.join("nextpnr.log"), options.limit)?;
+    let (log, seconds) = (run.log, run.seconds);
     let logic_cells = parse_logic_cells(&log);
-    if !ok {
+    if run.timed_out {
+        // Placement finished (its timing estimate is in the log) but routing did not.
+        let placed = parse_fmax(&log);
+        return Ok(Timing {
+            fits: false,
+            fmax_mhz: None,
+            logic_cells,
+            seconds,
+            note: format!(
+                "{}: not routed{}{}",
+                timed_out("nextpnr", options.limit),
+                logic_cells.map_or(String::new(), |lc| format!(
+                    " ({lc} of {HX8K_LOGIC_CELLS} logic cells placed)"
+                )),
+                placed.map_or(String::new(), |f| format!(
+                    "; post-placement estimate {f:.2} MHz"
+                )),
+            ),
+        });
+    }
+    if !run.ok {
         return Ok(Timing {
             fits: false,
             fmax_mhz: None,
@@ -570,6 +612,8 @@ pub fn verilator_bench(
     limit: Duration,
 ) -> Result<SimReport, String> {
     let sources = design.write_to(dir).map_err(|e| e.to_string())?;
+    // The model is run from `dir`: an absolute path keeps it found.
+    let dir = &dir.canonicalize().map_err(|e| e.to_string())?;
     std::fs::write(dir.join("bench.cpp"), harness(&design.top, ports))
         .map_err(|e| e.to_string())?;
     let obj = dir.join("obj_bench");
@@ -598,10 +642,14 @@ pub fn verilator_bench(
             .map(|p| p.file_name().unwrap_or_default().to_owned()),
     )
     .arg("bench.cpp");
-    let (ok, log, build_seconds) = run_logged(cmd, dir, &dir.join("verilator.log"), limit)?;
-    if !ok {
-        return Err(format!("verilator build failed: {}", error_line(&log)));
+    let run = run_logged(cmd, dir, &dir.join("verilator.log"), limit)?;
+    if run.timed_out {
+        return Err(timed_out("verilator", limit));
     }
+    if !run.ok {
+        return Err(format!("verilator build failed: {}", error_line(&run.log)));
+    }
+    let build_seconds = run.seconds;
     let out = Command::new(obj.join("bench"))
         .arg(cycles.to_string())
         .current_dir(dir)

@@ -25,6 +25,9 @@ pub struct Args {
     /// Also synthesize (Yosys), place and route (nextpnr-ice40 HX8K) and simulate (Verilator).
     #[arg(long)]
     synth: bool,
+    /// With --synth: Yosys cell counts only, no nextpnr (much faster; no Fmax).
+    #[arg(long)]
+    no_pnr: bool,
     /// Synthesis runs in parallel (1..=64).
     #[arg(long, value_name = "J", default_value_t = 1)]
     jobs: usize,
@@ -40,6 +43,16 @@ pub struct Args {
     /// Clock cycles of each Verilator throughput run (1000..=100000000).
     #[arg(long, value_name = "CYCLES", default_value_t = 200_000)]
     sim_cycles: u64,
+    /// Designs to include, comma-separated: unit, naive_divide, naive_square, multiplier.
+    #[arg(
+        long,
+        value_name = "LIST",
+        default_value = "unit,naive_divide,naive_square,multiplier"
+    )]
+    designs: String,
+    /// Time limit of each tool run in seconds (60..=86400); a run stopped there is reported.
+    #[arg(long, value_name = "SECONDS", default_value_t = 900)]
+    tool_limit: u64,
     /// Output directory (sweep.csv, sweep.json, report.md, plots, cache/).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -74,7 +87,27 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         )
         .into());
     }
+    if !(60..=86_400).contains(&args.tool_limit) {
+        return Err(InputError::new("--tool-limit", args.tool_limit, "60..=86400 seconds").into());
+    }
+    let legal = "a comma-separated subset of unit, naive_divide, naive_square, multiplier";
+    let designs: Vec<String> = args
+        .designs
+        .split(',')
+        .map(|d| d.trim().to_string())
+        .filter(|d| !d.is_empty())
+        .collect();
+    if designs.is_empty()
+        || designs
+            .iter()
+            .any(|d| !sweep::DESIGNS.contains(&d.as_str()))
+    {
+        return Err(InputError::new("--designs", &args.designs, legal).into());
+    }
     let mut options = SweepOptions::new(bits, args.out);
+    options.designs = designs;
+    options.place_and_route = !args.no_pnr;
+    options.tool_limit = std::time::Duration::from_secs(args.tool_limit);
     options.form = args.form;
     options.n_max = args.n_max;
     options.overrides = overrides;

@@ -1,0 +1,176 @@
+//! The sweep end to end at small widths without synthesis: the CSV/JSON schema, the report,
+//! the plots, resuming from the cache, and recomputing a changed configuration.
+
+use schlick_rtl::reference::Form;
+use schlick_rtl::sweep::{self, COLUMNS, SweepOptions};
+use std::path::Path;
+
+fn options(out: &Path) -> SweepOptions {
+    let mut o = SweepOptions::new(vec![6, 7], out);
+    o.progress = false;
+    o
+}
+
+fn csv_rows(out: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    // The only free-text column is the last one (note); split the rest on commas.
+    let rows = lines
+        .map(|l| {
+            let mut fields: Vec<String> = l.splitn(header.len(), ',').map(String::from).collect();
+            fields.resize(header.len(), String::new());
+            fields
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn schema_report_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path();
+    let summary = sweep::run(&options(out)).unwrap();
+    assert_eq!(summary.rows.len(), 2 * sweep::DESIGNS.len());
+
+    // CSV: header is exactly the documented columns (JSON-only from_cache excluded).
+    let (header, rows) = csv_rows(out);
+    let documented: Vec<&str> = COLUMNS
+        .iter()
+        .map(|c| c.0)
+        .filter(|&c| c != "from_cache")
+        .collect();
+    assert_eq!(header, documented);
+    assert_eq!(rows.len(), 8);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    for r in &rows {
+        assert!(["6", "7"].contains(&r[col("bits")].as_str()));
+        assert!(!r[col("latency_cycles")].is_empty());
+        match r[col("design")].as_str() {
+            "unit" => {
+                assert_eq!(r[col("failures")], "0", "the unit is faithful: {r:?}");
+                assert_eq!(r[col("accuracy_mode")], "exhaustive");
+                let rho_max: f64 = r[col("rho_unit_max")].parse().unwrap();
+                assert!(rho_max <= 1.0);
+                assert!(!r[col("rho_fit_max")].is_empty());
+                assert!(!r[col("model_evals_per_s")].is_empty());
+            }
+            "naive_divide" => {
+                let max: f64 = r[col("max_err_ulps")].parse().unwrap();
+                assert!(max <= 0.5 + 1e-9, "a divider rounds once: {max}");
+            }
+            "naive_square" => {
+                let fails: u64 = r[col("failures")].parse().unwrap();
+                assert!(fails > 0, "rounding c^2 first breaks the contract");
+            }
+            "multiplier" => assert!(r[col("max_err_ulps")].is_empty()),
+            other => panic!("unexpected design {other}"),
+        }
+        // No --synth: hardware columns are empty and the note says why.
+        assert!(r[col("luts")].is_empty());
+        assert!(r[col("note")].contains("--synth"));
+    }
+
+    // JSON: the same rows, documented columns, per-width details.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(json["schema"], sweep::SCHEMA);
+    assert_eq!(json["columns"].as_array().unwrap().len(), COLUMNS.len());
+    let jrows = json["rows"].as_array().unwrap();
+    assert_eq!(jrows.len(), 8);
+    for r in jrows {
+        for (name, _) in COLUMNS {
+            assert!(r.get(name).is_some(), "row lacks {name}");
+        }
+        assert_eq!(r["from_cache"], false);
+    }
+    let widths = json["widths"].as_array().unwrap();
+    assert_eq!(widths.len(), 2);
+    assert!(!widths[0]["lost_bits"].as_array().unwrap().is_empty());
+
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## The generated unit, per width"));
+    assert!(report.contains("Bits the naive square loses"));
+    if schlick_rtl::plots::ensure_font().is_ok() {
+        for f in ["error_bits.svg", "error_bits.png"] {
+            assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");
+        }
+    }
+    // No temporary files are left behind.
+    for entry in std::fs::read_dir(out).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.starts_with('.') && !name.contains("tmp"), "{name}");
+    }
+}
+
+#[test]
+fn resumes_from_cache_and_recomputes_a_changed_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path();
+    let first = sweep::run(&options(out)).unwrap();
+    assert_eq!(first.computed, 2);
+    assert!(first.from_cache.iter().all(|&c| !c));
+
+    let again = sweep::run(&options(out)).unwrap();
+    assert_eq!(again.computed, 0, "nothing changed, nothing recomputed");
+    assert!(again.from_cache.iter().all(|&c| c));
+    for (a, b) in again.rows.iter().zip(&first.rows) {
+        assert_eq!(
+            (a.bits, &a.design, &a.config_hash),
+            (b.bits, &b.design, &b.config_hash)
+        );
+        let close = |x: Option<f64>, y: Option<f64>| match (x, y) {
+            (Some(x), Some(y)) => (x - y).abs() <= 1e-12 * y.abs().max(1.0),
+            (None, None) => true,
+            _ => false,
+        };
+        assert!(
+            close(a.max_err_ulps, b.max_err_ulps),
+            "cached results are the results"
+        );
+        assert!(close(a.rho_unit_max, b.rho_unit_max));
+    }
+
+    // A changed configuration (another form) is recomputed...
+    let mut printed = options(out);
+    printed.form = Form::Printed;
+    let p = sweep::run(&printed).unwrap();
+    assert_eq!(p.computed, 2);
+    assert!(p.rows.iter().all(|r| r.form == "printed"));
+    assert_ne!(p.rows[0].config_hash, first.rows[0].config_hash);
+
+    // ... and so is a changed width rule (an override), but only for what it changes.
+    let mut overridden = options(out);
+    overridden.bits = vec![6];
+    overridden.overrides.set("scale_frac=12").unwrap();
+    let o = sweep::run(&overridden).unwrap();
+    assert_eq!(o.computed, 1);
+
+    // Back to the first configuration: served from the cache again.
+    let back = sweep::run(&options(out)).unwrap();
+    assert_eq!(back.computed, 0);
+}
+
+#[test]
+fn bad_widths_are_refused_with_their_range() {
+    let err = sweep::parse_bits("5..8").unwrap_err();
+    assert_eq!(err.field, "--bits");
+    assert!(err.legal.contains("6..=32"));
+    assert!(sweep::parse_bits("9..8").is_err());
+    assert!(sweep::parse_bits("x").is_err());
+    assert_eq!(sweep::parse_bits("6..8").unwrap(), vec![6, 7, 8]);
+    assert_eq!(sweep::parse_bits("8,6,6..=7").unwrap(), vec![6, 7, 8]);
+
+    let bin = env!("CARGO_BIN_EXE_schlick-rtl");
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(bin)
+        .args(["sweep", "--bits", "6..40", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("--bits"));
+    assert!(!dir.path().join("sweep.csv").exists());
+}
