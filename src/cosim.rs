@@ -124,7 +124,8 @@ pub struct CosimOptions {
     pub stalls: f64,
     /// Verilator: a VCD of the cycles before the first mismatch (a trace-enabled build).
     pub trace: Option<PathBuf>,
-    /// Verilator: independent models on this many threads, each on a contiguous share.
+    /// Verilator: independent models on this many threads, each on a contiguous share
+    /// (0: automatic, one per million vectors up to the number of cores).
     pub jobs: usize,
     /// Do not stop at the first mismatch.
     pub keep_going: bool,
@@ -744,7 +745,7 @@ fn cosim_file_with_outputs(
                 .args(["--seed", &options.seed.to_string()])
                 .args(["--bubbles", &options.bubbles.to_string()])
                 .args(["--stalls", &options.stalls.to_string()])
-                .args(["--jobs", &options.jobs.max(1).to_string()]);
+                .args(["--jobs", &options.jobs.to_string()]);
             if options.keep_going {
                 cmd.arg("--keep-going");
             }

@@ -10,7 +10,7 @@
 //
 // The vectors file is parsed once into memory; only the simulation loop is timed.
 //
-// usage: cosim_tb VECTORS [--seed S] [--bubbles P] [--stalls P] [--jobs J] [--keep-going]
+// usage: cosim_tb VECTORS [--seed S] [--bubbles P] [--stalls P] [--jobs J|0=auto] [--keep-going]
 //                         [--outputs FILE] [--trace FILE] [--window CYCLES]
 // exit: 0 all passed, 1 a mismatch, 2 bad usage or a malformed vectors file.
 
@@ -386,7 +386,9 @@ int main(int argc, char** argv) {
     }
     if (!o.vectors) die("usage: cosim_tb VECTORS [options]", "");
     if (o.bubbles < 0 || o.bubbles >= 1 || o.stalls < 0 || o.stalls >= 1) die("--bubbles/--stalls must be in [0, 1)", "");
-    if (o.jobs < 1) o.jobs = 1;
+    // --jobs 0: automatic, one thread per million vectors up to the number of cores (threads
+    // only pay off on long runs).
+    const bool auto_jobs = o.jobs < 1;
 #if !TB_TRACE
     if (o.trace) die("--trace needs a trace-enabled build", "");
 #endif
@@ -394,6 +396,11 @@ int main(int argc, char** argv) {
     load(o.vectors);
     if (o.outputs) g_outputs.assign(static_cast<size_t>(g_count) * TB_COLUMN[TB_OUT_COLUMN].words, 0);
     int jobs = o.jobs;
+    if (auto_jobs) {
+        jobs = static_cast<int>(g_count / 1000000);
+        const int cores = static_cast<int>(std::thread::hardware_concurrency());
+        if (jobs > cores) jobs = cores;
+    }
     if (jobs > g_count / 1024) jobs = static_cast<int>(g_count / 1024);
     if (jobs < 1) jobs = 1;
     std::vector<Shard> shards(static_cast<size_t>(jobs));

@@ -33,7 +33,8 @@ pub struct Args {
     /// Verilator: write a VCD of the cycles before the first mismatch to FILE.
     #[arg(long, value_name = "FILE")]
     trace: Option<PathBuf>,
-    /// Verilator: independent simulation threads (default: every core).
+    /// Verilator: independent simulation threads, each on a contiguous share of the vectors
+    /// (default 0: automatic, one per million vectors up to the number of cores).
     #[arg(long)]
     jobs: Option<usize>,
     /// Do not stop at the first mismatch.
@@ -71,11 +72,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     if args.trace.is_some() && sim != Simulator::Verilator {
         return Err(InputError::new("--trace", "given", "only with --sim verilator").into());
     }
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if jobs == 0 || jobs > 64 {
-        return Err(InputError::new("--jobs", jobs, "1..=64").into());
+    let jobs = args.jobs.unwrap_or(0);
+    if jobs > 64 {
+        return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());
     }
     let copts = CosimOptions {
         simulator: sim,
