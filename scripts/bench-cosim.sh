@@ -17,9 +17,9 @@ trap 'rm -rf "$DIR"' EXIT
 best() { # best vectors/s of REPS runs of: cosim ARGS...
   local b=0 v
   for _ in $(seq "$REPS"); do
-    v=$("$BIN" cosim "$@" | sed -n 's/^stats .*vectors_per_second=\([0-9.]*\).*/\1/p' | tail -1)
+    v=$("$BIN" cosim "$@" | sed -n 's/.* of simulation: \([0-9.e+]*\) vectors\/s.*/\1/p' | tail -1)
     v=${v:-0}
-    b=$(awk -v a="$b" -v c="$v" 'BEGIN{print (c>a)?c:a}')
+    b=$(awk -v a="$b" -v c="$v" 'BEGIN{printf "%.0f", (c+0>a+0)?c:a}')
   done
   echo "$b"
 }
