@@ -49,12 +49,13 @@ struct Rng {
     explicit Rng(uint64_t seed) : s(seed * 0x9E3779B97F4A7C15ull + 0x2545F4914F6CDD1Dull) {
         if (s == 0) s = 1;
     }
-    uint32_t next() {
+    uint64_t next64() {
         s ^= s << 13;
         s ^= s >> 7;
         s ^= s << 17;
-        return static_cast<uint32_t>(s >> 32);
+        return s * 0x2545F4914F6CDD1Dull;
     }
+    uint32_t next() { return static_cast<uint32_t>(next64() >> 32); }
 };
 
 struct Mismatch {
@@ -215,8 +216,9 @@ void run_shard(const Options& o, int index, Shard& sh, const char* trace_path, l
     long next = lo, done = 0;
     while (done < n) {
         if (!o.keep_going && g_stop.load(std::memory_order_relaxed)) break;
-        const bool ce = rng.next() >= stall_thr;
-        const bool valid = next < hi && rng.next() >= bubble_thr;
+        const uint64_t r = rng.next64();
+        const bool ce = static_cast<uint32_t>(r) >= stall_thr;
+        const bool valid = next < hi && static_cast<uint32_t>(r >> 32) >= bubble_thr;
         // On bubbles and stalls the inputs carry another (nearby, so cached) vector's values:
         // they must be ignored.
         long drive = next;
