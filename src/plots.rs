@@ -111,6 +111,8 @@ fn nice(v: f64) -> String {
         "0".into()
     } else if v >= 10_000.0 {
         format!("{:.0}k", v / 1000.0)
+    } else if v >= 1000.0 {
+        format!("{:.1}k", v / 1000.0)
     } else if v >= 10.0 {
         format!("{v:.0}")
     } else if v >= 1.0 {

@@ -1434,7 +1434,32 @@ fn headline(rows: &[Row], w: u32) -> String {
             )
         }
         None => {
-            md += "* Fmax ratio unit / multiplier: not measured (missing synthesis of one of them; see the notes).\n"
+            let why = [unit, mul]
+                .iter()
+                .flatten()
+                .filter(|r| r.fmax_mhz.is_none())
+                .map(|r| format!("{}: {}", r.design, r.note))
+                .collect::<Vec<_>>()
+                .join("; ");
+            md += &format!("* Fmax ratio unit / multiplier at W = {w}: no figure ({why}).\n");
+            // The widest width at which both were placed and routed.
+            let both = rows
+                .iter()
+                .filter(|r| r.design == "unit" && r.fmax_mhz.is_some())
+                .filter_map(|r| {
+                    Some((
+                        r.bits,
+                        r.fmax_mhz?,
+                        find(rows, r.bits, "multiplier")?.fmax_mhz?,
+                    ))
+                })
+                .max_by_key(|t| t.0);
+            if let Some((bw, fu, fm)) = both {
+                md += &format!(
+                    "* At W = {bw}, the widest width where both were placed: unit {fu:.1} MHz vs lone {bw}×{bw} multiplier {fm:.1} MHz, ratio **{:.2}** (goal ≥ 0.9).\n",
+                    fu / fm
+                );
+            }
         }
     }
     match ratio(l(unit), l(div)) {
