@@ -670,7 +670,17 @@ fn report_from(
         .rev()
         .find_map(|l| parse_summary(l))
         .ok_or_else(|| CosimError::Run(lines.join("\n")))?;
-    if code == 2 || (code != 0 && code != 1) {
+    if code == 2 {
+        // The testbench refused its input (malformed vectors, another configuration's file).
+        if let Some(msg) = lines.iter().find_map(|l| l.strip_prefix("error: ")) {
+            return Err(CosimError::Input(InputError::new(
+                "--vectors",
+                msg,
+                "a schlick-rtl vectors file of this configuration",
+            )));
+        }
+    }
+    if code != 0 && code != 1 {
         return Err(CosimError::Run(lines.join("\n")));
     }
     let cycles = stat(&lines, "cycles").unwrap_or(0.0) as u64;

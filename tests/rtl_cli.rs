@@ -197,3 +197,24 @@ fn cosim_command_ends_with_the_summary_line() {
     assert_eq!(text.lines().last().unwrap(), "514 passed, 0 failed");
     assert!(text.contains("vectors/s"));
 }
+
+#[test]
+fn vectors_of_another_configuration_are_refused_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("v8.txt");
+    let st = bin()
+        .args(["vectors", "--bits", "8", "--hard", "--out"])
+        .arg(&p)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let out = bin()
+        .args(["cosim", "--bits", "9", "--cxx-opt", "-O0", "--vectors"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("another configuration"), "{err}");
+}
