@@ -143,16 +143,17 @@ where
     let (x0, x1) = bounds(all().map(|p| tx(p.0))).unwrap_or((0.0, 1.0));
     let (y0, y1) = bounds(all().map(|p| ty(p.1))).unwrap_or((0.0, 1.0));
     let pad = |lo: f64, hi: f64, log: bool| {
+        // Headroom above the data keeps the legend (upper left) off the points.
         if log {
-            (lo.floor() - 0.05, hi.ceil() + 0.05)
+            (lo.floor() - 0.05, hi + 0.9)
         } else {
             let span = (hi - lo).max(1e-9);
             let low = lo - 0.08 * span;
-            (if lo >= 0.0 { low.max(0.0) } else { low }, hi + 0.12 * span)
+            (if lo >= 0.0 { low.max(0.0) } else { low }, hi + 0.45 * span)
         }
     };
     let (x0, x1) = if panel.log_x {
-        pad(x0, x1, true)
+        (x0 - 0.1, x1 + 0.15)
     } else {
         (x0 - 0.5, x1 + 0.5)
     };
@@ -363,7 +364,7 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
             "Fmax and latency vs width",
             vec![
                 Panel {
-                    title: "Fmax on iCE40 HX8K (nextpnr, registered I/O)".into(),
+                    title: "Fmax on iCE40 HX8K (no point: does not fit)".into(),
                     x_label: "W".into(),
                     y_label: "Fmax (MHz)".into(),
                     log_y: false,
@@ -371,7 +372,7 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
                     series: fmax,
                 },
                 Panel {
-                    title: "Latency = cycles / Fmax".into(),
+                    title: "Latency = cycles / Fmax (no point: does not fit)".into(),
                     x_label: "W".into(),
                     y_label: "latency (ns, log scale)".into(),
                     log_y: true,
