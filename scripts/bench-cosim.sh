@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Co-simulation throughput, Verilator against Icarus Verilog on the same vectors (issue 3).
 #
-#   scripts/bench-cosim.sh [W] [K]      (default W=16, K=20000 random vectors plus the hard cases)
+#   scripts/bench-cosim.sh [W] [K]      (default W=16, K=200000 random vectors plus the hard cases)
 #
 # Each simulator runs the same vectors file with the same bubble/stall pattern; only the
 # simulation loop is timed (vectors already in memory). Verilator is also run on a large
-# exhaustive set (every c code for 8 exponents) on 1 thread and on every core. Runs are
-# repeated and the best is kept, because other work on the machine only ever slows a run down.
+# exhaustive set (every c code for 8 exponents) on 1 thread and on every core. Verilator runs
+# are repeated (REPS, default 3) and the best is kept, because other work on the machine only
+# ever slows a run down; Icarus (about 10^4 vectors/s) runs once.
 set -euo pipefail
 W=${1:-16}
-K=${2:-20000}
+K=${2:-200000}
 REPS=${REPS:-3}
 BIN=${BIN:-target/release/schlick-rtl}
 DIR=$(mktemp -d)
@@ -27,7 +28,7 @@ echo "== same vectors on both simulators: W=$W, hard cases + $K random"
 "$BIN" vectors --bits "$W" --random "$K" --out "$DIR/same.txt"
 "$BIN" cosim --bits "$W" --vectors "$DIR/same.txt" --jobs 1 | tail -1
 ver=$(best --bits "$W" --vectors "$DIR/same.txt" --jobs 1)
-ica=$(best --bits "$W" --vectors "$DIR/same.txt" --sim icarus)
+ica=$(REPS=1 best --bits "$W" --vectors "$DIR/same.txt" --sim icarus)
 echo "verilator (1 thread): $ver vectors/s"
 echo "icarus:               $ica vectors/s"
 awk -v a="$ver" -v b="$ica" 'BEGIN{printf "ratio verilator/icarus: %.0fx\n", a/b}'
