@@ -6,6 +6,7 @@
 //! formats, widths, table and latency) → [`model`] (bit-accurate evaluation) → [`energy`] and
 //! [`contract`] (what the unit must guarantee) → `cli` (thin).
 
+pub mod baselines;
 pub mod cli;
 pub mod contract;
 pub mod cosim;
@@ -13,12 +14,11 @@ pub mod datapath;
 pub mod energy;
 pub mod error;
 pub mod model;
+pub mod plots;
 pub mod quadrature;
 pub mod reference;
 pub mod rtl;
-pub mod vectors;
 pub mod scene;
-pub mod baselines;
-pub mod plots;
 pub mod sweep;
 pub mod synth;
+pub mod vectors;

@@ -3,14 +3,14 @@
 mod check;
 mod coef;
 mod common;
+mod cosim;
 mod eval;
-mod sweep;
-mod render;
 #[path = "gen.rs"]
 mod gen_cmd;
-mod vectors;
-mod cosim;
+mod render;
 mod rtlargs;
+mod sweep;
+mod vectors;
 
 use crate::error::InputError;
 use clap::{Parser, Subcommand};
