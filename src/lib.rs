@@ -1,10 +1,14 @@
 //! schlick-rtl: a bit-accurate fixed-point model of the normalized modified Schlick specular
-//! lobe, with its reference mathematics, its contract checks and (in later modules) the
-//! Verilog generated from the same datapath description.
+//! lobe, its reference mathematics and contract checks, the Verilog generated from the same
+//! datapath description, its co-simulation, the width sweep and the scenes.
 //!
 //! Layout: [`reference`] (exact f64 math) → [`datapath`] (the one description of stages,
 //! formats, widths, table and latency) → [`model`] (bit-accurate evaluation) → [`energy`] and
-//! [`contract`] (what the unit must guarantee) → `cli` (thin).
+//! [`contract`] (what the unit must guarantee) → [`rtl`], [`vectors`], [`cosim`] (hardware and
+//! its proof) → [`synth`], [`baselines`], [`sweep`], [`plots`] (cost) → [`scene`] (pictures)
+//! → `cli` (thin).
+
+#![warn(missing_docs)]
 
 pub mod baselines;
 pub mod cli;
