@@ -2,7 +2,7 @@
 //! lobe, its reference mathematics and contract checks, the Verilog generated from the same
 //! datapath description, its co-simulation, the width sweep and the scenes.
 //!
-//! Layout: [`reference`] (exact f64 math) → [`datapath`] (the one description of stages,
+//! Layout: [`reference`](mod@reference) (exact f64 math) → [`datapath`] (the one description of stages,
 //! formats, widths, table and latency) → [`model`] (bit-accurate evaluation) → [`energy`] and
 //! [`contract`] (what the unit must guarantee) → [`rtl`], [`vectors`], [`cosim`] (hardware and
 //! its proof) → [`synth`], [`baselines`], [`sweep`], [`plots`] (cost) → [`scene`] (pictures)

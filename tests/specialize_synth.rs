@@ -1,0 +1,54 @@
+//! The single-exponent design (issue 5) has no general n multiplier and is smaller in Yosys
+//! than the general unit at the same width.
+
+use schlick_rtl::datapath::{Config, Datapath};
+use schlick_rtl::reference::Form;
+use schlick_rtl::rtl::{CoefMode, RtlOptions, generate};
+use schlick_rtl::synth::{self, Design, SynthOptions};
+
+fn luts(dp: &Datapath, options: &RtlOptions, dir: &std::path::Path) -> u64 {
+    let rtl = generate(dp, options);
+    let design = Design {
+        top: rtl.top,
+        files: rtl.files,
+    };
+    let report = synth::synthesize(
+        &design,
+        dir,
+        &SynthOptions {
+            place_and_route: false,
+            ..SynthOptions::default()
+        },
+    )
+    .expect("yosys runs");
+    report.unit.luts
+}
+
+#[test]
+fn single_exponent_design_is_smaller_than_the_general_unit() {
+    if !synth::tools().yosys {
+        panic!("yosys is missing: `make test` installs it (scripts/install-tools.sh)");
+    }
+    let dp = Datapath::new(&Config::new(8, Form::Integral).unwrap()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let general = luts(&dp, &RtlOptions::default(), &tmp.path().join("general"));
+    let single = RtlOptions {
+        coef: CoefMode::Input,
+        constant_n: Some(200),
+        normalize: true,
+    };
+    let verilog = generate(&dp, &single).files[0].1.clone();
+    let has_input = |name: &str| {
+        verilog
+            .lines()
+            .any(|l| l.trim_start().starts_with("input") && l.contains(name))
+    };
+    assert!(has_input("c_in") && has_input("coef_in"));
+    assert!(
+        !has_input("n_in"),
+        "no n port: the multiplier is shift-and-add terms"
+    );
+    let specialized = luts(&dp, &single, &tmp.path().join("single"));
+    eprintln!("W=8 LUTs: general {general}, n = 200 constant {specialized}");
+    assert!(specialized < general, "{specialized} ≥ {general}");
+}
