@@ -37,7 +37,12 @@ fn single_exponent_design_is_smaller_than_the_general_unit() {
         constant_n: Some(200),
         normalize: true,
     };
-    let verilog = generate(&dp, &single).files[0].1.clone();
+    let verilog = generate(&dp, &single)
+        .files
+        .into_iter()
+        .find(|(name, _)| name == "schlick_unit.v")
+        .expect("top module file")
+        .1;
     let has_input = |name: &str| {
         verilog
             .lines()
