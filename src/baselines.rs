@@ -176,7 +176,7 @@ pub fn evaluator(dp: &Datapath, baseline: Baseline) -> impl Fn(&Datapath, Input)
     }
 }
 
-/// The model of bits the naive square loses at exponent `n` (value) with coefficient `coef`
+/// A first-order upper bound on the bits the naive square loses at exponent `n` (value) with coefficient `coef`
 /// (value): rounding s costs δs ≤ 2^−(W+1); it enters d as κ·n·δs and the output as
 /// F·(δs/s + κ·n·δs/d); the largest over c (on a grid of 4096 points and at c = 1), in output
 /// ulps, and log2 of that (0 when under one ulp).

@@ -1366,8 +1366,8 @@ pub fn report_markdown(
         );
     }
     md += "\n## Bits the naive square loses\n\n";
-    md += "Largest error over c (ulps) at each n, with the same coefficient loaded in every design; lost bits = log2 of the naive square's error (0 below one ulp), beside the first-order model of `baselines::lost_bits_model`.\n\n";
-    md += "| W | n | unit (ulp) | naive divide (ulp) | naive square (ulp) | lost bits | model |\n|---|---|---|---|---|---|---|\n";
+    md += "Largest error over c (ulps) at each n, with the same coefficient loaded in every design; lost bits = log2 of the naive square's error (0 below one ulp), beside a first-order upper bound (`baselines::lost_bits_model`, evaluated with the worst-case rounding error of c² at every c; the measured loss is smaller).\n\n";
+    md += "| W | n | unit (ulp) | naive divide (ulp) | naive square (ulp) | lost bits | bound |\n|---|---|---|---|---|---|---|\n";
     for w in &summary.widths {
         for l in &w.lost_bits {
             md += &format!(
