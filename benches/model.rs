@@ -70,5 +70,10 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    // Plots off: the numbers are what this bench is for (and the plot fonts are not needed).
+    config = Criterion::default().without_plots();
+    targets = bench
+}
 criterion_main!(benches);
