@@ -246,7 +246,7 @@ pub enum Signal {
     E,
     /// m = d·2^−e ∈ [1, 2).
     M,
-    /// y0 = table[m].
+    /// y0 = `table[m]`.
     Y0,
     /// q_k = m·y_{k−1} (k from 1).
     Q(u8),

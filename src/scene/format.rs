@@ -1,7 +1,7 @@
 //! The scene file format, schema version 1 (documented in `docs/scenes.md`).
 //!
 //! Parsing is two passes: serde/toml reads the text into typed tables (rejecting unknown
-//! fields, missing fields and wrong types), then [`validate`] checks every value against its
+//! fields, missing fields and wrong types), then `validate` checks every value against its
 //! legal range. Every error names the line and the field (`lights[1].intensity`), so a bad
 //! scene gets one line on the command line and exit status 2.
 
