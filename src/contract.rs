@@ -94,7 +94,8 @@ impl ErrorStats {
         }
     }
 
-    fn merge(mut self, other: ErrorStats) -> ErrorStats {
+    /// Combines the statistics of two disjoint sets of inputs.
+    pub fn merge(mut self, other: ErrorStats) -> ErrorStats {
         self.inputs += other.inputs;
         self.failures += other.failures;
         self.saturated += other.saturated;

@@ -283,18 +283,6 @@ pub fn energy_plan(bits: u32, exhaustive_max_bits: u32, n_max: u32) -> Option<(V
     Some((ns, true))
 }
 
-fn merge(mut a: ErrorStats, b: ErrorStats) -> ErrorStats {
-    a.inputs += b.inputs;
-    a.failures += b.failures;
-    a.saturated += b.saturated;
-    a.sum_sq_ulps += b.sum_sq_ulps;
-    if b.max_ulps > a.max_ulps || a.worst.is_none() {
-        a.max_ulps = b.max_ulps;
-        a.worst = b.worst;
-    }
-    a
-}
-
 fn worst_input(dp: &Datapath, w: &Worst) -> WorstInput {
     WorstInput {
         c: w.c,
@@ -416,7 +404,7 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
                 lost.push(lost_bits_row(dp, n, coef, &per));
             }
             for (s, p) in stats.iter_mut().zip(per) {
-                *s = merge(*s, p);
+                *s = s.merge(p);
             }
         }
     } else {
@@ -429,9 +417,9 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
         ));
         let _ = hard;
         for chunk in inputs.chunks(1 << 20) {
-            stats[0] = merge(stats[0], check_inputs(dp, chunk, &model_eval));
-            stats[1] = merge(stats[1], check_inputs(dp, chunk, &divide));
-            stats[2] = merge(stats[2], check_inputs(dp, chunk, &square));
+            stats[0] = stats[0].merge(check_inputs(dp, chunk, &model_eval));
+            stats[1] = stats[1].merge(check_inputs(dp, chunk, &divide));
+            stats[2] = stats[2].merge(check_inputs(dp, chunk, &square));
         }
         for &n in &energy_ns {
             let coef = energy_at(n);
