@@ -201,9 +201,11 @@ pub fn lost_bits_model(dp: &Datapath, n: f64, coef: f64) -> (f64, f64) {
     (ulps, ulps.max(1.0).log2())
 }
 
+/// Both divide baselines: (a) with the exact square, (b) with c² rounded to W bits.
 #[derive(Template)]
-#[template(path = "baseline_divide.v", escape = "none")]
-struct DivideTemplate {
+#[template(path = "baseline_naive.v", escape = "none")]
+struct NaiveTemplate {
+    rounded_square: bool,
     top: String,
     w: u32,
     form: String,
@@ -214,32 +216,6 @@ struct DivideTemplate {
     kw: u32,
     ow: u32,
     sf: u32,
-    sw: u32,
-    aw: u32,
-    dw: u32,
-    one_s: String,
-    c_shift: u32,
-    n_shift: u32,
-    num_shift: u32,
-    den_shift: u32,
-    numw: u32,
-    denw: u32,
-    qw: u32,
-    out_max: String,
-}
-
-#[derive(Template)]
-#[template(path = "baseline_square.v", escape = "none")]
-struct SquareTemplate {
-    top: String,
-    w: u32,
-    form: String,
-    integral: bool,
-    denominator: String,
-    cw: u32,
-    nw: u32,
-    kw: u32,
-    ow: u32,
     half: String,
     sw: u32,
     aw: u32,
@@ -280,9 +256,11 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
             w,
         }
         .render(),
-        Baseline::NaiveDivide => {
-            let sh = divide_shape(dp, false);
-            DivideTemplate {
+        Baseline::NaiveDivide | Baseline::NaiveSquare => {
+            let rounded_square = baseline == Baseline::NaiveSquare;
+            let sh = divide_shape(dp, rounded_square);
+            NaiveTemplate {
+                rounded_square,
                 top: top.clone(),
                 w,
                 form: dp.config.form.name().into(),
@@ -293,33 +271,6 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
                 kw: dp.coef.width(),
                 ow: dp.out.width(),
                 sf: sh.sf,
-                sw: sh.sw,
-                aw: sh.aw,
-                dw: sh.dw,
-                one_s: (1u128 << sh.sf).to_string(),
-                c_shift: sh.c_shift,
-                n_shift: sh.n_shift,
-                num_shift: sh.num_shift,
-                den_shift: sh.den_shift,
-                numw: sh.numw,
-                denw: sh.denw,
-                qw: sh.qw,
-                out_max: dp.out.max_raw().to_string(),
-            }
-            .render()
-        }
-        Baseline::NaiveSquare => {
-            let sh = divide_shape(dp, true);
-            SquareTemplate {
-                top: top.clone(),
-                w,
-                form: dp.config.form.name().into(),
-                integral,
-                denominator,
-                cw: dp.c.width(),
-                nw: dp.n.width(),
-                kw: dp.coef.width(),
-                ow: dp.out.width(),
                 half: (1u128 << (w - 1)).to_string(),
                 sw: sh.sw,
                 aw: sh.aw,
