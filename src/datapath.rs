@@ -26,6 +26,10 @@ pub const MAX_N: u32 = 4095;
 pub const MAX_NEWTON_STEPS: u32 = 4;
 /// Widest table index the reciprocal may use (a ROM of 2^this entries).
 pub const MAX_TABLE_BITS: u32 = 12;
+/// Widest table the width rule picks by itself: 2^12 entries of at most 15 bits fill 15 of an
+/// iCE40 HX8K's 32 block RAMs, and one Newton step from such a table replaces two from a
+/// small one (two fewer wide products) up to W = 16.
+pub const AUTO_TABLE_BITS: u32 = 12;
 /// Headroom on the largest exact coefficient when sizing the coefficient input.
 const COEF_HEADROOM: f64 = 1.0625;
 
@@ -406,6 +410,10 @@ pub struct Datapath {
     pub table: Vec<u64>,
     /// Newton–Raphson steps.
     pub newton_steps: u32,
+    /// Per Newton step k (index k − 1): width of the offset o = 1 − q_k + 2^(j−p) (raw
+    /// 2^p + 2^j − Q_k) when |1 − q_k| < 2^(j−p) makes it narrower than 2 − q_k, so the update
+    /// y·(2 − q) = y·(1 − 2^(j−p)) + y·o needs only a y × o product; `None`: the full product.
+    pub newton_offset_bits: Vec<Option<u32>>,
     /// Range analysis.
     pub ranges: Ranges,
     /// Error budget.
@@ -477,6 +485,24 @@ fn reciprocal_bound(table_error: f64, steps: u32, frac: u32) -> f64 {
     eps + ulp + eps * ulp + 2.0 * ulp * ulp.sqrt()
 }
 
+/// Offset widths of the Newton updates (see [`Datapath::newton_offset_bits`]). Before step k,
+/// |1 − m·y_(k−1)| ≤ ε_(k−1) (ε_0 the table's error, then ε ← ε² + 3 ulp as in
+/// [`reciprocal_bound`]) and truncating q_k adds less than one ulp, so |2^p − Q_k| <
+/// ε_(k−1)·2^p + 1; 2^j is taken at twice that for the f64 evaluation's sake.
+fn newton_offsets(table_error: f64, steps: u32, frac: u32) -> Vec<Option<u32>> {
+    let ulp = (-(frac as f64)).exp2();
+    let mut eps = table_error;
+    let mut out = Vec::new();
+    for _ in 0..steps {
+        let bound = 2.0 * (eps * (frac as f64).exp2() + 1.0);
+        let j = bound.log2().ceil() as u32;
+        // o has j + 1 bits; 2 − q has frac + 2.
+        out.push((j + 1 < frac + 2).then_some(j + 1));
+        eps = eps * eps + 3.0 * ulp;
+    }
+    out
+}
+
 impl Datapath {
     /// Derives the whole datapath from a configuration.
     pub fn new(config: &Config) -> Result<Self, InputError> {
@@ -543,6 +569,7 @@ impl Datapath {
         let table = reciprocal_table(table_bits, entry_frac);
         let table_error = table_rel_error(&table, table_bits, entry_frac);
         let recip_error = reciprocal_bound(table_error, newton_steps, newton_frac);
+        let newton_offset_bits = newton_offsets(table_error, newton_steps, newton_frac);
 
         // ---- formats --------------------------------------------------------------------
         let two_w = 2 * w;
@@ -631,6 +658,7 @@ impl Datapath {
             table_bits,
             table,
             newton_steps,
+            newton_offset_bits,
             ranges: Ranges {
                 d_min,
                 d_max,
@@ -810,7 +838,8 @@ impl Datapath {
 }
 
 /// Picks (table index bits, entry fraction bits, Newton steps): the fewest steps for which a
-/// table of at most 2^10 entries meets the target, then the smallest such table.
+/// table of at most 2^[`AUTO_TABLE_BITS`] entries meets the target, then the smallest such
+/// table.
 fn choose_reciprocal(
     ov: &Overrides,
     newton_frac: u32,
@@ -841,7 +870,7 @@ fn choose_reciprocal(
     };
     let table_range: Vec<u32> = match ov.table_bits {
         Some(t) => vec![t],
-        None => (3..=10).collect(),
+        None => (3..=AUTO_TABLE_BITS).collect(),
     };
     for &steps in &steps_range {
         for &t in &table_range {

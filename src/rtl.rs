@@ -917,21 +917,28 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                         produced.push((format!("q{k}"), q));
                     } else {
                         let q = get(&ops, &format!("q{k}"));
-                        let two = Builder::net(&format!("{name}_two_minus_q"), p + 2);
-                        b.push(
-                            Op::Sub {
-                                dst: two.clone(),
-                                a: lit(2u128 << p, p + 2),
-                                b: zext(&q, p + 2),
-                            },
-                            format!("2 - q{k}"),
-                        );
-                        let prod = b.mul(
-                            &format!("{name}_prod"),
-                            &yp,
-                            &two.val(),
-                            &format!("{prev}*(2 - q{k})"),
-                        );
+                        let prod = match dp.newton_offset_bits[k as usize - 1] {
+                            Some(bits) => {
+                                newton_update_offset(&mut b, name, &prev, &yp, &q, p, bits)
+                            }
+                            None => {
+                                let two = Builder::net(&format!("{name}_two_minus_q"), p + 2);
+                                b.push(
+                                    Op::Sub {
+                                        dst: two.clone(),
+                                        a: lit(2u128 << p, p + 2),
+                                        b: zext(&q, p + 2),
+                                    },
+                                    format!("2 - q{k}"),
+                                );
+                                b.mul(
+                                    &format!("{name}_prod"),
+                                    &yp,
+                                    &two.val(),
+                                    &format!("{prev}*(2 - q{k})"),
+                                )
+                            }
+                        };
                         let y = b.fit(
                             &prod,
                             prev_frac,
@@ -1122,6 +1129,83 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
 
 /// `n·u` for a constant n as a sum of shifted copies of u (one adder per set bit beyond the
 /// first).
+/// y·(2 − q) exactly, as y·(1 − 2^(j−p)) + y·o with the narrow offset o = 1 − q + 2^(j−p)
+/// (`bits` = j + 1 wide): a y × o product instead of y × (2 − q). The range analysis keeps
+/// |1 − q| < 2^(j−1−p), so o is fixed by the low j + 1 bits L of q alone and needs no
+/// subtraction: o = (L with its low j bits inverted) + 1, the + 1 folded into the y·(…) term.
+/// Returns the raw product, with the full product's width and fraction bits.
+fn newton_update_offset(
+    b: &mut Builder,
+    name: &str,
+    prev: &str,
+    y: &Val,
+    q: &Val,
+    p: u32,
+    bits: u32,
+) -> Val {
+    let j = bits - 1;
+    let k = name
+        .trim_start_matches("newton")
+        .trim_end_matches("_update");
+    let low = Builder::net(&format!("{name}_q_low"), bits);
+    b.push(
+        Op::Split {
+            pieces: vec![
+                Builder::net(&format!("{name}_q_unused_top"), q.width - bits),
+                low.clone(),
+            ],
+            src: q.expr.clone(),
+        },
+        format!(
+            "|1 - q{k}| < 2^-{}: its low {bits} bits fix it, the bits above are redundant",
+            p - j + 1
+        ),
+    );
+    let flipped = Builder::net(&format!("{name}_offset_m1"), bits);
+    b.push(
+        Op::Wire {
+            dst: flipped.clone(),
+            expr: format!("{} ^ {}", low.name, lit((1u128 << j) - 1, bits)),
+        },
+        format!("o - 2^-{p} = 1 - q{k} + 2^-{} - 2^-{p}", p - j),
+    );
+    let width = y.width + p + 2;
+    let scaled = Builder::net(&format!("{name}_base_hi"), width);
+    b.push(
+        Op::Sub {
+            dst: scaled.clone(),
+            a: zext(&shl_const(y, p), width),
+            b: zext(&shl_const(y, j), width),
+        },
+        format!("{prev}*(1 - 2^-{})", p - j),
+    );
+    let base = Builder::net(&format!("{name}_base"), width);
+    b.push(
+        Op::Add {
+            dst: base.clone(),
+            a: scaled.name.clone(),
+            b: zext(y, width),
+        },
+        format!("{prev}*(1 - 2^-{} + 2^-{p})", p - j),
+    );
+    let correction = b.mul(
+        &format!("{name}_correction"),
+        y,
+        &flipped.val(),
+        &format!("{prev}*(o - 2^-{p})"),
+    );
+    let sum = Builder::net(&format!("{name}_prod"), width);
+    b.push(
+        Op::Add {
+            dst: sum.clone(),
+            a: base.name.clone(),
+            b: zext(&correction, width),
+        },
+        format!("{prev}*(2 - q{k}), exact"),
+    );
+    sum.val()
+}
+
 fn shift_add_constant(b: &mut Builder, n: u64, u: &Val, n_width: u32) -> Val {
     let width = u.width + n_width;
     let bits: Vec<u32> = (0..n_width).filter(|i| n >> i & 1 == 1).collect();
