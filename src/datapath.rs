@@ -411,7 +411,7 @@ pub struct Datapath {
     /// Newton–Raphson steps.
     pub newton_steps: u32,
     /// Per Newton step k (index k − 1): width of the offset o = 1 − q_k + 2^(j−p) (raw
-    /// 2^p + 2^j − Q_k) when |1 − q_k| < 2^(j−p) makes it narrower than 2 − q_k, so the update
+    /// 2^p + 2^j − Q_k) when |1 − q_k| < 2^(j−1−p) makes it narrower than 2 − q_k, so the update
     /// y·(2 − q) = y·(1 − 2^(j−p)) + y·o needs only a y × o product; `None`: the full product.
     pub newton_offset_bits: Vec<Option<u32>>,
     /// Range analysis.
@@ -554,11 +554,9 @@ impl Datapath {
             .unwrap_or_else(|| (-eighth_ulp_log2 - 1 + ceil_log2(coef_max)).max(1) as u32);
         // Reciprocal: out_max·ε_r ≤ 1/8 ulp.
         let recip_target = (eighth_ulp_log2 as f64).exp2() / out_max;
-        let newton_frac = ov
-            .newton_frac
-            .unwrap_or_else(|| ((-recip_target.log2()).ceil() as u32) + 3);
-        let (table_bits, entry_frac, newton_steps) =
-            choose_reciprocal(ov, newton_frac, recip_target)?;
+        let newton_frac_base = ((-recip_target.log2()).ceil() as u32) + 3;
+        let (table_bits, entry_frac, newton_steps, newton_frac) =
+            choose_reciprocal(ov, newton_frac_base, recip_target)?;
         if newton_frac <= table_bits {
             return Err(InputError::new(
                 "--override newton_frac",
@@ -837,14 +835,15 @@ impl Datapath {
     }
 }
 
-/// Picks (table index bits, entry fraction bits, Newton steps): the fewest steps for which a
-/// table of at most 2^[`AUTO_TABLE_BITS`] entries meets the target, then the smallest such
-/// table.
+/// Picks (table index bits, entry fraction bits, Newton steps, working fraction bits): the
+/// fewest steps for which a table of at most 2^[`AUTO_TABLE_BITS`] entries meets the target;
+/// within that, the base working precision before one more bit, entries of t + 3 bits before
+/// t + 4, and the smallest table. (At W = 16 one step from 2^12 entries needs both extra bits.)
 fn choose_reciprocal(
     ov: &Overrides,
-    newton_frac: u32,
+    newton_frac_base: u32,
     target: f64,
-) -> Result<(u32, u32, u32), InputError> {
+) -> Result<(u32, u32, u32, u32), InputError> {
     if let Some(steps) = ov.newton_steps
         && steps > MAX_NEWTON_STEPS
     {
@@ -863,7 +862,6 @@ fn choose_reciprocal(
             format!("1..={MAX_TABLE_BITS}"),
         ));
     }
-    let entry_of = |t: u32| ov.table_entry_frac.unwrap_or(t + 3);
     let steps_range: Vec<u32> = match ov.newton_steps {
         Some(s) => vec![s],
         None => (1..=MAX_NEWTON_STEPS).collect(),
@@ -872,27 +870,43 @@ fn choose_reciprocal(
         Some(t) => vec![t],
         None => (3..=AUTO_TABLE_BITS).collect(),
     };
+    let frac_range: Vec<u32> = match ov.newton_frac {
+        Some(f) => vec![f],
+        None => vec![newton_frac_base, newton_frac_base + 1],
+    };
+    let entry_extra: &[u32] = if ov.table_entry_frac.is_some() {
+        &[3]
+    } else {
+        &[3, 4]
+    };
+    let entry_of = |t: u32, extra: u32| ov.table_entry_frac.unwrap_or(t + extra);
     for &steps in &steps_range {
-        for &t in &table_range {
-            let entry = entry_of(t);
-            let table = reciprocal_table(t, entry);
-            let err = table_rel_error(&table, t, entry);
-            if reciprocal_bound(err, steps, newton_frac) <= target {
-                return Ok((t, entry, steps));
+        for &frac in &frac_range {
+            for &extra in entry_extra {
+                for &t in &table_range {
+                    let entry = entry_of(t, extra);
+                    let table = reciprocal_table(t, entry);
+                    let err = table_rel_error(&table, t, entry);
+                    if reciprocal_bound(err, steps, frac) <= target {
+                        return Ok((t, entry, steps, frac));
+                    }
+                }
             }
         }
     }
     // Overrides that cannot meet the budget are still built, for exploration; the contract
     // check will show what they cost.
+    let last_t = *table_range.last().expect("non-empty");
     match (ov.newton_steps, ov.table_bits) {
         (Some(_), _) | (_, Some(_)) => Ok((
-            *table_range.last().expect("non-empty"),
-            entry_of(*table_range.last().expect("non-empty")),
+            last_t,
+            entry_of(last_t, 3),
             *steps_range.last().expect("non-empty"),
+            frac_range[0],
         )),
         _ => Err(InputError::new(
             "--override newton_frac",
-            newton_frac,
+            frac_range[0],
             "enough working bits for the reciprocal to meet the error budget",
         )),
     }
@@ -912,8 +926,30 @@ mod tests {
                 assert_eq!(dp.out.frac_bits, w);
                 assert!(dp.a.frac_bits >= w + 2);
                 assert_eq!(dp.latency() as usize, 9 + 2 * dp.newton_steps as usize);
+                // Each approximation keeps to its eighth of an ulp.
+                for share in [
+                    dp.budget.scale_ulps,
+                    dp.budget.reciprocal_ulps,
+                    dp.budget.product_ulps,
+                ] {
+                    assert!(share <= 0.125, "W={w} {form:?}: {:?}", dp.budget);
+                }
+                assert!(dp.table_bits <= AUTO_TABLE_BITS);
             }
         }
+    }
+
+    #[test]
+    fn one_newton_step_reaches_w16_from_a_2_12_entry_table() {
+        // Needs one more working bit than the base rule: the search's second precision.
+        let dp = Datapath::new(&Config::new(16, Form::Integral).unwrap()).unwrap();
+        assert_eq!((dp.newton_steps, dp.table_bits), (1, 12));
+        assert_eq!(dp.m.frac_bits, 30);
+        assert_eq!(dp.latency(), 11);
+        // Above W = 16 one step would need 2^13 entries: two steps from a small table.
+        let dp = Datapath::new(&Config::new(17, Form::Integral).unwrap()).unwrap();
+        assert_eq!(dp.newton_steps, 2);
+        assert!(dp.table_bits <= 8);
     }
 
     #[test]

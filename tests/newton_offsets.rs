@@ -1,7 +1,8 @@
 //! The narrow Newton update (y·(1 − 2^(j−p)) + y·o) relies on the range analysis' bound on
-//! |1 − q|: the offset o = 2^p + 2^j − Q must fit its `newton_offset_bits`, with the margin that lets the RTL read it off q's low bits. This runs the Newton
-//! chain independently of the model on the m values where |1 − m·y| peaks (both ends of every
-//! table interval and their neighbours) and on random m, at every width and both forms.
+//! |1 − q|: |2^p − Q| < 2^(j−1), so the offset o = 2^p + 2^j − Q fits its `newton_offset_bits`
+//! and the RTL can read it off the low bits of q. This runs the Newton chain independently of
+//! the model on the m values where |1 − m·y| peaks (both ends of every table interval and
+//! their neighbours) and on random m, at every width and both forms.
 
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::model::evaluate;
