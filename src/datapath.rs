@@ -26,6 +26,8 @@ pub const MAX_N: u32 = 4095;
 pub const MAX_NEWTON_STEPS: u32 = 4;
 /// Widest table index the reciprocal may use (a ROM of 2^this entries).
 pub const MAX_TABLE_BITS: u32 = 12;
+/// Most fraction bits of a table entry (entries are held in 64 bits).
+pub const MAX_ENTRY_FRAC: u32 = 62;
 /// Widest table the width rule picks by itself: 2^12 entries of at most 15 bits fill 15 of an
 /// iCE40 HX8K's 32 block RAMs, and one Newton step from such a table replaces two from a
 /// small one (two fewer wide products) up to W = 16.
@@ -496,8 +498,8 @@ fn newton_offsets(table_error: f64, steps: u32, frac: u32) -> Vec<Option<u32>> {
     for _ in 0..steps {
         let bound = 2.0 * (eps * (frac as f64).exp2() + 1.0);
         let j = bound.log2().ceil() as u32;
-        // o has j + 1 bits; 2 − q has frac + 2.
-        out.push((j + 1 < frac + 2).then_some(j + 1));
+        // o has j + 1 bits (2 − q has frac + 2); reading o off q's low bits needs j < frac.
+        out.push((j < frac).then_some(j + 1));
         eps = eps * eps + 3.0 * ulp;
     }
     out
@@ -565,6 +567,25 @@ impl Datapath {
             ));
         }
         let table = reciprocal_table(table_bits, entry_frac);
+        // y0 < 1 must fit UQ0.entry_frac (a coarse entry can round the first interval up to 1),
+        // and the table is held in u64.
+        let fits = |e: u32| {
+            reciprocal_table(table_bits, e)
+                .iter()
+                .all(|&y| y < 1u64 << e)
+        };
+        if !(1..=MAX_ENTRY_FRAC).contains(&entry_frac) || !fits(entry_frac) {
+            let least = (1..=MAX_ENTRY_FRAC)
+                .find(|&e| fits(e))
+                .unwrap_or(MAX_ENTRY_FRAC);
+            return Err(InputError::new(
+                "--override table_entry_frac",
+                entry_frac,
+                format!(
+                    "{least}..={MAX_ENTRY_FRAC} with table_bits = {table_bits} (entries below 1)"
+                ),
+            ));
+        }
         let table_error = table_rel_error(&table, table_bits, entry_frac);
         let recip_error = reciprocal_bound(table_error, newton_steps, newton_frac);
         let newton_offset_bits = newton_offsets(table_error, newton_steps, newton_frac);
@@ -838,7 +859,8 @@ impl Datapath {
 /// Picks (table index bits, entry fraction bits, Newton steps, working fraction bits): the
 /// fewest steps for which a table of at most 2^[`AUTO_TABLE_BITS`] entries meets the target;
 /// within that, the base working precision before one more bit, entries of t + 3 bits before
-/// t + 4, and the smallest table. (At W = 16 one step from 2^12 entries needs both extra bits.)
+/// t + 4, and the smallest table. (At W = 16 one step from 2^12 entries needs the extra
+/// working bit.)
 fn choose_reciprocal(
     ov: &Overrides,
     newton_frac_base: u32,

@@ -1127,12 +1127,11 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     }
 }
 
-/// `n·u` for a constant n as a sum of shifted copies of u (one adder per set bit beyond the
-/// first).
 /// y·(2 − q) exactly, as y·(1 − 2^(j−p)) + y·o with the narrow offset o = 1 − q + 2^(j−p)
 /// (`bits` = j + 1 wide): a y × o product instead of y × (2 − q). The range analysis keeps
 /// |1 − q| < 2^(j−1−p), so o is fixed by the low j + 1 bits L of q alone and needs no
 /// subtraction: o = (L with its low j bits inverted) + 1, the + 1 folded into the y·(…) term.
+/// Needs j < p (then 2^p vanishes modulo 2^(j+1)); [`Datapath::newton_offset_bits`] ensures it.
 /// Returns the raw product, with the full product's width and fraction bits.
 fn newton_update_offset(
     b: &mut Builder,
@@ -1206,6 +1205,8 @@ fn newton_update_offset(
     sum.val()
 }
 
+/// `n·u` for a constant n as a sum of shifted copies of u (one adder per set bit beyond the
+/// first).
 fn shift_add_constant(b: &mut Builder, n: u64, u: &Val, n_width: u32) -> Val {
     let width = u.width + n_width;
     let bits: Vec<u32> = (0..n_width).filter(|i| n >> i & 1 == 1).collect();

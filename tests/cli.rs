@@ -80,6 +80,22 @@ fn bad_form_and_override() {
         "--n-max",
         "1..=4095",
     );
+    // A table entry too coarse to hold y0 < 1.
+    refused(
+        &[
+            "eval",
+            "--c",
+            "0.5",
+            "--n",
+            "3",
+            "--override",
+            "table_bits=1",
+            "--override",
+            "table_entry_frac=1",
+        ],
+        "--override table_entry_frac",
+        "2..=62",
+    );
 }
 
 #[test]

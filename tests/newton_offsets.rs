@@ -86,6 +86,71 @@ fn every_newton_offset_fits_its_width_at_every_width_and_form() {
     assert_eq!(narrowed, steps);
 }
 
+/// Asserts the narrow form's preconditions for one datapath: j < p, and |2^p − Q| < 2^(j−1) on
+/// every m code tried.
+fn assert_offsets_hold(dp: &Datapath, what: &str) {
+    let p = dp.q.frac_bits;
+    for (k, bits) in dp.newton_offset_bits.iter().enumerate() {
+        if let Some(bits) = bits {
+            assert!(
+                bits - 1 < p,
+                "{what} step {}: j = {} ≥ p = {p}",
+                k + 1,
+                bits - 1
+            );
+        }
+    }
+    for m in m_codes(dp, 7) {
+        for (k, q) in chain(dp, m).into_iter().enumerate() {
+            if let Some(bits) = dp.newton_offset_bits[k] {
+                let j = bits - 1;
+                assert!(
+                    (1u128 << p).abs_diff(q) < (1u128 << (j - 1)),
+                    "{what} step {} m={m:#x}: q={q:#x} is outside the {bits}-bit offset's range",
+                    k + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn overrides_outside_the_budget_fall_back_to_the_full_update() {
+    // Coarse tables and few working bits make |1 − q| large: the bound must then either still
+    // hold or leave the step in the full form (a j = p offset once produced y off by y·2^p).
+    let mut narrow = 0;
+    let mut full = 0;
+    for w in [8, 16] {
+        for table_bits in [1u32, 2, 3, 6] {
+            for entry in [1u32, 2, 3, 5, 8] {
+                for steps in [1u32, 2, 3] {
+                    for newton_frac in [None, Some(table_bits + 2), Some(12)] {
+                        let mut config = Config::new(w, Form::Integral).unwrap();
+                        let mut set = vec![
+                            format!("table_bits={table_bits}"),
+                            format!("table_entry_frac={entry}"),
+                            format!("newton_steps={steps}"),
+                        ];
+                        if let Some(f) = newton_frac {
+                            set.push(format!("newton_frac={f}"));
+                        }
+                        for spec in &set {
+                            config.overrides.set(spec).unwrap();
+                        }
+                        let Ok(dp) = Datapath::new(&config) else {
+                            continue;
+                        };
+                        assert_offsets_hold(&dp, &format!("W={w} {set:?}"));
+                        narrow += dp.newton_offset_bits.iter().flatten().count();
+                        full += dp.newton_offset_bits.iter().filter(|b| b.is_none()).count();
+                    }
+                }
+            }
+        }
+    }
+    assert!(narrow > 0 && full > 0, "narrow {narrow}, full {full}");
+}
+
 #[test]
 fn the_independent_chain_matches_the_model() {
     // Guards the test above: its Newton chain is the model's, checked on real inputs.
