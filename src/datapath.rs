@@ -479,30 +479,33 @@ pub fn table_rel_error(table: &[u64], index_bits: u32, entry_frac: u32) -> f64 {
 /// 2^−frac more.
 fn reciprocal_bound(table_error: f64, steps: u32, frac: u32) -> f64 {
     let ulp = (-(frac as f64)).exp2();
-    let mut eps = table_error;
-    for _ in 0..steps {
-        eps = eps * eps + 3.0 * ulp;
-    }
+    let eps = newton_errors(table_error, frac)
+        .nth(steps as usize)
+        .expect("endless");
     // Two-ulp slack covers the f64 evaluation of the table error and second-order terms.
     eps + ulp + eps * ulp + 2.0 * ulp * ulp.sqrt()
 }
 
-/// Offset widths of the Newton updates (see [`Datapath::newton_offset_bits`]). Before step k,
-/// |1 − m·y_(k−1)| ≤ ε_(k−1) (ε_0 the table's error, then ε ← ε² + 3 ulp as in
-/// [`reciprocal_bound`]) and truncating q_k adds less than one ulp, so |2^p − Q_k| <
-/// ε_(k−1)·2^p + 1; 2^j is taken at twice that for the f64 evaluation's sake.
-fn newton_offsets(table_error: f64, steps: u32, frac: u32) -> Vec<Option<u32>> {
+/// ε_0, ε_1, …: bounds on |1 − m·y_k| after k Newton steps, from the table's error ε_0 with
+/// ε ← ε² + 3 ulp (the model's two truncations per step).
+fn newton_errors(table_error: f64, frac: u32) -> impl Iterator<Item = f64> {
     let ulp = (-(frac as f64)).exp2();
-    let mut eps = table_error;
-    let mut out = Vec::new();
-    for _ in 0..steps {
-        let bound = 2.0 * (eps * (frac as f64).exp2() + 1.0);
-        let j = bound.log2().ceil() as u32;
-        // o has j + 1 bits (2 − q has frac + 2); reading o off q's low bits needs j < frac.
-        out.push((j < frac).then_some(j + 1));
-        eps = eps * eps + 3.0 * ulp;
-    }
-    out
+    std::iter::successors(Some(table_error), move |eps| Some(eps * eps + 3.0 * ulp))
+}
+
+/// Offset widths of the Newton updates (see [`Datapath::newton_offset_bits`]). Before step k,
+/// |1 − m·y_(k−1)| ≤ ε_(k−1) ([`newton_errors`]) and truncating q_k adds less than one ulp, so
+/// |2^p − Q_k| < ε_(k−1)·2^p + 1; 2^j is taken at twice that for the f64 evaluation's sake.
+fn newton_offsets(table_error: f64, steps: u32, frac: u32) -> Vec<Option<u32>> {
+    newton_errors(table_error, frac)
+        .take(steps as usize)
+        .map(|eps| {
+            let bound = 2.0 * (eps * (frac as f64).exp2() + 1.0);
+            let j = bound.log2().ceil() as u32;
+            // o has j + 1 bits (2 − q has frac + 2); reading o off q's low bits needs j < frac.
+            (j < frac).then_some(j + 1)
+        })
+        .collect()
 }
 
 impl Datapath {

@@ -919,7 +919,7 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                         let q = get(&ops, &format!("q{k}"));
                         let prod = match dp.newton_offset_bits[k as usize - 1] {
                             Some(bits) => {
-                                newton_update_offset(&mut b, name, &prev, &yp, &q, p, bits)
+                                newton_update_offset(&mut b, name, k, &prev, &yp, &q, p, bits)
                             }
                             None => {
                                 let two = Builder::net(&format!("{name}_two_minus_q"), p + 2);
@@ -1133,9 +1133,11 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
 /// subtraction: o = (L with its low j bits inverted) + 1, the + 1 folded into the y·(…) term.
 /// Needs j < p (then 2^p vanishes modulo 2^(j+1)); [`Datapath::newton_offset_bits`] ensures it.
 /// Returns the raw product, with the full product's width and fraction bits.
+#[allow(clippy::too_many_arguments)]
 fn newton_update_offset(
     b: &mut Builder,
     name: &str,
+    k: u32,
     prev: &str,
     y: &Val,
     q: &Val,
@@ -1143,9 +1145,6 @@ fn newton_update_offset(
     bits: u32,
 ) -> Val {
     let j = bits - 1;
-    let k = name
-        .trim_start_matches("newton")
-        .trim_end_matches("_update");
     let low = Builder::net(&format!("{name}_q_low"), bits);
     b.push(
         Op::Split {
