@@ -8,7 +8,11 @@
 //!   `n·(1 − c²)`: near c = 1 the error of `u` is multiplied by n, losing about log2(n) bits
 //!   (SPEC §6). [`lost_bits_model`] predicts how many; the sweep measures them.
 //! * (c) [`Baseline::Multiplier`]: a lone registered W×W multiplier, the Fmax ceiling of any
-//!   pipeline with such a multiplier in a stage.
+//!   pipeline with such a multiplier in a stage (on a DSP target, one DSP multiplier).
+//! * (d) [`Baseline::PipelinedDivide`]: the numerator and denominator of (a) into a restoring
+//!   divider with one quotient bit per stage, one result per clock: what an engineer writes
+//!   when a combinational `/` is too slow, and the fair area-at-equal-throughput comparison.
+//!   Bit-identical to (a) ([`long_division`] is its model, stage by stage).
 //!
 //! All widths are read from the [`Datapath`] of the same configuration (input, coefficient and
 //! output formats); the baselines' internal widths are the exact widths of their integer
@@ -32,14 +36,17 @@ pub enum Baseline {
     NaiveSquare,
     /// (c) a lone registered W×W multiplier.
     Multiplier,
+    /// (d) the numerator and denominator of (a) into a pipelined restoring divider.
+    PipelinedDivide,
 }
 
 impl Baseline {
     /// All baselines, in report order.
-    pub const ALL: [Baseline; 3] = [
+    pub const ALL: [Baseline; 4] = [
         Baseline::NaiveDivide,
         Baseline::NaiveSquare,
         Baseline::Multiplier,
+        Baseline::PipelinedDivide,
     ];
 
     /// The name used in files and tables.
@@ -48,12 +55,22 @@ impl Baseline {
             Baseline::NaiveDivide => "naive_divide",
             Baseline::NaiveSquare => "naive_square",
             Baseline::Multiplier => "multiplier",
+            Baseline::PipelinedDivide => "pipelined_divide",
         }
     }
 
-    /// Pipeline latency in clock cycles.
-    pub fn latency(self) -> u32 {
-        2
+    /// Parses a baseline name.
+    pub fn parse(name: &str) -> Option<Baseline> {
+        Baseline::ALL.into_iter().find(|b| b.name() == name)
+    }
+
+    /// Pipeline latency in clock cycles at the datapath's formats: the products and the
+    /// divide for (a) and (b), one stage per quotient bit plus the overflow stage for (d).
+    pub fn latency(self, dp: &Datapath) -> u32 {
+        match self {
+            Baseline::PipelinedDivide => dp.out.width() + 2,
+            _ => 2,
+        }
     }
 
     /// Whether it computes the lobe (and so has an accuracy).
@@ -63,7 +80,7 @@ impl Baseline {
 
     /// Version of the baseline's model and template; part of its cache keys.
     pub fn version(self) -> &'static str {
-        "baseline v1"
+        "baseline v2"
     }
 }
 
@@ -94,6 +111,10 @@ pub struct DivideShape {
     pub denw: u32,
     /// Width at which the quotient is formed (and at which `/` is built).
     pub qw: u32,
+    /// Width of the pipelined divider's dividend x = 2·num + den.
+    pub xw: u32,
+    /// Width of its divisor y = 2·den.
+    pub yw: u32,
 }
 
 /// The shape of baseline (a) or (b) for a datapath.
@@ -135,6 +156,8 @@ pub fn divide_shape(dp: &Datapath, rounded_square: bool) -> DivideShape {
         numw,
         denw,
         qw: numw.max(denw) + 2,
+        xw: (numw + 1).max(denw) + 1,
+        yw: denw + 1,
     }
 }
 
@@ -163,11 +186,51 @@ pub fn divide_output(dp: &Datapath, shape: &DivideShape, input: Input) -> (u128,
     (q.min(max), q > max)
 }
 
+/// The model of baseline (d), stage by stage as the template computes it: the overflow check
+/// on the high part of x = 2·num + den against y = 2·den, then one restoring step per
+/// quotient bit. Equal to [`divide_output`] for every input (tested).
+pub fn long_division(dp: &Datapath, shape: &DivideShape, input: Input) -> (u128, bool) {
+    let w = dp.config.bits;
+    let ow = dp.out.width();
+    let c = input.c as u128;
+    let s = c * c;
+    let u = (1u128 << shape.sf) - s;
+    let a = input.n as u128 * u;
+    let cterm = c << shape.c_shift;
+    let d = match dp.config.form {
+        Form::Integral => 20 * a + 25 * cterm,
+        Form::Printed => 4 * a + ((input.n as u128) << shape.n_shift) + 5 * cterm,
+    };
+    debug_assert_eq!(shape.sf, 2 * w);
+    let num = (input.coef as u128 * s) << shape.num_shift;
+    let den = d << shape.den_shift;
+    let x = 2 * num + den;
+    let y = 2 * den;
+    let high = x >> ow;
+    let max = dp.out.max_raw();
+    if high >= y {
+        return (max, true);
+    }
+    let mut rem = high;
+    let mut q = 0u128;
+    for k in 1..=ow {
+        let trial = (rem << 1) | ((x >> (ow - k)) & 1);
+        let take = trial >= y;
+        rem = if take { trial - y } else { trial };
+        q = (q << 1) | u128::from(take);
+    }
+    (q, false)
+}
+
 /// A baseline as an evaluator for the contract checks (only `out` and `saturated` are set).
 pub fn evaluator(dp: &Datapath, baseline: Baseline) -> impl Fn(&Datapath, Input) -> Trace + Sync {
     let shape = divide_shape(dp, baseline == Baseline::NaiveSquare);
     move |dp: &Datapath, input: Input| {
-        let (out, saturated) = divide_output(dp, &shape, input);
+        let (out, saturated) = if baseline == Baseline::PipelinedDivide {
+            long_division(dp, &shape, input)
+        } else {
+            divide_output(dp, &shape, input)
+        };
         Trace {
             out,
             saturated,
@@ -201,11 +264,22 @@ pub fn lost_bits_model(dp: &Datapath, n: f64, coef: f64) -> (f64, f64) {
     (ulps, ulps.max(1.0).log2())
 }
 
-/// Both divide baselines: (a) with the exact square, (b) with c² rounded to W bits.
+/// One bit stage of the pipelined divider (its quotient bit is `ow − k`).
+struct BitStage {
+    k: u32,
+    last: bool,
+}
+
+/// The three divide baselines: (a) with the exact square, (b) with c² rounded to W bits,
+/// (d) (a) into a pipelined restoring divider.
 #[derive(Template)]
 #[template(path = "baseline_naive.v", escape = "none")]
 struct NaiveTemplate {
     rounded_square: bool,
+    pipelined: bool,
+    stages: Vec<BitStage>,
+    xw: u32,
+    yw: u32,
     top: String,
     w: u32,
     form: String,
@@ -256,11 +330,23 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
             w,
         }
         .render(),
-        Baseline::NaiveDivide | Baseline::NaiveSquare => {
+        Baseline::NaiveDivide | Baseline::NaiveSquare | Baseline::PipelinedDivide => {
             let rounded_square = baseline == Baseline::NaiveSquare;
+            let pipelined = baseline == Baseline::PipelinedDivide;
             let sh = divide_shape(dp, rounded_square);
+            let ow = dp.out.width();
+            // The template saturates by the overflow flag alone: q < 2^ow is the whole range.
+            assert_eq!(
+                dp.out.max_raw(),
+                (1u128 << ow) - 1,
+                "output format is UQk.W"
+            );
             NaiveTemplate {
                 rounded_square,
+                pipelined,
+                stages: (1..=ow).map(|k| BitStage { k, last: k == ow }).collect(),
+                xw: sh.xw,
+                yw: sh.yw,
                 top: top.clone(),
                 w,
                 form: dp.config.form.name().into(),

@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+pub mod baseline_sim;
 pub mod baselines;
 pub mod cli;
 pub mod contract;
@@ -25,4 +26,5 @@ pub mod rtl;
 pub mod scene;
 pub mod sweep;
 pub mod synth;
+pub mod target;
 pub mod vectors;

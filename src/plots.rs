@@ -78,6 +78,7 @@ fn color(design: &str) -> RGBColor {
         "unit" => RGBColor(31, 90, 180),
         "naive_divide" => RGBColor(200, 40, 40),
         "naive_square" => RGBColor(230, 140, 0),
+        "pipelined_divide" => RGBColor(140, 60, 160),
         _ => RGBColor(60, 140, 60),
     }
 }
@@ -88,6 +89,7 @@ fn label(design: &str) -> &'static str {
         "unit" => "generated unit",
         "naive_divide" => "(a) naive divide",
         "naive_square" => "(b) naive square",
+        "pipelined_divide" => "(d) pipelined divide",
         _ => "(c) lone W×W multiplier",
     }
 }
@@ -278,16 +280,34 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         files.note = e;
         return Ok(files);
     }
-    let lobe_designs = ["unit", "naive_divide", "naive_square"];
-    let all_designs = ["unit", "naive_divide", "naive_square", "multiplier"];
-    let mut skipped = Vec::new();
+    let lobe_designs = ["unit", "naive_divide", "naive_square", "pipelined_divide"];
+    let all_designs = [
+        "unit",
+        "naive_divide",
+        "naive_square",
+        "multiplier",
+        "pipelined_divide",
+    ];
+    let mut skipped: Vec<String> = Vec::new();
+    let mut flows: Vec<(&str, &str)> = Vec::new();
+    for r in rows {
+        if !flows.iter().any(|f| f.0 == r.flow) {
+            flows.push((&r.flow, &r.target));
+        }
+    }
+    let first_flow = flows.first().map_or("", |f| f.0);
 
-    // 1. Correct bits vs width.
+    // 1. Correct bits vs width (target-independent: the first flow's rows).
+    let acc_rows: Vec<Row> = rows
+        .iter()
+        .filter(|r| r.flow == first_flow)
+        .cloned()
+        .collect();
     let mut series: Vec<Series> = lobe_designs
         .iter()
-        .map(|d| series_of(rows, d, |r| r.correct_bits))
+        .map(|d| series_of(&acc_rows, d, |r| r.correct_bits))
         .collect();
-    let widths: Vec<f64> = rows
+    let widths: Vec<f64> = acc_rows
         .iter()
         .filter(|r| r.design == "unit")
         .map(|r| f64::from(r.bits))
@@ -299,9 +319,9 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         look: Look::Dashed,
         tags: Vec::new(),
     });
-    let mut plots: Vec<(&str, &str, Vec<Panel>)> = vec![(
-        "error_bits",
-        "Correct bits vs width",
+    let mut plots: Vec<(String, String, Vec<Panel>)> = vec![(
+        "error_bits".into(),
+        "Correct bits vs width".into(),
         vec![Panel {
             title: "Correct fraction bits = −log2(max |error|)".into(),
             x_label: "W (input UQ1.W, output W fraction bits)".into(),
@@ -312,117 +332,173 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         }],
     )];
 
-    // 2. LUTs vs width.
-    let luts: Vec<Series> = all_designs
-        .iter()
-        .map(|d| series_of(rows, d, |r| r.luts.map(|v| v as f64)))
-        .filter(|s| !s.points.is_empty())
-        .collect();
-    if luts.is_empty() {
-        skipped.push("LUTs vs width (no synthesis data: run with --synth)");
-    } else {
-        let mut luts = luts;
-        if let Some((lo, hi)) = bounds(rows.iter().map(|r| f64::from(r.bits))) {
-            luts.push(Series {
-                name: "HX8K: 7680 logic cells".into(),
-                color: RGBColor(120, 120, 120),
-                points: vec![(lo, 7680.0), (hi, 7680.0)],
-                look: Look::Dashed,
-                tags: Vec::new(),
-            });
-        }
-        plots.push((
-            "luts",
-            "LUTs vs width",
-            vec![Panel {
-                title: "Area: SB_LUT4 cells (Yosys synth_ice40)".into(),
-                x_label: "W".into(),
-                y_label: "LUTs (log scale)".into(),
-                log_y: true,
-                log_x: false,
-                series: luts,
-            }],
-        ));
-    }
+    for (flow, target_name) in flows {
+        let target = crate::target::Target::parse(target_name).ok();
+        let gates = target == Some(crate::target::Target::Gates);
+        let frows: Vec<Row> = rows.iter().filter(|r| r.flow == flow).cloned().collect();
+        let area = |r: &Row| -> Option<f64> {
+            if gates {
+                r.nand2_eq
+            } else {
+                r.luts.map(|v| v as f64)
+            }
+        };
+        let device = target.map_or(String::new(), |t| t.device().to_string());
 
-    // 3. Fmax and latency in ns vs width.
-    let fmax: Vec<Series> = all_designs
-        .iter()
-        .map(|d| series_of(rows, d, |r| r.fmax_mhz))
-        .filter(|s| !s.points.is_empty())
-        .collect();
-    let lat: Vec<Series> = all_designs
-        .iter()
-        .map(|d| series_of(rows, d, |r| r.latency_ns))
-        .filter(|s| !s.points.is_empty())
-        .collect();
-    if fmax.is_empty() {
-        skipped.push("Fmax and latency vs width (no place-and-route data)");
-    } else {
-        plots.push((
-            "fmax_latency",
-            "Fmax and latency vs width",
-            vec![
-                Panel {
-                    title: "Fmax on iCE40 HX8K (no point: does not fit)".into(),
+        // 2. Area vs width.
+        let mut luts: Vec<Series> = all_designs
+            .iter()
+            .map(|d| series_of(&frows, d, area))
+            .filter(|s| !s.points.is_empty())
+            .collect();
+        if luts.is_empty() {
+            skipped.push(format!(
+                "area vs width on {flow} (no synthesis data: run with --synth)"
+            ));
+        } else {
+            if let (Some(cap), Some((lo, hi))) = (
+                target.and_then(|t| t.capacity().luts),
+                bounds(frows.iter().map(|r| f64::from(r.bits))),
+            ) {
+                luts.push(Series {
+                    name: format!("{device}: {cap} LUT4 sites"),
+                    color: RGBColor(120, 120, 120),
+                    points: vec![(lo, cap as f64), (hi, cap as f64)],
+                    look: Look::Dashed,
+                    tags: Vec::new(),
+                });
+            }
+            plots.push((
+                format!("area-{flow}"),
+                format!("Area vs width on {flow}"),
+                vec![Panel {
+                    title: if gates {
+                        "Area: NAND2 equivalents (generic gates, flip-flops included)".into()
+                    } else {
+                        format!("Area: LUT4 sites on {device} (Yosys)")
+                    },
                     x_label: "W".into(),
-                    y_label: "Fmax (MHz)".into(),
-                    log_y: false,
-                    log_x: false,
-                    series: fmax,
-                },
-                Panel {
-                    title: "Latency = cycles / Fmax (no point: does not fit)".into(),
-                    x_label: "W".into(),
-                    y_label: "latency (ns, log scale)".into(),
+                    y_label: if gates {
+                        "NAND2 equivalents (log scale)".into()
+                    } else {
+                        "LUTs (log scale)".into()
+                    },
                     log_y: true,
                     log_x: false,
-                    series: lat,
-                },
-            ],
-        ));
-    }
+                    series: luts,
+                }],
+            ));
+        }
 
-    // 4. Pareto: correct bits vs LUTs.
-    let pareto: Vec<Series> = lobe_designs
-        .iter()
-        .map(|d| {
-            let mut pts: Vec<(f64, f64, u32)> = rows
+        // 3. Fmax and latency in ns vs width (gates: depth in gate levels).
+        if gates {
+            let depth: Vec<Series> = all_designs
                 .iter()
-                .filter(|r| r.design == *d)
-                .filter_map(|r| Some((r.luts? as f64, r.correct_bits?, r.bits)))
+                .map(|d| series_of(&frows, d, |r| r.depth.map(f64::from)))
+                .filter(|s| !s.points.is_empty())
                 .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            Series {
-                name: label(d).into(),
-                color: color(d),
-                points: pts.iter().map(|p| (p.0, p.1)).collect(),
-                look: Look::Line,
-                tags: pts.iter().map(|p| format!(" W={}", p.2)).collect(),
+            if !depth.is_empty() {
+                plots.push((
+                    format!("depth-{flow}"),
+                    format!("Logic depth vs width on {flow}"),
+                    vec![Panel {
+                        title: "Gate levels of the slowest stage (registers cut paths)".into(),
+                        x_label: "W".into(),
+                        y_label: "gate levels (log scale)".into(),
+                        log_y: true,
+                        log_x: false,
+                        series: depth,
+                    }],
+                ));
             }
-        })
-        .filter(|s| !s.points.is_empty())
-        .collect();
-    if pareto.is_empty() {
-        skipped.push("accuracy–cost Pareto (no synthesis data)");
-    } else {
-        plots.push((
-            "pareto",
-            "Accuracy–cost Pareto front",
-            vec![Panel {
-                title: "Accuracy vs area: up and left is better (one point per W)".into(),
-                x_label: "LUTs (log scale)".into(),
-                y_label: "correct bits".into(),
-                log_y: false,
-                log_x: true,
-                series: pareto,
-            }],
-        ));
+        } else {
+            let fmax: Vec<Series> = all_designs
+                .iter()
+                .map(|d| series_of(&frows, d, |r| r.fmax_mhz))
+                .filter(|s| !s.points.is_empty())
+                .collect();
+            let lat: Vec<Series> = all_designs
+                .iter()
+                .map(|d| series_of(&frows, d, |r| r.latency_ns))
+                .filter(|s| !s.points.is_empty())
+                .collect();
+            if fmax.is_empty() {
+                skipped.push(format!(
+                    "Fmax and latency vs width on {flow} (no place-and-route data)"
+                ));
+            } else {
+                plots.push((
+                    format!("fmax_latency-{flow}"),
+                    format!("Fmax and latency vs width on {flow}"),
+                    vec![
+                        Panel {
+                            title: format!("Fmax on {device} (no point: does not fit)"),
+                            x_label: "W".into(),
+                            y_label: "Fmax (MHz)".into(),
+                            log_y: false,
+                            log_x: false,
+                            series: fmax,
+                        },
+                        Panel {
+                            title: "Latency = cycles / Fmax (no point: does not fit)".into(),
+                            x_label: "W".into(),
+                            y_label: "latency (ns, log scale)".into(),
+                            log_y: true,
+                            log_x: false,
+                            series: lat,
+                        },
+                    ],
+                ));
+            }
+        }
+
+        // 4. Pareto: correct bits vs area.
+        let pareto: Vec<Series> = lobe_designs
+            .iter()
+            .map(|d| {
+                let mut pts: Vec<(f64, f64, u32)> = frows
+                    .iter()
+                    .filter(|r| r.design == *d)
+                    .filter_map(|r| Some((area(r)?, r.correct_bits?, r.bits)))
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Series {
+                    name: label(d).into(),
+                    color: color(d),
+                    points: pts.iter().map(|p| (p.0, p.1)).collect(),
+                    look: Look::Line,
+                    tags: pts.iter().map(|p| format!(" W={}", p.2)).collect(),
+                }
+            })
+            .filter(|s| !s.points.is_empty())
+            .collect();
+        if pareto.is_empty() {
+            skipped.push(format!(
+                "accuracy–cost Pareto on {flow} (no synthesis data)"
+            ));
+        } else {
+            plots.push((
+                format!("pareto-{flow}"),
+                format!("Accuracy–cost Pareto front on {flow}"),
+                vec![Panel {
+                    title: "Accuracy vs area: up and left is better (one point per W)".into(),
+                    x_label: if gates {
+                        "NAND2 equivalents (log scale)".into()
+                    } else {
+                        "LUTs (log scale)".into()
+                    },
+                    y_label: "correct bits".into(),
+                    log_y: false,
+                    log_x: true,
+                    series: pareto,
+                }],
+            ));
+        }
     }
 
     for (stem, title, panels) in plots {
-        write_plot(out, stem, &panels)?;
-        files.files.push((title.to_string(), format!("{stem}.png")));
+        write_plot(out, &stem, &panels)?;
+        files.files.push((title, format!("{stem}.png")));
     }
     if !skipped.is_empty() {
         files.note = format!("Not drawn: {}.", skipped.join("; "));

@@ -26,7 +26,8 @@ use crate::energy;
 use crate::error::InputError;
 use crate::model::Trace;
 use crate::reference::{self, Form};
-use crate::synth::{self, Design, SimReport, SynthOptions, SynthReport};
+use crate::synth::{self, Design, Flow, SimReport, SynthOptions, SynthReport, Yosys};
+use crate::target::Target;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::io::IsTerminal;
@@ -36,7 +37,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// Format name written in `sweep.json`; part of every cache key.
-pub const SCHEMA: &str = "schlick-rtl sweep v1";
+pub const SCHEMA: &str = "schlick-rtl sweep v2";
 /// Widest W for which ρ_q is computed at all (the unit's coefficient needs 2^W evaluations per
 /// pass per n).
 pub const ENERGY_MAX_BITS: u32 = 24;
@@ -46,7 +47,13 @@ pub const LOST_BITS_N: [u32; 12] = [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1000,
 pub const RHO_N_MAX: u32 = 1000;
 
 /// The designs of a sweep row, in report order.
-pub const DESIGNS: [&str; 4] = ["unit", "naive_divide", "naive_square", "multiplier"];
+pub const DESIGNS: [&str; 5] = [
+    "unit",
+    "naive_divide",
+    "naive_square",
+    "multiplier",
+    "pipelined_divide",
+];
 
 /// What to sweep and how.
 #[derive(Clone, Debug)]
@@ -81,6 +88,14 @@ pub struct SweepOptions {
     pub designs: Vec<String>,
     /// Run nextpnr after Yosys (off: cell counts only, much faster).
     pub place_and_route: bool,
+    /// The targets synthesized for.
+    pub targets: Vec<Target>,
+    /// Which Yosys.
+    pub yosys: Yosys,
+    /// Run Yosys' `booth` pass before mapping.
+    pub booth: bool,
+    /// Where results are cached (default `OUT/cache`).
+    pub cache: Option<PathBuf>,
 }
 
 impl SweepOptions {
@@ -102,7 +117,28 @@ impl SweepOptions {
             progress: true,
             designs: DESIGNS.iter().map(|d| d.to_string()).collect(),
             place_and_route: true,
+            targets: vec![Target::Hx8k],
+            yosys: Yosys::System,
+            booth: false,
+            cache: None,
         }
+    }
+
+    /// The cache directory.
+    pub fn cache_dir(&self) -> PathBuf {
+        self.cache.clone().unwrap_or_else(|| self.out.join("cache"))
+    }
+
+    /// The synthesis flow of each target.
+    pub fn flows(&self) -> Vec<Flow> {
+        self.targets
+            .iter()
+            .map(|&target| Flow {
+                target,
+                yosys: self.yosys,
+                booth: self.booth,
+            })
+            .collect()
     }
 
     /// The configuration at width `bits`.
@@ -244,18 +280,21 @@ pub struct WidthAccuracy {
     pub bits: u32,
     /// The datapath's configuration hash.
     pub config_hash: String,
-    /// Unit, naive divide, naive square.
+    /// The generated unit.
     pub unit: Accuracy,
     /// Baseline (a).
     pub naive_divide: Accuracy,
     /// Baseline (b).
     pub naive_square: Accuracy,
+    /// Baseline (d), measured with its own stage-by-stage model.
+    pub pipelined_divide: Accuracy,
     /// ρ_q (None above [`ENERGY_MAX_BITS`]).
     pub energy: Option<EnergyRecord>,
     /// Lost bits per exponent.
     pub lost_bits: Vec<LostBits>,
-    /// Model evaluations per second on one core: unit, naive divide, naive square.
-    pub evals_per_second: [f64; 3],
+    /// Model evaluations per second on one core: unit, naive divide, naive square, pipelined
+    /// divide.
+    pub evals_per_second: [f64; 4],
     /// Seconds this width's accuracy took.
     pub seconds: f64,
 }
@@ -353,10 +392,11 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
     let w = dp.config.bits;
     let divide = baselines::evaluator(dp, Baseline::NaiveDivide);
     let square = baselines::evaluator(dp, Baseline::NaiveSquare);
+    let long = baselines::evaluator(dp, Baseline::PipelinedDivide);
     let exhaustive = w <= options.exhaustive_max_bits;
     let plan = energy_plan(w, options.exhaustive_max_bits, dp.config.n_max);
-    let mut stats = [ErrorStats::default(); 3];
-    let mut peaks = [(0.0f64, 0.0f64); 3];
+    let mut stats = [ErrorStats::default(); 4];
+    let mut peaks = [(0.0f64, 0.0f64); 4];
     let mut rho_unit = Vec::new();
     let mut rho_fit = Vec::new();
     let mut rho_cont = Vec::new();
@@ -366,11 +406,12 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
         .copied()
         .filter(|&n| n <= dp.config.n_max)
         .collect();
-    let record_peak = |peaks: &mut [(f64, f64); 3], n: u64, coef: u64| {
+    let record_peak = |peaks: &mut [(f64, f64); 4], n: u64, coef: u64| {
         let values = [
             peak_rel(dp, n, coef, &model_eval),
             peak_rel(dp, n, coef, &divide),
             peak_rel(dp, n, coef, &square),
+            peak_rel(dp, n, coef, &long),
         ];
         for (p, v) in peaks.iter_mut().zip(values) {
             if v > p.0 {
@@ -398,6 +439,7 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
                 check_codes(dp, n as u64, coef, &model_eval),
                 check_codes(dp, n as u64, coef, &divide),
                 check_codes(dp, n as u64, coef, &square),
+                check_codes(dp, n as u64, coef, &long),
             ];
             record_peak(&mut peaks, n as u64, coef);
             if lost_ns.contains(&n) {
@@ -420,6 +462,7 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
             stats[0] = stats[0].merge(check_inputs(dp, chunk, &model_eval));
             stats[1] = stats[1].merge(check_inputs(dp, chunk, &divide));
             stats[2] = stats[2].merge(check_inputs(dp, chunk, &square));
+            stats[3] = stats[3].merge(check_inputs(dp, chunk, &long));
         }
         for &n in &energy_ns {
             let coef = energy_at(n);
@@ -452,6 +495,7 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
                 check_inputs(dp, &codes, &model_eval),
                 check_inputs(dp, &codes, &divide),
                 check_inputs(dp, &codes, &square),
+                check_inputs(dp, &codes, &long),
             ];
             lost.push(lost_bits_row(dp, n, coef, &per));
         }
@@ -466,18 +510,20 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
         unit: to_accuracy(dp, mode, &stats[0], peaks[0]),
         naive_divide: to_accuracy(dp, mode, &stats[1], peaks[1]),
         naive_square: to_accuracy(dp, mode, &stats[2], peaks[2]),
+        pipelined_divide: to_accuracy(dp, mode, &stats[3], peaks[3]),
         energy,
         lost_bits: lost,
         evals_per_second: [
             evals_per_second(dp, &bench_inputs, &model_eval),
             evals_per_second(dp, &bench_inputs, &divide),
             evals_per_second(dp, &bench_inputs, &square),
+            evals_per_second(dp, &bench_inputs, &long),
         ],
         seconds: start.elapsed().as_secs_f64(),
     }
 }
 
-fn lost_bits_row(dp: &Datapath, n: u32, coef: u64, per: &[ErrorStats; 3]) -> LostBits {
+fn lost_bits_row(dp: &Datapath, n: u32, coef: u64, per: &[ErrorStats]) -> LostBits {
     let (_, model_lost_bits) =
         baselines::lost_bits_model(dp, n as f64, dp.coef.value(coef as u128));
     LostBits {
@@ -521,72 +567,95 @@ fn summarize_energy(
     }
 }
 
-/// Synthesis, timing and simulation of one design at one width.
+/// Synthesis and place-and-route of one design at one width on one target.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Cost {
     /// Yosys (and nextpnr) results.
     pub synth: Option<SynthReport>,
     /// Why synthesis gave no result.
     pub synth_error: Option<String>,
+    /// The design's Verilog digest.
+    pub design_digest: String,
+    /// The time limit of each tool run, seconds.
+    pub tool_limit_s: u64,
+}
+
+/// Verilator build and throughput of one design at one width (target-independent).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct SimCost {
     /// Verilator results.
     pub sim: Option<SimReport>,
     /// Why simulation gave no result.
     pub sim_error: Option<String>,
     /// The design's Verilog digest.
     pub design_digest: String,
-    /// The time limit of each tool run, seconds (0 in results written before it was kept).
-    #[serde(default)]
+    /// The time limit of each tool run, seconds.
     pub tool_limit_s: u64,
 }
 
 /// The generated unit's Verilog ([`crate::rtl::generate`] with its default options: the
 /// coefficient and n as input ports, normalized).
-pub fn unit_design(dp: &Datapath) -> Option<Design> {
+pub fn unit_design(dp: &Datapath) -> Design {
     let d = crate::rtl::generate(dp, &crate::rtl::RtlOptions::default());
-    Some(Design {
+    Design {
         top: d.top,
         files: d.files,
-    })
+    }
 }
 
-/// Measures one design (Yosys, nextpnr, Verilator) in `dir`.
+/// The Verilog of a design of [`DESIGNS`] at the datapath's width and formats.
+pub fn design_source(dp: &Datapath, design: &str) -> Option<Design> {
+    if design == "unit" {
+        return Some(unit_design(dp));
+    }
+    Baseline::parse(design).map(|b| baselines::design(dp, b))
+}
+
+/// Pipeline latency in cycles of a design of [`DESIGNS`].
+pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
+    match Baseline::parse(design) {
+        Some(b) => b.latency(dp),
+        None => dp.latency(),
+    }
+}
+
+/// Synthesizes (and places) one design in `dir` with `flow`.
 pub fn measure_cost(
     design: &Design,
     dir: &Path,
-    options: &SweepOptions,
-    tools: synth::Tools,
+    flow: Flow,
+    place_and_route: bool,
+    limit: Duration,
 ) -> Cost {
     let mut cost = Cost {
         design_digest: design.digest(),
-        tool_limit_s: options.tool_limit.as_secs(),
+        tool_limit_s: limit.as_secs(),
         ..Cost::default()
     };
     let synth_options = SynthOptions {
-        place_and_route: tools.nextpnr,
-        limit: options.tool_limit,
+        flow,
+        place_and_route,
+        limit,
     };
-    match synth::synthesize(design, &dir.join("synth"), &synth_options) {
+    match synth::synthesize(design, dir, &synth_options) {
         Ok(r) => cost.synth = Some(r),
         Err(e) => cost.synth_error = Some(e),
     }
-    let _ = std::fs::remove_file(dir.join("synth").join("wrap.asc"));
-    let _ = std::fs::remove_file(dir.join("synth").join("wrap.json"));
-    if tools.verilator {
-        let sim_dir = dir.join("sim");
-        match synth::ports(design, &sim_dir).and_then(|ports| {
-            synth::verilator_bench(
-                design,
-                &ports,
-                &sim_dir,
-                options.sim_cycles,
-                options.tool_limit,
-            )
-        }) {
-            Ok(s) => cost.sim = Some(s),
-            Err(e) => cost.sim_error = Some(e),
-        }
-    } else {
-        cost.sim_error = Some("verilator not installed".into());
+    cost
+}
+
+/// Builds one design with Verilator and measures its simulation rate, in `dir`.
+pub fn measure_sim(design: &Design, dir: &Path, cycles: u64, limit: Duration) -> SimCost {
+    let mut cost = SimCost {
+        design_digest: design.digest(),
+        tool_limit_s: limit.as_secs(),
+        ..SimCost::default()
+    };
+    match synth::ports(design, dir)
+        .and_then(|ports| synth::verilator_bench(design, &ports, dir, cycles, limit))
+    {
+        Ok(s) => cost.sim = Some(s),
+        Err(e) => cost.sim_error = Some(e),
     }
     cost
 }
@@ -596,8 +665,12 @@ pub fn measure_cost(
 pub struct Row {
     /// W.
     pub bits: u32,
-    /// `unit`, `naive_divide`, `naive_square` or `multiplier`.
+    /// One of [`DESIGNS`].
     pub design: String,
+    /// The target's name.
+    pub target: String,
+    /// The synthesis flow (target, Yosys, passes).
+    pub flow: String,
     /// The lobe's form.
     pub form: String,
     /// Datapath configuration hash.
@@ -644,18 +717,31 @@ pub struct Row {
     pub rho_fit_max_n: Option<f64>,
     /// Largest ρ_q with coef(n) rounded toward zero.
     pub rho_continuous_max: Option<f64>,
-    /// SB_LUT4 cells.
+    /// LUT4 sites (ECP5: LUT4 + 2 × CCU2C).
     pub luts: Option<u64>,
+    /// LUT4 cells alone.
+    pub lut4: Option<u64>,
     /// Flip-flops.
     pub ffs: Option<u64>,
-    /// SB_CARRY cells.
+    /// Carry cells (SB_CARRY or CCU2C).
     pub carries: Option<u64>,
-    /// Block RAM bits (SB_RAM40_4K × 4096).
+    /// DSP blocks (SB_MAC16 or MULT18X18D).
+    pub dsps: Option<u64>,
+    /// Block RAMs.
+    pub brams: Option<u64>,
+    /// Block RAM bits.
     pub ram_bits: Option<u64>,
     /// Bits of the reciprocal table (entries × entry width) in the datapath.
     pub table_rom_bits: Option<u64>,
-    /// Whether it was placed and routed on the HX8K.
-    pub fits_hx8k: Option<bool>,
+    /// Gates (gate-level proxy).
+    pub gates: Option<u64>,
+    /// NAND2-equivalent area (gate-level proxy).
+    pub nand2_eq: Option<f64>,
+    /// Gate levels of the slowest stage (gate-level proxy).
+    pub depth: Option<u32>,
+    /// Whether it fits the device (placed and routed, or by resource count without
+    /// place and route).
+    pub fits: Option<bool>,
     /// Logic cells used on the device (wrapper included).
     pub logic_cells: Option<u64>,
     /// Post-route Fmax, MHz.
@@ -664,6 +750,8 @@ pub struct Row {
     pub ns_per_result: Option<f64>,
     /// latency × ns per result.
     pub latency_ns: Option<f64>,
+    /// The critical path nextpnr names.
+    pub critical_path: Option<String>,
     /// Yosys seconds.
     pub yosys_s: Option<f64>,
     /// nextpnr seconds.
@@ -674,16 +762,23 @@ pub struct Row {
     pub vectors_per_s: Option<f64>,
     /// Bit-accurate model evaluations per second (one core).
     pub model_evals_per_s: Option<f64>,
+    /// The synthesis and placement tools with their versions.
+    pub tools: Option<String>,
     /// What is missing and why.
     pub note: String,
 }
 
 /// Column name and meaning, in CSV order; the CSV header is exactly these names.
-pub const COLUMNS: [(&str, &str); 42] = [
+pub const COLUMNS: [(&str, &str); 52] = [
     ("bits", "W: input c is UQ1.W, output has W fraction bits"),
     (
         "design",
-        "unit (generated), naive_divide (a), naive_square (b), multiplier (c: lone registered WxW)",
+        "unit (generated), naive_divide (a), naive_square (b), multiplier (c: lone registered WxW), pipelined_divide (d)",
+    ),
+    ("target", "hx8k, up5k, ecp5 or gates"),
+    (
+        "flow",
+        "target, with +current for the current Yosys and +booth for its booth pass",
     ),
     ("form", "lobe form: integral or printed"),
     (
@@ -737,26 +832,54 @@ pub const COLUMNS: [(&str, &str); 42] = [
     ),
     (
         "luts",
-        "SB_LUT4 cells of the design alone (Yosys synth_ice40)",
+        "LUT4 sites of the design alone: SB_LUT4 on iCE40, LUT4 + 2 x CCU2C on ECP5",
     ),
-    ("ffs", "flip-flops (SB_DFF*) of the design alone"),
-    ("carries", "SB_CARRY cells of the design alone"),
-    ("ram_bits", "block RAM bits (SB_RAM40_4K x 4096)"),
+    (
+        "lut4",
+        "LUT4 cells alone (ECP5: without the CCU2C adder cells)",
+    ),
+    ("ffs", "flip-flops of the design alone"),
+    (
+        "carries",
+        "carry cells: SB_CARRY (iCE40) or CCU2C (ECP5, 2 bits each)",
+    ),
+    ("dsps", "DSP blocks: SB_MAC16 (UP5K) or MULT18X18D (ECP5)"),
+    (
+        "brams",
+        "block RAMs: SB_RAM40_4K (4 kbit) or DP16KD (18 kbit)",
+    ),
+    ("ram_bits", "block RAM bits (blocks x bits per block)"),
     (
         "table_rom_bits",
         "reciprocal table bits (entries x entry width) of the datapath",
     ),
     (
-        "fits_hx8k",
-        "placed and routed on an iCE40 HX8K (ct256) inside the registered-I/O wrapper",
+        "gates",
+        "gates target: generic logic gates (flip-flops not included)",
+    ),
+    (
+        "nand2_eq",
+        "gates target: NAND2-equivalent area, flip-flops included (weights in docs/sweep.md)",
+    ),
+    (
+        "depth",
+        "gates target: gate levels of the longest path between registers or ports",
+    ),
+    (
+        "fits",
+        "fits the device: placed and routed inside the registered-I/O wrapper (without place and route: by resource count)",
     ),
     (
         "logic_cells",
         "logic cells used on the device, wrapper included",
     ),
-    ("fmax_mhz", "post-route Fmax from nextpnr-ice40, MHz"),
+    ("fmax_mhz", "post-route Fmax from nextpnr, MHz"),
     ("ns_per_result", "1000 / fmax_mhz (one result per clock)"),
     ("latency_ns", "latency_cycles x ns_per_result"),
+    (
+        "critical_path",
+        "the critical path nextpnr names: source -> sink (logic steps, delay)",
+    ),
     ("yosys_s", "Yosys run time, s"),
     ("pnr_s", "nextpnr run time, s"),
     (
@@ -770,6 +893,10 @@ pub const COLUMNS: [(&str, &str); 42] = [
     (
         "model_evals_per_s",
         "bit-accurate Rust model evaluations per second, one core",
+    ),
+    (
+        "tools",
+        "the synthesis and placement tools that ran, with versions",
     ),
     ("note", "what is missing and why"),
     (
@@ -819,120 +946,159 @@ pub struct SweepSummary {
     pub computed: usize,
     /// Results loaded from the cache.
     pub cached: usize,
+    /// The longest tool runs of this sweep (computed or cached): (seconds, what).
+    pub longest: Vec<(f64, String)>,
+}
+
+/// One tool job: synthesis on one target, or the Verilator run (target-independent).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Job {
+    Synth(Flow),
+    Sim,
 }
 
 struct CostTask {
     bits: u32,
     design: String,
+    job: Job,
     source: Design,
     path: PathBuf,
     dir: PathBuf,
+}
+
+/// A finished tool job.
+#[derive(Clone, Debug)]
+enum Done {
+    Synth(Cost),
+    Sim(SimCost),
+}
+
+/// Whether a cached result can stand: a measured result is kept, and so is a run stopped at a
+/// time limit at least as long as this run's; a tool failure (a crash) is retried.
+fn usable(error: &Option<String>, timeout_note: bool, kept_limit: u64, limit: u64) -> bool {
+    let error_ok = error
+        .as_deref()
+        .is_none_or(|e| e.contains(synth::TIMED_OUT) && kept_limit >= limit);
+    error_ok && (!timeout_note || kept_limit >= limit)
 }
 
 /// Runs the sweep and writes `sweep.csv`, `sweep.json`, `report.md` and the plots into
 /// `options.out`.
 pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     let out = &options.out;
-    let cache = out.join("cache");
+    let cache = options.cache_dir();
     std::fs::create_dir_all(&cache).map_err(|e| format!("{}: {e}", cache.display()))?;
-    let tools = if options.synth {
-        let t = synth::tools();
-        synth::Tools {
-            nextpnr: t.nextpnr && options.place_and_route,
-            ..t
-        }
-    } else {
-        synth::Tools {
-            yosys: false,
-            nextpnr: false,
-            verilator: false,
-        }
-    };
+    let verilator = options.synth && synth::tool_works("verilator");
     let datapaths: Vec<Datapath> = options
         .bits
         .iter()
         .map(|&w| options.config(w).and_then(|c| Datapath::new(&c)))
         .collect::<Result<_, _>>()
         .map_err(|e| e.to_string())?;
-
-    // Cost tasks first (so the progress bar knows its length).
-    let mut tasks = Vec::new();
-    let mut costs: Vec<Vec<(String, Option<Cost>, bool)>> = Vec::new();
-    let tool_versions = if options.synth {
-        format!(
-            "{} | {} | {}",
-            synth::tool_version("yosys"),
-            synth::tool_version("nextpnr-ice40"),
-            synth::tool_version("verilator")
-        )
+    let flows = options.flows();
+    let limit = options.tool_limit.as_secs();
+    let flow_versions: Vec<Vec<String>> = if options.synth {
+        flows
+            .iter()
+            .map(|f| f.tool_versions(options.place_and_route))
+            .collect()
+    } else {
+        vec![Vec::new(); flows.len()]
+    };
+    let verilator_version = if verilator {
+        synth::tool_version("verilator")
     } else {
         String::new()
     };
-    for dp in &datapaths {
-        let w = dp.config.bits;
-        let mut row_costs = Vec::new();
-        for design in DESIGNS
-            .iter()
-            .copied()
-            .filter(|d| options.designs.iter().any(|x| x == d))
-        {
-            let source = match design {
-                "unit" => unit_design(dp),
-                "naive_divide" => Some(baselines::design(dp, Baseline::NaiveDivide)),
-                "naive_square" => Some(baselines::design(dp, Baseline::NaiveSquare)),
-                _ => Some(baselines::design(dp, Baseline::Multiplier)),
-            };
-            let Some(source) = source.filter(|_| options.synth && tools.yosys) else {
-                row_costs.push((design.to_string(), None, false));
-                continue;
-            };
-            let key = hash_key(&[
-                SCHEMA,
-                synth::FLOW_VERSION,
-                &source.digest(),
-                &tool_versions,
-                &options.sim_cycles.to_string(),
-                &format!("{:?}", tools),
-            ]);
-            let path = cache.join(format!("cost-{design}-w{w}-{key}.json"));
-            // A cached tool failure (a crash) is retried; a measured result is kept, and so is a
-            // run stopped at a time limit at least as long as this run's.
-            let limit = options.tool_limit.as_secs();
-            let usable = |c: &Cost| {
-                let kept = |e: &Option<String>| {
-                    e.as_deref().is_none_or(|e| {
-                        e == "verilator not installed"
-                            || (e.contains(synth::TIMED_OUT) && c.tool_limit_s >= limit)
+
+    // Cost tasks first (so the progress bar knows its length).
+    let mut tasks = Vec::new();
+    let mut done: std::collections::HashMap<(u32, String, Job), (Done, bool)> =
+        std::collections::HashMap::new();
+    if options.synth {
+        for dp in &datapaths {
+            let w = dp.config.bits;
+            for design in DESIGNS
+                .iter()
+                .copied()
+                .filter(|d| options.designs.iter().any(|x| x == d))
+            {
+                let source = design_source(dp, design).expect("known design");
+                let digest = source.digest();
+                let mut jobs: Vec<(Job, String, PathBuf)> = flows
+                    .iter()
+                    .zip(&flow_versions)
+                    .map(|(flow, versions)| {
+                        let key = hash_key(&[
+                            SCHEMA,
+                            synth::FLOW_VERSION,
+                            &digest,
+                            &flow.name(),
+                            &versions.join(" | "),
+                            &options.place_and_route.to_string(),
+                        ]);
+                        (
+                            Job::Synth(*flow),
+                            format!("cost-{design}-w{w}-{}-{key}.json", flow.name()),
+                            out.join("work")
+                                .join(format!("{design}-w{w}-{}", flow.name())),
+                        )
                     })
-                };
-                let pnr_timeout = c
-                    .synth
-                    .as_ref()
-                    .and_then(|s| s.timing.as_ref())
-                    .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
-                kept(&c.synth_error)
-                    && kept(&c.sim_error)
-                    && (!pnr_timeout || c.tool_limit_s >= limit)
-            };
-            if let Some(c) = load_cached::<Cost>(&path).filter(usable) {
-                row_costs.push((design.to_string(), Some(c), true));
-            } else {
-                row_costs.push((design.to_string(), None, false));
-                tasks.push(CostTask {
-                    bits: w,
-                    design: design.to_string(),
-                    source,
-                    path,
-                    dir: out.join("work").join(format!("{design}-w{w}")),
-                });
+                    .collect();
+                if verilator {
+                    let key = hash_key(&[
+                        SCHEMA,
+                        &digest,
+                        &verilator_version,
+                        &options.sim_cycles.to_string(),
+                    ]);
+                    jobs.push((
+                        Job::Sim,
+                        format!("sim-{design}-w{w}-{key}.json"),
+                        out.join("work").join(format!("{design}-w{w}-sim")),
+                    ));
+                }
+                for (job, file, dir) in jobs {
+                    let path = cache.join(file);
+                    let cached = match job {
+                        Job::Synth(_) => load_cached::<Cost>(&path)
+                            .filter(|c| {
+                                let pnr_timeout = c
+                                    .synth
+                                    .as_ref()
+                                    .and_then(|s| s.timing.as_ref())
+                                    .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
+                                usable(&c.synth_error, pnr_timeout, c.tool_limit_s, limit)
+                            })
+                            .map(Done::Synth),
+                        Job::Sim => load_cached::<SimCost>(&path)
+                            .filter(|c| usable(&c.sim_error, false, c.tool_limit_s, limit))
+                            .map(Done::Sim),
+                    };
+                    match cached {
+                        Some(d) => {
+                            done.insert((w, design.to_string(), job), (d, true));
+                        }
+                        None => tasks.push(CostTask {
+                            bits: w,
+                            design: design.to_string(),
+                            job,
+                            source: source.clone(),
+                            path,
+                            dir,
+                        }),
+                    }
+                }
             }
         }
-        costs.push(row_costs);
     }
 
-    // The default width first: its headline comparisons are available earliest.
+    // The default width first (its headline comparisons are available earliest), then the
+    // smaller widths; within a width the quick targets first.
     tasks.sort_by_key(|t| (t.bits != 16, t.bits));
-    let bar = if options.progress && std::io::stderr().is_terminal() {
+    let started = Instant::now();
+    let terminal = options.progress && std::io::stderr().is_terminal();
+    let bar = if terminal {
         let bar = indicatif::ProgressBar::new((datapaths.len() + tasks.len()) as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
@@ -984,8 +1150,9 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     }
 
     // Synthesis, place and route, simulation: `jobs` at a time.
-    let results: Mutex<Vec<(u32, String, Cost)>> = Mutex::new(Vec::new());
+    let results: Mutex<Vec<(u32, String, Job, Done)>> = Mutex::new(Vec::new());
     let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
     let jobs = options.jobs.max(1).min(tasks.len().max(1));
     std::thread::scope(|scope| {
         for _ in 0..jobs {
@@ -993,84 +1160,141 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
                 loop {
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     let Some(task) = tasks.get(i) else { break };
-                    bar.set_message(format!("synth {} W={}", task.design, task.bits));
-                    let cost = measure_cost(&task.source, &task.dir, options, tools);
-                    if let Ok(text) = serde_json::to_vec_pretty(&cost) {
+                    let what = match task.job {
+                        Job::Synth(f) => format!("{} W={} {}", task.design, task.bits, f.name()),
+                        Job::Sim => format!("{} W={} verilator", task.design, task.bits),
+                    };
+                    bar.set_message(what.clone());
+                    let result = match task.job {
+                        Job::Synth(flow) => Done::Synth(measure_cost(
+                            &task.source,
+                            &task.dir,
+                            flow,
+                            options.place_and_route,
+                            options.tool_limit,
+                        )),
+                        Job::Sim => Done::Sim(measure_sim(
+                            &task.source,
+                            &task.dir,
+                            options.sim_cycles,
+                            options.tool_limit,
+                        )),
+                    };
+                    let text = match &result {
+                        Done::Synth(c) => serde_json::to_vec_pretty(c),
+                        Done::Sim(c) => serde_json::to_vec_pretty(c),
+                    };
+                    if let Ok(text) = text {
                         let _ = write_atomic(&task.path, &text);
                     }
+                    let _ = std::fs::remove_dir_all(&task.dir);
                     results
                         .lock()
                         .expect("no panic while holding the lock")
-                        .push((task.bits, task.design.clone(), cost));
+                        .push((task.bits, task.design.clone(), task.job, result));
                     bar.inc(1);
+                    let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
+                    if !terminal && options.progress {
+                        let elapsed = started.elapsed().as_secs_f64();
+                        let left = elapsed / n as f64 * (tasks.len() - n) as f64;
+                        eprintln!(
+                            "sweep: {n}/{} done ({what}), {:.0} s elapsed, about {:.0} s left",
+                            tasks.len(),
+                            elapsed,
+                            left
+                        );
+                    }
                 }
             });
         }
     });
     computed += tasks.len();
-    for (bits, design, cost) in results.into_inner().expect("threads joined") {
-        let wi = datapaths
-            .iter()
-            .position(|d| d.config.bits == bits)
-            .expect("width");
-        for slot in costs[wi].iter_mut() {
-            if slot.0 == design {
-                slot.1 = Some(cost.clone());
-            }
-        }
+    for (bits, design, job, result) in results.into_inner().expect("threads joined") {
+        done.insert((bits, design, job), (result, false));
     }
     bar.finish_and_clear();
 
-    // Rows.
+    // Rows: one per width × flow × design.
     let mut rows = Vec::new();
     let mut from_cache = Vec::new();
+    let mut longest: Vec<(f64, String)> = Vec::new();
     for (i, dp) in datapaths.iter().enumerate() {
-        for (design, cost, cost_cached) in &costs[i] {
-            if *cost_cached {
-                cached += 1;
+        let w = dp.config.bits;
+        for flow in &flows {
+            for design in DESIGNS
+                .iter()
+                .copied()
+                .filter(|d| options.designs.iter().any(|x| x == d))
+            {
+                let cost = done.get(&(w, design.to_string(), Job::Synth(*flow)));
+                let sim = done.get(&(w, design.to_string(), Job::Sim));
+                let cost_ref = cost.and_then(|(d, _)| match d {
+                    Done::Synth(c) => Some(c),
+                    Done::Sim(_) => None,
+                });
+                let sim_ref = sim.and_then(|(d, _)| match d {
+                    Done::Sim(c) => Some(c),
+                    Done::Synth(_) => None,
+                });
+                let row = make_row(dp, design, *flow, &widths[i], cost_ref, sim_ref, options);
+                for (s, what) in [(row.yosys_s, "yosys"), (row.pnr_s, "nextpnr")] {
+                    if let Some(s) = s {
+                        longest.push((s, format!("{what} {design} W={w} {}", flow.name())));
+                    }
+                }
+                if cost.is_some_and(|c| c.1) {
+                    cached += 1;
+                }
+                from_cache
+                    .push(width_cached[i] && cost.is_none_or(|c| c.1) && sim.is_none_or(|s| s.1));
+                rows.push(row);
             }
-            let row = make_row(dp, design, &widths[i], cost.as_ref(), options, tools);
-            from_cache.push(width_cached[i] && (cost.is_none() || *cost_cached));
-            rows.push(row);
         }
     }
+    longest.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    longest.dedup();
+    longest.truncate(8);
     let summary = SweepSummary {
         rows,
         from_cache,
         widths,
         computed,
         cached,
+        longest,
     };
-    write_outputs(options, &summary, &tool_versions)?;
+    let versions: Vec<String> = flows
+        .iter()
+        .zip(&flow_versions)
+        .map(|(f, v)| format!("{}: {}", f.name(), v.join(", ")))
+        .chain((!verilator_version.is_empty()).then(|| verilator_version.clone()))
+        .collect();
+    write_outputs(options, &summary, &versions.join("; "))?;
     Ok(summary)
 }
 
 fn make_row(
     dp: &Datapath,
     design: &str,
+    flow: Flow,
     acc: &WidthAccuracy,
     cost: Option<&Cost>,
+    sim: Option<&SimCost>,
     options: &SweepOptions,
-    tools: synth::Tools,
 ) -> Row {
     let mut notes: Vec<String> = Vec::new();
-    let (accuracy, evals, latency) = match design {
-        "unit" => (Some(&acc.unit), Some(acc.evals_per_second[0]), dp.latency()),
-        "naive_divide" => (
-            Some(&acc.naive_divide),
-            Some(acc.evals_per_second[1]),
-            Baseline::NaiveDivide.latency(),
-        ),
-        "naive_square" => (
-            Some(&acc.naive_square),
-            Some(acc.evals_per_second[2]),
-            Baseline::NaiveSquare.latency(),
-        ),
-        _ => (None, None, Baseline::Multiplier.latency()),
+    let (accuracy, evals) = match design {
+        "unit" => (Some(&acc.unit), Some(acc.evals_per_second[0])),
+        "naive_divide" => (Some(&acc.naive_divide), Some(acc.evals_per_second[1])),
+        "naive_square" => (Some(&acc.naive_square), Some(acc.evals_per_second[2])),
+        "pipelined_divide" => (Some(&acc.pipelined_divide), Some(acc.evals_per_second[3])),
+        _ => (None, None),
     };
+    let latency = design_latency(dp, design);
     let mut row = Row {
         bits: dp.config.bits,
         design: design.into(),
+        target: flow.target.name().into(),
+        flow: flow.name(),
         form: dp.config.form.name().into(),
         config_hash: dp.hash.clone(),
         latency_cycles: latency,
@@ -1118,17 +1342,33 @@ fn make_row(
     match cost {
         Some(c) => {
             if let Some(s) = &c.synth {
-                row.luts = Some(s.unit.luts);
+                let gates = flow.target == Target::Gates;
+                if !gates {
+                    row.luts = Some(s.unit.luts);
+                    row.lut4 = Some(s.unit.lut4);
+                    row.carries = Some(s.unit.carries);
+                    row.dsps = Some(s.unit.dsps);
+                    row.brams = Some(s.unit.ram_blocks);
+                    row.ram_bits = Some(s.unit.ram_bits);
+                }
                 row.ffs = Some(s.unit.ffs);
-                row.carries = Some(s.unit.carries);
-                row.ram_bits = Some(s.unit.ram_bits);
+                row.gates = s.unit.gates;
+                row.nand2_eq = s.unit.nand2_eq;
+                row.depth = s.unit.depth;
                 row.yosys_s = Some(s.yosys_seconds);
+                row.tools = Some(s.tools.join(", "));
+                row.fits = Some(s.fits());
+                if let Err(why) = &s.fits_resources
+                    && s.timing.is_none()
+                {
+                    notes.push(why.clone());
+                }
                 match &s.timing {
                     Some(t) => {
-                        row.fits_hx8k = Some(t.fits);
                         row.logic_cells = t.logic_cells;
                         row.pnr_s = Some(t.seconds);
                         row.fmax_mhz = t.fmax_mhz;
+                        row.critical_path = t.critical_path.clone();
                         if let Some(f) = t.fmax_mhz {
                             row.ns_per_result = Some(1000.0 / f);
                             row.latency_ns = Some(1000.0 / f * f64::from(latency));
@@ -1137,30 +1377,27 @@ fn make_row(
                             notes.push(t.note.clone());
                         }
                     }
-                    None => notes.push(
-                        "no place and route (--no-pnr or nextpnr-ice40 missing): no Fmax".into(),
-                    ),
+                    None if gates => {}
+                    None => notes.push("no place and route (--no-pnr): no Fmax".into()),
                 }
             }
             if let Some(e) = &c.synth_error {
                 notes.push(format!("synthesis: {e}"));
             }
-            if let Some(s) = &c.sim {
-                row.verilator_build_s = Some(s.build_seconds);
-                row.vectors_per_s = Some(s.vectors_per_second);
-            }
-            if let Some(e) = &c.sim_error {
-                notes.push(format!("simulation: {e}"));
-            }
         }
         None if !options.synth => notes.push("no --synth: hardware cost not measured".into()),
-        None if !tools.yosys => {
-            notes.push("yosys not installed: hardware cost not measured".into())
-        }
-        None if design == "unit" => {
-            notes.push("unit RTL generator not available: hardware cost not measured".into())
-        }
         None => notes.push("hardware cost missing".into()),
+    }
+    if let Some(s) = sim {
+        if let Some(r) = &s.sim {
+            row.verilator_build_s = Some(r.build_seconds);
+            row.vectors_per_s = Some(r.vectors_per_second);
+        }
+        if let Some(e) = &s.sim_error {
+            notes.push(format!("simulation: {e}"));
+        }
+    } else if options.synth {
+        notes.push("verilator not installed: no simulation rate".into());
     }
     row.note = notes.join("; ");
     row
@@ -1249,11 +1486,8 @@ fn fmt_count(v: Option<u64>) -> String {
     v.map_or("–".into(), |x| x.to_string())
 }
 
-fn find<'a>(rows: &'a [Row], bits: u32, design: &str) -> Option<&'a Row> {
-    rows.iter().find(|r| r.bits == bits && r.design == design)
-}
-
-/// `report.md`: the tables, the headline comparisons, and the plots.
+/// `report.md`: per target the W = 16 (or widest ≤ 16) comparison, the tables, the lost bits,
+/// the longest tool runs, and the plots.
 pub fn report_markdown(
     options: &SweepOptions,
     summary: &SweepSummary,
@@ -1264,10 +1498,16 @@ pub fn report_markdown(
     let mut md = String::new();
     md += "# Bit-width sweep\n\n";
     md += &format!(
-        "Form `{}`, n ∈ [1, {}], widths {}. Accuracy is exhaustive (every c code × every integer n, each n with the unit's coefficient) up to W = {}, above that {} random inputs plus the hard cases of SPEC §6. Hardware: Yosys `synth_ice40`, nextpnr-ice40 `--hx8k --package ct256` inside a registered-I/O wrapper (so the design itself is timed), seed {}. {}\n\n",
+        "Form `{}`, n ∈ [1, {}], widths {}, targets {}. Accuracy is exhaustive (every c code × every integer n, each n with the unit's coefficient) up to W = {}, above that {} random inputs plus the hard cases of docs/math.md. Hardware: Yosys per target, nextpnr inside a registered-I/O wrapper (so the design itself is timed), seed {}; the gate-level proxy is the design alone. {}\n\n",
         options.form.name(),
         options.n_max,
         describe_bits(&options.bits),
+        options
+            .flows()
+            .iter()
+            .map(|f| format!("`{}` ({})", f.name(), f.target.device()))
+            .collect::<Vec<_>>()
+            .join(", "),
         options.exhaustive_max_bits,
         options.random_inputs,
         synth::PNR_SEED,
@@ -1277,7 +1517,6 @@ pub fn report_markdown(
             format!("Tools: {tool_versions}.")
         }
     );
-    // Headline at W = 16 (or the widest swept width ≤ 16).
     let head = options
         .bits
         .iter()
@@ -1286,70 +1525,79 @@ pub fn report_markdown(
         .max()
         .or(options.bits.first().copied());
     if let Some(hw) = head {
-        md += &headline(rows, hw);
+        for flow in options.flows() {
+            md += &headline(rows, hw, &flow.name());
+        }
     }
-    md += "## The generated unit, per width\n\n";
-    md += "| W | latency | max err (ulp) | RMS (ulp) | correct bits | peak rel. err | ρ_q unit [min, max] | ρ_q fit max (n) | LUTs | FFs | carries | RAM bits | Fmax MHz | ns/result | latency ns |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for r in rows.iter().filter(|r| r.design == "unit") {
-        md += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-            r.bits,
-            r.latency_cycles,
-            fmt_opt(r.max_err_ulps, 3),
-            fmt_opt(r.rms_err_ulps, 3),
-            fmt_opt(r.correct_bits, 2),
-            r.peak_rel_err.map_or("–".into(), |x| format!("{x:.2e}")),
-            match (r.rho_unit_min, r.rho_unit_max) {
-                (Some(a), Some(b)) => format!(
-                    "[{a:.6}, {b:.6}]{}",
-                    if r.rho_n_sampled == Some(true) {
-                        " (sampled n)"
-                    } else {
-                        ""
-                    }
-                ),
-                _ => "not computed".into(),
-            },
-            match (r.rho_fit_max, r.rho_fit_max_n) {
-                (Some(a), Some(n)) => format!("{a:.4} ({n})"),
-                _ => "–".into(),
-            },
-            fmt_count(r.luts),
-            fmt_count(r.ffs),
-            fmt_count(r.carries),
-            fmt_count(r.ram_bits),
-            fmt_opt(r.fmax_mhz, 1),
-            fmt_opt(r.ns_per_result, 2),
-            fmt_opt(r.latency_ns, 1),
-        );
+    for flow in options.flows() {
+        let name = flow.name();
+        md += &format!("## The generated unit on `{name}`, per width\n\n");
+        md += "| W | latency | max err (ulp) | RMS (ulp) | correct bits | ρ_q unit [min, max] | ρ_q fit max (n) | LUTs | FFs | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns | critical path |\n";
+        md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for r in rows.iter().filter(|r| r.design == "unit" && r.flow == name) {
+            md += &format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                r.bits,
+                r.latency_cycles,
+                fmt_opt(r.max_err_ulps, 3),
+                fmt_opt(r.rms_err_ulps, 3),
+                fmt_opt(r.correct_bits, 2),
+                match (r.rho_unit_min, r.rho_unit_max) {
+                    (Some(a), Some(b)) => format!(
+                        "[{a:.6}, {b:.6}]{}",
+                        if r.rho_n_sampled == Some(true) {
+                            " (sampled n)"
+                        } else {
+                            ""
+                        }
+                    ),
+                    _ => "not computed".into(),
+                },
+                match (r.rho_fit_max, r.rho_fit_max_n) {
+                    (Some(a), Some(n)) => format!("{a:.4} ({n})"),
+                    _ => "–".into(),
+                },
+                fmt_count(r.luts),
+                fmt_count(r.ffs),
+                fmt_count(r.dsps),
+                fmt_count(r.brams),
+                fmt_opt(r.nand2_eq, 0),
+                fmt_count(r.depth.map(u64::from)),
+                fmt_fits(r.fits),
+                fmt_opt(r.fmax_mhz, 1),
+                fmt_opt(r.latency_ns, 1),
+                r.critical_path.as_deref().unwrap_or("–").replace('|', "/"),
+            );
+        }
+        md += "\n";
     }
-    md += "\n## All designs\n\n";
-    md += "| W | design | latency | max err (ulp) | failures | correct bits | LUTs | FFs | carries | fits HX8K | Fmax MHz | latency ns | Verilator build s | vectors/s | model evals/s | note |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "## All designs\n\n";
+    md += "| W | flow | design | latency | max err (ulp) | failures | LUTs | LUT4 | FFs | carries | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns | Yosys s | nextpnr s | Verilator build s | vectors/s | note |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for r in rows {
         md += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             r.bits,
+            r.flow,
             r.design,
             r.latency_cycles,
             fmt_opt(r.max_err_ulps, 3),
             fmt_count(r.failures),
-            fmt_opt(r.correct_bits, 2),
             fmt_count(r.luts),
+            fmt_count(r.lut4),
             fmt_count(r.ffs),
             fmt_count(r.carries),
-            r.fits_hx8k.map_or("–".into(), |f| if f {
-                "yes".into()
-            } else {
-                "no".to_string()
-            }),
+            fmt_count(r.dsps),
+            fmt_count(r.brams),
+            fmt_opt(r.nand2_eq, 0),
+            fmt_count(r.depth.map(u64::from)),
+            fmt_fits(r.fits),
             fmt_opt(r.fmax_mhz, 1),
             fmt_opt(r.latency_ns, 1),
+            fmt_opt(r.yosys_s, 1),
+            fmt_opt(r.pnr_s, 1),
             fmt_opt(r.verilator_build_s, 1),
             r.vectors_per_s.map_or("–".into(), |v| format!("{v:.3e}")),
-            r.model_evals_per_s
-                .map_or("–".into(), |v| format!("{v:.3e}")),
             r.note.replace('|', "/"),
         );
     }
@@ -1370,6 +1618,12 @@ pub fn report_markdown(
             );
         }
     }
+    if !summary.longest.is_empty() {
+        md += "\n## Longest tool runs\n\n| seconds | run |\n|---|---|\n";
+        for (s, what) in &summary.longest {
+            md += &format!("| {s:.0} | {what} |\n");
+        }
+    }
     md += "\n## Plots\n\n";
     for (title, file) in &plots.files {
         md += &format!("### {title}\n\n![{title}]({file})\n\n");
@@ -1380,10 +1634,25 @@ pub fn report_markdown(
     md += "## How it was measured\n\n";
     md += "* `correct bits` = −log2(largest absolute error); a faithful W-bit output has at least W.\n";
     md += "* ρ_q over n ∈ [1, 1000]: every n up to the exhaustive width; above it a sample of n (the unit's coefficient costs 2^W evaluations per bisection pass per n), none above W = 24. The fit's coefficient is `coef_fit(n)` rounded toward zero into the same format.\n";
-    md += "* LUT/FF/carry/RAM counts are the design alone (it keeps its hierarchy inside the wrapper); `logic cells` and Fmax are for the placed wrapper. A design that needs more than the HX8K's 7680 logic cells is reported as not fitting and not placed.\n";
+    md += "* Resource counts are the design alone (it keeps its hierarchy inside the wrapper); `logic cells` and Fmax are for the placed wrapper. `LUTs` are LUT4 sites: on ECP5 a CCU2C adder cell takes two, so LUTs = LUT4 + 2 × CCU2C. A design that needs more of any resource than the device has is reported as not fitting and not placed.\n";
+    md += &format!(
+        "* `gates`: Yosys `synth -flatten` and ABC mapped to AND, NAND, OR, NOR, XOR, XNOR, MUX (and NOT); NAND2 equivalents: {}, D flip-flop {}, each enable +{:.2}, each synchronous set/reset +{:.2}; depth = gate levels of the longest path between registers or ports (`ltp -noff`). A proxy for an ASIC, not a sign-off figure.\n",
+        crate::target::NAND2_WEIGHTS
+            .iter()
+            .map(|(g, w)| format!("{g} {w:.2}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        crate::target::NAND2_DFF,
+        7.0 / 3.0,
+        4.0 / 3.0
+    );
     md += "* Verilator: `--cc --exe --build -O3`, a generic harness applying one pseudo-random vector per clock; vectors/s is its simulation rate. Model evals/s: one core, 4096 inputs in a loop.\n";
-    md += "* The naive divide and naive square are two-stage pipelines (products, then one combinational `/` and saturation); the multiplier registers its inputs and its product.\n";
+    md += "* The naive divide and naive square are two-stage pipelines (products, then one combinational `/` and saturation); the pipelined divide feeds the same products into a restoring divider with one quotient bit per stage (latency output bits + 2); the multiplier registers its inputs and its product (on a DSP target one DSP multiplier: the Fmax ceiling).\n";
     md
+}
+
+fn fmt_fits(v: Option<bool>) -> String {
+    v.map_or("–".into(), |f| if f { "yes" } else { "no" }.to_string())
 }
 
 fn describe_bits(bits: &[u32]) -> String {
@@ -1404,73 +1673,83 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     }
 }
 
-fn headline(rows: &[Row], w: u32) -> String {
-    let unit = find(rows, w, "unit");
-    let div = find(rows, w, "naive_divide");
-    let mul = find(rows, w, "multiplier");
-    let sq = find(rows, w, "naive_square");
-    let mut md = format!("## At W = {w}\n\n");
-    let f = |r: Option<&Row>| r.and_then(|r| r.fmax_mhz);
-    let l = |r: Option<&Row>| r.and_then(|r| r.luts.map(|x| x as f64));
-    match ratio(f(unit), f(mul)) {
-        Some(x) => {
+/// The comparison at width `w` on one flow: every design side by side and the ratios the
+/// goals name.
+fn headline(rows: &[Row], w: u32, flow: &str) -> String {
+    let at = |design: &str| {
+        rows.iter()
+            .find(|r| r.bits == w && r.design == design && r.flow == flow)
+    };
+    let mut md = format!("## At W = {w} on `{flow}`\n\n");
+    md += "| design | latency | max err (ulp) | LUTs | FFs | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for d in DESIGNS {
+        if let Some(r) = at(d) {
             md += &format!(
-                "* Fmax: unit {:.1} MHz vs lone {w}×{w} multiplier {:.1} MHz: ratio **{x:.2}** (goal ≥ 0.9: {}).\n",
-                f(unit).unwrap_or(0.0),
-                f(mul).unwrap_or(0.0),
-                if x >= 0.9 { "met" } else { "not met" }
-            )
+                "| {d} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                r.latency_cycles,
+                fmt_opt(r.max_err_ulps, 3),
+                fmt_count(r.luts),
+                fmt_count(r.ffs),
+                fmt_count(r.dsps),
+                fmt_count(r.brams),
+                fmt_opt(r.nand2_eq, 0),
+                fmt_count(r.depth.map(u64::from)),
+                fmt_fits(r.fits),
+                fmt_opt(r.fmax_mhz, 1),
+                fmt_opt(r.latency_ns, 1),
+            );
         }
-        None => {
-            let why = [unit, mul]
-                .iter()
-                .flatten()
-                .filter(|r| r.fmax_mhz.is_none())
-                .map(|r| format!("{}: {}", r.design, r.note))
-                .collect::<Vec<_>>()
-                .join("; ");
-            md += &format!("* Fmax ratio unit / multiplier at W = {w}: no figure ({why}).\n");
-            // The widest width at which both were placed and routed.
-            let both = rows
-                .iter()
-                .filter(|r| r.design == "unit" && r.fmax_mhz.is_some())
-                .filter_map(|r| {
-                    Some((
-                        r.bits,
-                        r.fmax_mhz?,
-                        find(rows, r.bits, "multiplier")?.fmax_mhz?,
-                    ))
-                })
-                .max_by_key(|t| t.0);
-            if let Some((bw, fu, fm)) = both {
-                md += &format!(
-                    "* At W = {bw}, the widest width where both were placed: unit {fu:.1} MHz vs lone {bw}×{bw} multiplier {fm:.1} MHz, ratio **{:.2}** (goal ≥ 0.9).\n",
-                    fu / fm
-                );
+    }
+    md += "\n";
+    let gates = rows.iter().any(|r| r.flow == flow && r.target == "gates");
+    let area = |r: Option<&Row>| {
+        r.and_then(|r| {
+            if gates {
+                r.nand2_eq
+            } else {
+                r.luts.map(|x| x as f64)
             }
-        }
-    }
-    match ratio(l(unit), l(div)) {
-        Some(x) => {
+        })
+    };
+    let what = if gates { "NAND2 eq." } else { "LUTs" };
+    for (base, goal) in [("pipelined_divide", Some(0.25)), ("naive_divide", None)] {
+        if let Some(x) = ratio(area(at("unit")), area(at(base))) {
             md += &format!(
-                "* LUTs: unit {} vs naive divide {}: ratio **{x:.2}** (goal ≤ 0.5: {}).\n",
-                l(unit).unwrap_or(0.0),
-                l(div).unwrap_or(0.0),
-                if x <= 0.5 { "met" } else { "not met" }
-            )
-        }
-        None => {
-            md += "* LUT ratio unit / naive divide: not measured (missing synthesis of one of them).\n"
+                "* {what}: unit / {base} = **{x:.2}**{}.\n",
+                goal.map_or(String::new(), |g| format!(
+                    " (goal ≤ {g}: {})",
+                    if x <= g { "met" } else { "not met" }
+                ))
+            );
         }
     }
-    if let (Some(u), Some(d)) = (unit, div) {
+    let f = |r: Option<&Row>| r.and_then(|r| r.fmax_mhz);
+    if let Some(x) = ratio(f(at("unit")), f(at("multiplier"))) {
         md += &format!(
-            "* Accuracy: unit max {} ulp ({} failures), naive divide max {} ulp, naive square max {} ulp ({} failures).\n",
+            "* Fmax: unit {:.1} MHz vs lone {w}×{w} multiplier {:.1} MHz: ratio **{x:.2}**.\n",
+            f(at("unit")).unwrap_or(0.0),
+            f(at("multiplier")).unwrap_or(0.0),
+        );
+    } else if !gates {
+        let why = ["unit", "multiplier"]
+            .iter()
+            .filter_map(|d| at(d))
+            .filter(|r| r.fmax_mhz.is_none())
+            .map(|r| format!("{}: {}", r.design, r.note))
+            .collect::<Vec<_>>()
+            .join("; ");
+        md += &format!("* Fmax ratio unit / multiplier: no figure ({why}).\n");
+    }
+    if let Some(cp) = at("unit").and_then(|r| r.critical_path.as_deref()) {
+        md += &format!("* The unit's critical path (nextpnr): `{cp}`.\n");
+    }
+    if let (Some(u), Some(d)) = (at("unit"), at("pipelined_divide")) {
+        md += &format!(
+            "* Accuracy: unit max {} ulp ({} failures), pipelined divide max {} ulp ({} failures).\n",
             fmt_opt(u.max_err_ulps, 3),
             fmt_count(u.failures),
             fmt_opt(d.max_err_ulps, 3),
-            fmt_opt(sq.and_then(|s| s.max_err_ulps), 1),
-            fmt_count(sq.and_then(|s| s.failures)),
+            fmt_count(d.failures),
         );
     }
     md += "\n";

@@ -104,7 +104,12 @@ fn sweep_with_synthesis_end_to_end() {
         assert!(dir.path().join(f).exists());
     }
     if schlick_rtl::plots::ensure_font().is_ok() {
-        for f in ["luts.png", "luts.svg", "pareto.png", "pareto.svg"] {
+        for f in [
+            "area-hx8k.png",
+            "area-hx8k.svg",
+            "pareto-hx8k.png",
+            "pareto-hx8k.svg",
+        ] {
             assert!(dir.path().join(f).exists(), "{f}");
         }
     }

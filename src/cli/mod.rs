@@ -10,6 +10,7 @@ mod gen_cmd;
 mod render;
 mod rtlargs;
 mod sweep;
+mod synth;
 mod vectors;
 
 use crate::error::InputError;
@@ -32,8 +33,10 @@ enum Command {
     Coef(coef::Args),
     /// The accuracy contract (and, exhaustively, the energy requirement) at one width.
     Check(check::Args),
-    /// Bit-width sweep: accuracy, area and time per width, beside naive designs.
+    /// Bit-width sweep: accuracy, area and time per width and target, beside the baselines.
     Sweep(sweep::Args),
+    /// Synthesize one design for one target: cells, fits, Fmax, latency, tool versions.
+    Synth(synth::Args),
     /// Render a scene with the exact lobe, the model and the RTL; images, heat-map, summary.
     Render(render::Args),
     /// Write the Verilog, a vectors file and a JSON manifest of one configuration.
@@ -96,6 +99,7 @@ pub fn run() -> i32 {
         Command::Coef(args) => coef::run(args),
         Command::Check(args) => check::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Synth(args) => synth::run(args),
         Command::Render(args) => render::run(args),
         Command::Gen(args) => gen_cmd::run(args),
         Command::Vectors(args) => vectors::run(args),
