@@ -1082,11 +1082,11 @@ mod tests {
         let text = "=== mul ===\n   Number of cells: 748\n     SB_CARRY   24\n     SB_DFF   64\n     SB_LUT4   660\n\
                     === wrap ===\n     SB_DFFE  32\n     SB_LUT4 32\n     SB_RAM40_4K 2\n\
                     === design hierarchy ===\n     SB_CARRY 24\n     SB_DFF 64\n     SB_DFFE 32\n     SB_LUT4 692\n";
-        let m = parse_stat(text, "mul").unwrap();
+        let m = parse_stat(text, "mul", Target::Hx8k).unwrap();
         assert_eq!((m.luts, m.ffs, m.carries, m.cells), (660, 64, 24, 748));
-        let w = parse_stat(text, "wrap").unwrap();
+        let w = parse_stat(text, "wrap", Target::Hx8k).unwrap();
         assert_eq!((w.ram_blocks, w.ram_bits), (2, 8192));
-        let t = parse_stat(text, "design hierarchy").unwrap();
+        let t = parse_stat(text, "design hierarchy", Target::Hx8k).unwrap();
         assert_eq!((t.luts, t.ffs), (692, 96));
     }
 
@@ -1096,7 +1096,41 @@ mod tests {
                    Info: \t         ICESTORM_LC:   792/ 7680    10%\n\
                    Warning: Max frequency for clock 'clk$SB_IO_IN_$glb_clk': 67.77 MHz (FAIL at 100.00 MHz)\n";
         assert_eq!(parse_fmax(log), Some(67.77));
-        assert_eq!(parse_logic_cells(log), Some(792));
+        assert_eq!(parse_logic_cells(log, Target::Hx8k), Some(792));
+    }
+
+    #[test]
+    fn current_yosys_layout_and_ecp5_cells() {
+        let text = "=== u ===\n     4800 cells\n        2   $scopeinfo\n      253   CCU2C\n      593   TRELLIS_FF\n     3913   LUT4\n        2   DP16KD\n       17   MULT18X18D\n";
+        let r = parse_stat(text, "u", Target::Ecp5).unwrap();
+        assert_eq!((r.lut4, r.carries, r.luts), (3913, 253, 3913 + 2 * 253));
+        assert_eq!((r.ffs, r.dsps, r.ram_blocks, r.cells), (593, 17, 2, 4800));
+        assert_eq!(r.ram_bits, 2 * 18_432);
+        let gates = "=== g ===\n   Number of cells: 7\n     $_NAND_ 4\n     $_XOR_ 1\n     $_DFFE_PP_ 2\n";
+        let g = parse_stat(gates, "g", Target::Gates).unwrap();
+        assert_eq!((g.gates, g.ffs), (Some(5), 2));
+        let area = 4.0 + 7.0 / 3.0 + 2.0 * (4.5 + 7.0 / 3.0);
+        assert!((g.nand2_eq.unwrap() - area).abs() < 1e-9);
+        assert_eq!(parse_ltp("Longest topological path in g (length=63):\n"), Some(63));
+    }
+
+    #[test]
+    fn critical_path_names_source_and_sink() {
+        let log = "Info: Critical path report for clock 'clk' (posedge -> posedge):\n\
+Info: curr total\n\
+Info:   clk-to-q  5.61  5.61 Source table_y0_DP16KD.DOA8\n\
+Info:    routing  2.13  7.74 Net table_y0[8] (1,2) -> (3,4)\n\
+Info:                          Sink mul_MULT18X18D.B8\n\
+Info:      logic  3.93 11.67 Source mul_MULT18X18D.P20\n\
+Info:    routing  1.44 13.11 Net p[2]\n\
+Info:                          Sink q1_TRELLIS_FF_Q.DI\n\
+Info:      setup  0.00 14.23 Source q1_TRELLIS_FF_Q.DI\n\
+Info: Max frequency for clock 'clk': 70.25 MHz (FAIL at 100.00 MHz)\n";
+        assert_eq!(
+            parse_critical_path(log).unwrap(),
+            "table_y0_DP16KD.DOA8 -> q1_TRELLIS_FF_Q.DI (1 logic steps, 14.2 ns)"
+        );
+        assert_eq!(parse_critical_path("no report"), None);
     }
 
     #[test]
