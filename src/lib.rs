@@ -6,12 +6,14 @@
 //! formats, widths, table and latency) → [`model`] (bit-accurate evaluation) → [`energy`] and
 //! [`contract`] (what the unit must guarantee) → [`rtl`], [`vectors`], [`cosim`] (hardware and
 //! its proof) → [`synth`], [`baselines`], [`sweep`], [`plots`] (cost) → [`scene`] (pictures)
-//! → `cli` (thin).
+//! → `cli` (thin). Beside them, [`compare`](mod@compare) measures the lobe against Phong,
+//! Schlick and Gauss.
 
 #![warn(missing_docs)]
 
 pub mod baselines;
 pub mod cli;
+pub mod compare;
 pub mod contract;
 pub mod cosim;
 pub mod datapath;

@@ -3,6 +3,7 @@
 mod check;
 mod coef;
 mod common;
+mod compare;
 mod cosim;
 mod eval;
 #[path = "gen.rs"]
@@ -42,6 +43,8 @@ enum Command {
     Vectors(vectors::Args),
     /// Co-simulate the generated RTL against the model (Verilator or Icarus).
     Cosim(cosim::Args),
+    /// The lobe beside Phong, Schlick and Gauss: half-width, tail, shape error, Phong n.
+    Compare(compare::Args),
 }
 
 /// A failure of a subcommand: bad input (exit 2) or anything else (exit 1).
@@ -100,6 +103,7 @@ pub fn run() -> i32 {
         Command::Gen(args) => gen_cmd::run(args),
         Command::Vectors(args) => vectors::run(args),
         Command::Cosim(args) => cosim::run(args),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(code) => code,
