@@ -106,18 +106,18 @@ impl LobeModel {
         }
     }
 
-    /// The lobe at cosine `c` (c ≤ 0 gives 0; c is clamped to 1), as a scene evaluates it.
+    /// The lobe at cosine `c` (c ≤ 0 gives 0), as a scene evaluates it. `modified` is exactly
+    /// [`reference::lobe`]; `gauss` reads c above 1 (rounding) as 1.
     pub fn at_cosine(self, form: Form, c: f64, n: f64) -> f64 {
         if c <= 0.0 || c.is_nan() {
             return 0.0;
         }
-        let c = c.min(1.0);
         match self {
             LobeModel::Phong => c.powf(n),
             LobeModel::Schlick => c / (n * (1.0 - c) + c),
             LobeModel::Modified => reference::lobe(form, c, n),
             LobeModel::Gauss => {
-                let psi = c.acos();
+                let psi = c.min(1.0).acos();
                 (-0.5 * n * psi * psi).exp()
             }
         }

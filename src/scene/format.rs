@@ -186,6 +186,10 @@ pub struct Material {
     /// Whether the lobe is energy-normalized (coefficient loaded).
     #[serde(default = "yes")]
     pub normalized: bool,
+    /// Which lobe: `modified` (default) goes through the unit; `phong`, `schlick` and `gauss`
+    /// are evaluated exactly (f64) in every image, for a side-by-side look.
+    #[serde(default)]
+    pub model: crate::compare::LobeModel,
 }
 
 /// `[[lights]]` (`type = "directional"` or `"point"`).
@@ -801,6 +805,15 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     let n_step = (-(unit.n_frac as f64)).exp2();
     for (i, spanned) in raw.materials.iter().enumerate() {
         let ck = checker(src, spanned, format!("materials[{i}]"));
+        if let Some(v) = spanned.get_ref().get("model") {
+            let known = v
+                .as_str()
+                .is_some_and(|s| s.parse::<crate::compare::LobeModel>().is_ok());
+            if !known {
+                let written = ck.written("model").unwrap_or_else(|| v.to_string());
+                return Err(ck.fail("model", written, crate::compare::MODEL_NAMES));
+            }
+        }
         let m: Material = ck.read(spanned.get_ref())?;
         if m.name.is_empty() || names.contains_key(&m.name) {
             return Err(ck.fail(

@@ -78,13 +78,16 @@ pub struct MaterialSummary {
     pub name: String,
     /// Exponent.
     pub n: f64,
+    /// The lobe model (only `modified` goes through the unit).
+    pub model: &'static str,
     /// Whether the lobe is normalized.
     pub normalized: bool,
-    /// Coefficient loaded (value).
+    /// Coefficient loaded (value); for a model other than `modified`, the exact coefficient
+    /// its images use.
     pub coef: f64,
-    /// Coefficient code (hex).
+    /// Coefficient code (hex); empty for a model other than `modified` (nothing loaded).
     pub coef_hex: String,
-    /// Exact continuous coef(n) for comparison.
+    /// Exact continuous coefficient of the material's lobe model, for comparison.
     pub coef_exact: f64,
 }
 
@@ -379,14 +382,18 @@ pub fn render(
             .map(|(m, mat)| MaterialSummary {
                 name: mat.name.clone(),
                 n: mat.n,
+                model: mat.model.name(),
                 normalized: setup.normalized[m],
-                coef: if setup.spec.normalize {
-                    setup.dp.coef.value(setup.coef_raw[m] as u128)
-                } else {
-                    1.0
+                coef: match &setup.bypass[m] {
+                    Some(b) => b.coef,
+                    None if setup.spec.normalize => setup.dp.coef.value(setup.coef_raw[m] as u128),
+                    None => 1.0,
                 },
-                coef_hex: format!("{:x}", setup.coef_raw[m]),
-                coef_exact: crate::reference::coef_exact(scene.unit.form, mat.n),
+                coef_hex: match setup.bypass[m] {
+                    Some(_) => String::new(),
+                    None => format!("{:x}", setup.coef_raw[m]),
+                },
+                coef_exact: mat.model.coef(scene.unit.form, mat.n),
             })
             .collect();
         let ratio = |a: u64| {

@@ -75,6 +75,43 @@ pub struct UnitSetup {
     pub spec: Specialization,
     /// Materials some object uses, ascending.
     pub used_materials: Vec<usize>,
+    /// Per material: `Some` for a lobe model other than `modified` — not through the unit,
+    /// evaluated exactly in every image (see [`Bypass`]).
+    pub bypass: Vec<Option<Bypass>>,
+}
+
+/// A material whose lobe model is not the unit's: its model and RTL images use the exact
+/// f64 lobe, the same values as the exact image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bypass {
+    /// The lobe model.
+    pub model: crate::compare::LobeModel,
+    /// The exponent.
+    pub n: f64,
+    /// The coefficient: the model's own normalizer 1/(2π·Int), or 1 when unnormalized.
+    pub coef: f64,
+}
+
+impl Bypass {
+    /// The material's bypass, or `None` when its lobe goes through the unit.
+    pub fn of(scene: &Scene, m: usize) -> Option<Bypass> {
+        let mat = &scene.materials[m];
+        let form = scene.unit.form;
+        (mat.model != crate::compare::LobeModel::Modified).then(|| Bypass {
+            model: mat.model,
+            n: mat.n,
+            coef: if scene.normalized(m) {
+                mat.model.coef(form, mat.n)
+            } else {
+                1.0
+            },
+        })
+    }
+
+    /// The exact lobe value at cosine `c`.
+    pub fn value(&self, form: reference::Form, c: f64) -> f64 {
+        self.coef * self.model.at_cosine(form, c, self.n)
+    }
 }
 
 impl UnitSetup {
@@ -90,12 +127,21 @@ impl UnitSetup {
         let dp = Datapath::new(&scene.unit.config(bits))?;
         let used: BTreeSet<usize> = scene.object_material.iter().copied().collect();
         let used_materials: Vec<usize> = used.into_iter().collect();
+        let bypass: Vec<Option<Bypass>> = (0..scene.materials.len())
+            .map(|m| Bypass::of(scene, m))
+            .collect();
+        // The materials whose lobe goes through the unit: the design is specialized to them.
+        let unit_materials: Vec<usize> = used_materials
+            .iter()
+            .copied()
+            .filter(|&m| bypass[m].is_none())
+            .collect();
         let normalized: Vec<bool> = (0..scene.materials.len())
             .map(|m| scene.normalized(m))
             .collect();
-        let normalize = used_materials.iter().any(|&m| normalized[m]);
+        let normalize = unit_materials.iter().any(|&m| normalized[m]);
         let one = 1u128 << dp.coef.frac_bits;
-        if normalize && used_materials.iter().any(|&m| !normalized[m]) && one > dp.coef.max_raw() {
+        if normalize && unit_materials.iter().any(|&m| !normalized[m]) && one > dp.coef.max_raw() {
             return Err(InputError::new(
                 "unit.n_max",
                 dp.config.n_max,
@@ -116,7 +162,7 @@ impl UnitSetup {
         let mut by_n: HashMap<u64, u64> = HashMap::new();
         let coef_raw: Vec<u64> = (0..scene.materials.len())
             .map(|m| {
-                if !normalized[m] || !normalize {
+                if !normalized[m] || !normalize || bypass[m].is_some() {
                     return one as u64;
                 }
                 *by_n.entry(n_raw[m]).or_insert_with(|| {
@@ -130,7 +176,7 @@ impl UnitSetup {
             })
             .collect();
         let distinct = |v: &[u64]| {
-            let set: BTreeSet<u64> = used_materials.iter().map(|&m| v[m]).collect();
+            let set: BTreeSet<u64> = unit_materials.iter().map(|&m| v[m]).collect();
             (set.len() == 1).then(|| *set.iter().next().expect("one element"))
         };
         let spec = Specialization {
@@ -146,6 +192,7 @@ impl UnitSetup {
             coef_kind,
             spec,
             used_materials,
+            bypass,
         })
     }
 
@@ -173,11 +220,12 @@ impl UnitSetup {
         ((c.clamp(0.0, 1.0) * one as f64).round() as u64).min(one)
     }
 
-    /// The unit input of a sample, or `None` when its code is 0 (output exactly 0).
+    /// The unit input of a sample, or `None` when its code is 0 (output exactly 0) or its
+    /// material's lobe does not go through the unit.
     pub fn input(&self, sample: &Sample) -> Option<Input> {
         let c = self.c_code(sample.c);
         let m = sample.material as usize;
-        (c > 0).then(|| Input {
+        (c > 0 && self.bypass[m].is_none()).then(|| Input {
             c,
             n: self.n_raw[m],
             coef: self.coef_raw[m],
@@ -285,9 +333,13 @@ pub fn scatter(
     vectors: &Vectors,
     outputs: &[u128],
 ) -> Vec<[f64; 3]> {
-    compose(frame, |i, _| match vectors.index[i] {
-        u32::MAX => 0.0,
-        k => setup.out_value(outputs[k as usize]),
+    let form = setup.dp.config.form;
+    compose(frame, |i, s| {
+        match (&setup.bypass[s.material as usize], vectors.index[i]) {
+            (Some(b), _) => b.value(form, s.c),
+            (None, u32::MAX) => 0.0,
+            (None, k) => setup.out_value(outputs[k as usize]),
+        }
     })
 }
 
@@ -297,22 +349,24 @@ pub fn model_every_sample(frame: &Frame, setup: &UnitSetup) -> Vec<[f64; 3]> {
     let values: Vec<f64> = frame
         .samples
         .par_iter()
-        .map(|s| {
-            setup
+        .map(|s| match &setup.bypass[s.material as usize] {
+            Some(b) => b.value(setup.dp.config.form, s.c),
+            None => setup
                 .input(s)
-                .map_or(0.0, |i| setup.out_value(setup.model_out(i)))
+                .map_or(0.0, |i| setup.out_value(setup.model_out(i))),
         })
         .collect();
     compose(frame, |i, _| values[i])
 }
 
-/// The exact radiance image: continuous c, exact coef(n) (or none when unnormalized).
+/// The exact radiance image: continuous c, each material's lobe model with its exact
+/// coefficient (coef(n) for `modified`; none when unnormalized).
 pub fn exact_image(scene: &Scene, frame: &Frame) -> Vec<[f64; 3]> {
     let form = scene.unit.form;
     let coefs: Vec<f64> = (0..scene.materials.len())
         .map(|m| {
             if scene.normalized(m) {
-                reference::coef_exact(form, scene.materials[m].n)
+                scene.materials[m].model.coef(form, scene.materials[m].n)
             } else {
                 1.0
             }
@@ -320,6 +374,7 @@ pub fn exact_image(scene: &Scene, frame: &Frame) -> Vec<[f64; 3]> {
         .collect();
     compose(frame, |_, s| {
         let m = s.material as usize;
-        coefs[m] * reference::lobe(form, s.c, scene.materials[m].n)
+        let mat = &scene.materials[m];
+        coefs[m] * mat.model.at_cosine(form, s.c, mat.n)
     })
 }
