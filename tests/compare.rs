@@ -457,7 +457,11 @@ fn scene_materials_name_their_lobe_model() {
             LobeModel::Gauss
         ]
     );
-    assert!(parse(&std::fs::read_to_string("scenes/lobes.toml").unwrap()).is_ok());
+    let path = format!("{}/scenes/lobes.toml", env!("CARGO_MANIFEST_DIR"));
+    let lobes = parse(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let models: Vec<LobeModel> = lobes.materials.iter().map(|m| m.model).collect();
+    assert_eq!(models, MODELS);
+    assert!(lobes.materials.iter().all(|m| m.n == lobes.materials[0].n));
 }
 
 #[test]
