@@ -6,7 +6,8 @@
 //   x = 2*num + den, y = 2*den, q = floor(x / y) (= round(num / den)), saturated.
 // Stage 0 checks q < 2^{{ ow }} (else the output saturates) and takes the high part of x as the
 // first partial remainder; stage k brings down dividend bit {{ ow }}-k and subtracts y when it
-// fits. Latency {{ ow + 2 }} cycles.
+// fits. The square has a stage of its own, the other products the next. Latency
+// {{ ow + 3 }} cycles.
 {% elif rounded_square -%}
 // Baseline (b), "naive square": c^2 rounded to W = {{ w }} fraction bits before n*(1 - c^2),
 // then the same plain `/` as baseline (a):
@@ -29,22 +30,38 @@ module {{ top }} (
     input  wire [{{ kw - 1 }}:0] coef,
     output reg  valid_out,
     output reg  [{{ ow - 1 }}:0] out
-);{% if rounded_square %}
+);{% if pipelined %}
+    // Stage s: the exact square, registered with the inputs it travels with.
+    reg [{{ sw - 1 }}:0] s;
+    reg [{{ cw - 1 }}:0] c_s;
+    reg [{{ nw - 1 }}:0] n_s;
+    reg [{{ kw - 1 }}:0] coef_s;
+    reg valid_s;
+    always @(posedge clk) begin
+        if (rst) valid_s <= 1'b0;
+        else if (en) valid_s <= valid_in;
+        if (en) begin
+            s <= c * c;
+            c_s <= c;
+            n_s <= n;
+            coef_s <= coef;
+        end
+    end{% elif rounded_square %}
     wire [{{ 2 * w + 1 }}:0] s_full = c * c;
     wire [{{ 2 * w + 1 }}:0] s_round = s_full + {{ 2 * w + 2 }}'d{{ half }};
     wire [{{ sw - 1 }}:0] s = s_round[{{ 2 * w }}:{{ w }}];{% else %}
     wire [{{ sw - 1 }}:0] s = c * c;{% endif %}
     wire [{{ sw - 1 }}:0] u = {{ sw }}'d{{ one_s }} - s;
-    wire [{{ aw - 1 }}:0] a = n * u;
-    wire [{{ dw - 1 }}:0] ct = c;
+    wire [{{ aw - 1 }}:0] a = {{ n_src }} * u;
+    wire [{{ dw - 1 }}:0] ct = {{ c_src }};
     wire [{{ dw - 1 }}:0] cterm = ct << {{ c_shift }};
-    wire [{{ dw - 1 }}:0] nt = n;
+    wire [{{ dw - 1 }}:0] nt = {{ n_src }};
 {%- if integral %}
     wire [{{ dw - 1 }}:0] d = {{ dw }}'d20 * a + {{ dw }}'d25 * cterm;
 {%- else %}
     wire [{{ dw - 1 }}:0] d = {{ dw }}'d4 * a + (nt << {{ n_shift }}) + {{ dw }}'d5 * cterm;
 {%- endif %}
-    wire [{{ numw - 1 }}:0] prod = coef * s;
+    wire [{{ numw - 1 }}:0] prod = {{ coef_src }} * s;
     wire [{{ numw - 1 }}:0] num = prod << {{ num_shift }};
     wire [{{ denw - 1 }}:0] den = d << {{ den_shift }};
 
@@ -90,7 +107,7 @@ module {{ top }} (
 {%- endif %}{% endfor %}
             valid_out <= 1'b0;
         end else if (en) begin
-            valid_q <= valid_in;
+            valid_q <= valid_s;
             vld_0 <= valid_q;
 {%- for st in stages %}{% if !st.last %}
             vld_{{ st.k }} <= vld_{{ st.k - 1 }};

@@ -65,10 +65,11 @@ impl Baseline {
     }
 
     /// Pipeline latency in clock cycles at the datapath's formats: the products and the
-    /// divide for (a) and (b), one stage per quotient bit plus the overflow stage for (d).
+    /// divide for (a) and (b); for (d) the square, the other products, the overflow stage and
+    /// one stage per quotient bit.
     pub fn latency(self, dp: &Datapath) -> u32 {
         match self {
-            Baseline::PipelinedDivide => dp.out.width() + 2,
+            Baseline::PipelinedDivide => dp.out.width() + 3,
             _ => 2,
         }
     }
@@ -280,6 +281,9 @@ struct NaiveTemplate {
     stages: Vec<BitStage>,
     xw: u32,
     yw: u32,
+    c_src: &'static str,
+    n_src: &'static str,
+    coef_src: &'static str,
     top: String,
     w: u32,
     form: String,
@@ -347,6 +351,9 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
                 stages: (1..=ow).map(|k| BitStage { k, last: k == ow }).collect(),
                 xw: sh.xw,
                 yw: sh.yw,
+                c_src: if pipelined { "c_s" } else { "c" },
+                n_src: if pipelined { "n_s" } else { "n" },
+                coef_src: if pipelined { "coef_s" } else { "coef" },
                 top: top.clone(),
                 w,
                 form: dp.config.form.name().into(),

@@ -1358,7 +1358,7 @@ fn make_row(
                 row.yosys_s = Some(s.yosys_seconds);
                 row.tools = Some(s.tools.join(", "));
                 row.fits = Some(s.fits());
-                if let Err(why) = &s.fits_resources
+                if let Some(why) = &s.misfit
                     && s.timing.is_none()
                 {
                     notes.push(why.clone());

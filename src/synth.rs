@@ -634,9 +634,9 @@ pub struct SynthReport {
     pub total: Resources,
     /// Seconds Yosys took.
     pub yosys_seconds: f64,
-    /// Whether the design's resources fit the device (counted against its capacity before
-    /// placement; placement can still fail), with the reason when not.
-    pub fits_resources: Result<(), String>,
+    /// Why the design's resources do not fit the device (counted against its capacity before
+    /// placement, which can still fail); `None` when they do.
+    pub misfit: Option<String>,
     /// Place and route; `None` when not run (gates, `--no-pnr`, or the placer missing).
     pub timing: Option<Timing>,
     /// The tools that ran, with their versions.
@@ -648,7 +648,7 @@ impl SynthReport {
     pub fn fits(&self) -> bool {
         match &self.timing {
             Some(t) => t.fits,
-            None => self.fits_resources.is_ok(),
+            None => self.misfit.is_none(),
         }
     }
 }
@@ -806,10 +806,10 @@ pub fn synthesize(
     } else {
         parse_stat(&stat, "design hierarchy", target).unwrap_or_else(|| unit.clone())
     };
-    let fits_resources = fits_device(&total, target);
+    let misfit = fits_device(&total, target).err();
     let pnr = options.place_and_route && target.placer().is_some();
     let timing = if pnr {
-        Some(place_and_route(target, &fits_resources, dir, options)?)
+        Some(place_and_route(target, misfit.as_deref(), dir, options)?)
     } else {
         None
     };
@@ -820,7 +820,7 @@ pub fn synthesize(
         unit,
         total,
         yosys_seconds,
-        fits_resources,
+        misfit,
         timing,
         tools: flow.tool_versions(pnr),
     })
@@ -828,11 +828,11 @@ pub fn synthesize(
 
 fn place_and_route(
     target: Target,
-    fits_resources: &Result<(), String>,
+    misfit: Option<&str>,
     dir: &Path,
     options: &SynthOptions,
 ) -> Result<Timing, String> {
-    if let Err(why) = fits_resources {
+    if let Some(why) = misfit {
         return Ok(Timing {
             fits: false,
             fmax_mhz: None,
@@ -1106,12 +1106,16 @@ mod tests {
         assert_eq!((r.lut4, r.carries, r.luts), (3913, 253, 3913 + 2 * 253));
         assert_eq!((r.ffs, r.dsps, r.ram_blocks, r.cells), (593, 17, 2, 4800));
         assert_eq!(r.ram_bits, 2 * 18_432);
-        let gates = "=== g ===\n   Number of cells: 7\n     $_NAND_ 4\n     $_XOR_ 1\n     $_DFFE_PP_ 2\n";
+        let gates =
+            "=== g ===\n   Number of cells: 7\n     $_NAND_ 4\n     $_XOR_ 1\n     $_DFFE_PP_ 2\n";
         let g = parse_stat(gates, "g", Target::Gates).unwrap();
         assert_eq!((g.gates, g.ffs), (Some(5), 2));
         let area = 4.0 + 7.0 / 3.0 + 2.0 * (4.5 + 7.0 / 3.0);
         assert!((g.nand2_eq.unwrap() - area).abs() < 1e-9);
-        assert_eq!(parse_ltp("Longest topological path in g (length=63):\n"), Some(63));
+        assert_eq!(
+            parse_ltp("Longest topological path in g (length=63):\n"),
+            Some(63)
+        );
     }
 
     #[test]

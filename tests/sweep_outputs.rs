@@ -41,10 +41,11 @@ fn schema_report_and_plots() {
         .filter(|&c| c != "from_cache")
         .collect();
     assert_eq!(header, documented);
-    assert_eq!(rows.len(), 8);
+    assert_eq!(rows.len(), 10);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     for r in &rows {
         assert!(["6", "7"].contains(&r[col("bits")].as_str()));
+        assert_eq!(r[col("target")], "hx8k", "the default target");
         assert!(!r[col("latency_cycles")].is_empty());
         match r[col("design")].as_str() {
             "unit" => {
@@ -55,9 +56,15 @@ fn schema_report_and_plots() {
                 assert!(!r[col("rho_fit_max")].is_empty());
                 assert!(!r[col("model_evals_per_s")].is_empty());
             }
-            "naive_divide" => {
+            "naive_divide" | "pipelined_divide" => {
                 let max: f64 = r[col("max_err_ulps")].parse().unwrap();
                 assert!(max <= 0.5 + 1e-9, "a divider rounds once: {max}");
+                if r[col("design")] == "pipelined_divide" {
+                    let w: u32 = r[col("bits")].parse().unwrap();
+                    // One stage per output bit (UQ7.W at n_max = 1023) plus two.
+                    let lat: u32 = r[col("latency_cycles")].parse().unwrap();
+                    assert!(lat > w + 2, "{r:?}");
+                }
             }
             "naive_square" => {
                 let fails: u64 = r[col("failures")].parse().unwrap();
@@ -77,7 +84,7 @@ fn schema_report_and_plots() {
     assert_eq!(json["schema"], sweep::SCHEMA);
     assert_eq!(json["columns"].as_array().unwrap().len(), COLUMNS.len());
     let jrows = json["rows"].as_array().unwrap();
-    assert_eq!(jrows.len(), 8);
+    assert_eq!(jrows.len(), 10);
     for r in jrows {
         for (name, _) in COLUMNS {
             assert!(r.get(name).is_some(), "row lacks {name}");
@@ -89,7 +96,7 @@ fn schema_report_and_plots() {
     assert!(!widths[0]["lost_bits"].as_array().unwrap().is_empty());
 
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("## The generated unit, per width"));
+    assert!(report.contains("## The generated unit on `hx8k`, per width"));
     assert!(report.contains("Bits the naive square loses"));
     if schlick_rtl::plots::ensure_font().is_ok() {
         for f in ["error_bits.svg", "error_bits.png"] {

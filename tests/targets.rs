@@ -102,7 +102,7 @@ fn more_dsps_than_the_up5k_has_is_reported_as_not_fitting() {
     let dir = tempfile::tempdir().unwrap();
     let r = synth::synthesize(&design, dir.path(), &options).unwrap();
     assert_eq!(r.unit.dsps, 9, "{r:?}");
-    let why = r.fits_resources.clone().unwrap_err();
+    let why = r.misfit.clone().unwrap();
     assert!(why.contains("needs 9 DSP blocks (has 8)"), "{why}");
     let t = r.timing.unwrap();
     assert!(!t.fits && t.fmax_mhz.is_none(), "{t:?}");

@@ -125,7 +125,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let fpga = target != Target::Gates;
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);
     let mut note = Vec::new();
-    if let Err(why) = &r.fits_resources {
+    if let Some(why) = &r.misfit {
         note.push(why.clone());
     }
     if let Some(t) = &r.timing
