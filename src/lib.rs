@@ -19,6 +19,7 @@ pub mod contract;
 pub mod cosim;
 pub mod datapath;
 pub mod energy;
+pub mod interrupt;
 pub mod error;
 pub mod model;
 pub mod plots;

@@ -268,23 +268,38 @@ fn run_logged(
     let log_file = std::fs::File::create(log).map_err(|e| format!("{}: {e}", log.display()))?;
     let err_file = log_file.try_clone().map_err(|e| e.to_string())?;
     let program = format!("{:?}", cmd.get_program());
+    // A process group of its own: a time limit or an interruption stops the tool and
+    // everything it started (yosys-abc, make, the compiler).
+    use std::os::unix::process::CommandExt;
     let mut child = cmd
         .current_dir(dir)
         .stdout(log_file)
         .stderr(err_file)
+        .process_group(0)
         .spawn()
         .map_err(|e| format!("cannot run {program}: {e}"))?;
+    let pid = child.id();
+    crate::interrupt::register(pid);
     let status = loop {
-        if let Some(status) = child.try_wait().map_err(|e| e.to_string())? {
-            break Some(status);
+        match child.try_wait() {
+            Ok(Some(status)) => break Some(status),
+            Ok(None) => {}
+            Err(e) => {
+                crate::interrupt::unregister(pid);
+                return Err(e.to_string());
+            }
         }
         if start.elapsed() > limit {
-            let _ = child.kill();
+            // SAFETY: killpg only sends a signal to the group made for this child.
+            unsafe {
+                libc::killpg(pid as libc::pid_t, libc::SIGKILL);
+            }
             let _ = child.wait();
             break None;
         }
         std::thread::sleep(Duration::from_millis(50));
     };
+    crate::interrupt::unregister(pid);
     Ok(Outcome {
         ok: status.is_some_and(|s| s.success()),
         timed_out: status.is_none(),

@@ -157,6 +157,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     for &w in &options.bits {
         crate::datapath::Datapath::new(&options.config(w)?)?;
     }
+    crate::interrupt::install("rerun the same command to resume");
     let summary = sweep::run(&options).map_err(Failure::Other)?;
     println!(
         "sweep: {} rows over {} widths ({} results computed, {} from cache) -> {}",

@@ -120,6 +120,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         place_and_route,
         limit: Duration::from_secs(args.tool_limit),
     };
+    crate::interrupt::install("no result was written");
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
     let latency = crate::sweep::design_latency(&dp, &args.design);
     let fpga = target != Target::Gates;

@@ -1,0 +1,88 @@
+//! SIGTERM or SIGINT sent to a running `sweep --synth` alone (as a CI cancel or an IDE stop
+//! does) stops every tool it started, says how to resume, and exits 143 or 130.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Processes whose working directory lies under `dir`.
+fn processes_under(dir: &Path) -> Vec<(u32, String)> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        if let Ok(cwd) = std::fs::read_link(entry.path().join("cwd"))
+            && cwd.starts_with(dir)
+        {
+            let cmd = std::fs::read_to_string(entry.path().join("comm")).unwrap_or_default();
+            found.push((pid, cmd.trim().to_string()));
+        }
+    }
+    found
+}
+
+fn interrupt_run(signal: i32, expected_status: i32) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().canonicalize().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_schlick-rtl"))
+        .args([
+            "sweep",
+            "--bits",
+            "12",
+            "--synth",
+            "--no-pnr",
+            "--designs",
+            "naive_divide,naive_square",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for a Yosys run to be under way.
+    let start = Instant::now();
+    loop {
+        if processes_under(&out).iter().any(|(_, c)| c.starts_with("yosys")) {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no yosys process appeared"
+        );
+        assert!(child.try_wait().unwrap().is_none(), "sweep ended early");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    // SAFETY: sends a signal to our own child process.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, signal);
+    }
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(expected_status));
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        err.contains("interrupted; rerun the same command to resume"),
+        "{err}"
+    );
+    // Nothing the sweep started is left running.
+    let deadline = Instant::now() + Duration::from_secs(5);
+    loop {
+        let left = processes_under(&out);
+        if left.is_empty() {
+            break;
+        }
+        assert!(Instant::now() < deadline, "left running: {left:?}");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+#[test]
+fn sigterm_and_sigint_stop_every_tool() {
+    if Command::new("yosys").arg("-V").output().is_err() {
+        eprintln!("yosys not installed: interruption test skipped (run `make tools`)");
+        return;
+    }
+    interrupt_run(libc::SIGTERM, 143);
+    interrupt_run(libc::SIGINT, 130);
+}
