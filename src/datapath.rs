@@ -104,6 +104,26 @@ impl Overrides {
         *slot = Some(value);
         Ok(())
     }
+
+    /// The overrides that are set, as `name=value` texts [`Overrides::set`] reads back.
+    pub fn specs(&self) -> Vec<String> {
+        let values = [
+            self.scale_frac,
+            self.table_bits,
+            self.table_entry_frac,
+            self.newton_steps,
+            self.newton_frac,
+            self.product_frac,
+            self.coef_int,
+            self.coef_frac,
+            self.out_int,
+        ];
+        Self::NAMES
+            .iter()
+            .zip(values)
+            .filter_map(|(n, v)| v.map(|v| format!("{n}={v}")))
+            .collect()
+    }
 }
 
 /// What the user chooses; everything else is derived from it.

@@ -30,6 +30,7 @@ use crate::synth::{self, Design, Flow, SimReport, SynthOptions, SynthReport, Yos
 use crate::target::Target;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
+use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -122,6 +123,14 @@ impl SweepOptions {
             booth: false,
             cache: None,
         }
+    }
+
+    /// The selected designs, in report order.
+    pub fn selected_designs(&self) -> impl Iterator<Item = &'static str> + '_ {
+        DESIGNS
+            .iter()
+            .copied()
+            .filter(|d| self.designs.iter().any(|x| x == d))
     }
 
     /// The cache directory.
@@ -578,6 +587,9 @@ pub struct Cost {
     pub design_digest: String,
     /// The time limit of each tool run, seconds.
     pub tool_limit_s: u64,
+    /// The machine that computed it.
+    #[serde(default)]
+    pub host: String,
 }
 
 /// Verilator build and throughput of one design at one width (target-independent).
@@ -591,6 +603,9 @@ pub struct SimCost {
     pub design_digest: String,
     /// The time limit of each tool run, seconds.
     pub tool_limit_s: u64,
+    /// The machine that computed it.
+    #[serde(default)]
+    pub host: String,
 }
 
 /// The generated unit's Verilog ([`crate::rtl::generate`] with its default options: the
@@ -982,124 +997,578 @@ fn usable(error: &Option<String>, timeout_note: bool, kept_limit: u64, limit: u6
     error_ok && (!timeout_note || kept_limit >= limit)
 }
 
-/// Runs the sweep and writes `sweep.csv`, `sweep.json`, `report.md` and the plots into
-/// `options.out`.
-pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
-    let out = &options.out;
-    let cache = options.cache_dir();
-    std::fs::create_dir_all(&cache).map_err(|e| format!("{}: {e}", cache.display()))?;
-    let verilator = options.synth && synth::tool_works("verilator");
-    let datapaths: Vec<Datapath> = options
-        .bits
-        .iter()
-        .map(|&w| options.config(w).and_then(|c| Datapath::new(&c)))
-        .collect::<Result<_, _>>()
-        .map_err(|e| e.to_string())?;
-    let flows = options.flows();
-    let limit = options.tool_limit.as_secs();
-    let flow_versions: Vec<Vec<String>> = if options.synth {
-        flows
-            .iter()
-            .map(|f| f.tool_versions(options.place_and_route))
-            .collect()
-    } else {
-        vec![Vec::new(); flows.len()]
+/// Tool seconds of one cached synthesis result: (design, width, flow, seconds).
+fn cached_times(cache: &Path) -> Vec<(String, u32, String, f64)> {
+    let mut out = Vec::new();
+    let Ok(entries) = std::fs::read_dir(cache) else {
+        return out;
     };
-    let verilator_version = if verilator {
-        synth::tool_version("verilator")
-    } else {
-        String::new()
-    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name.strip_prefix("cost-") else {
+            continue;
+        };
+        let Some(cost) = load_cached::<Cost>(&e.path()) else {
+            continue;
+        };
+        let Some(s) = cost.synth else { continue };
+        let seconds = s.yosys_seconds + s.timing.as_ref().map_or(0.0, |t| t.seconds);
+        // cost-{design}-w{W}-{flow}-{key}.json: the design may hold '_' but not "-w".
+        let Some((design, after)) = rest.split_once("-w") else {
+            continue;
+        };
+        let mut parts = after.splitn(2, '-');
+        let (Some(w), Some(flow_key)) = (parts.next(), parts.next()) else {
+            continue;
+        };
+        let Some((flow, _)) = flow_key.rsplit_once('-') else {
+            continue;
+        };
+        if let Ok(w) = w.parse() {
+            out.push((design.to_string(), w, flow.to_string(), seconds));
+        }
+    }
+    out
+}
 
-    // Cost tasks first (so the progress bar knows its length).
-    let mut tasks = Vec::new();
-    let mut done: std::collections::HashMap<(u32, String, Job), (Done, bool)> =
-        std::collections::HashMap::new();
-    if options.synth {
-        for dp in &datapaths {
-            let w = dp.config.bits;
-            for design in DESIGNS
+/// An estimate of the tool seconds `tasks` will take: each synthesis job from the nearest
+/// width of the same design and flow in the cache, scaled by (W / W')² (products grow with
+/// the square of the width); with how many jobs had such a reference.
+fn estimate_seconds(cache: &Path, tasks: &[CostTask]) -> Option<(f64, usize)> {
+    let known = cached_times(cache);
+    let mut total = 0.0;
+    let mut based = 0;
+    for t in tasks {
+        let Job::Synth(flow) = t.job else { continue };
+        let name = flow.name();
+        if let Some((_, w, _, s)) = known
+            .iter()
+            .filter(|k| k.0 == t.design && k.2 == name)
+            .min_by_key(|k| k.1.abs_diff(t.bits))
+        {
+            total += s * (f64::from(t.bits) / f64::from(*w)).powi(2);
+            based += 1;
+        }
+    }
+    (based > 0).then_some((total, based))
+}
+
+/// What the cache holds and what is missing for a sweep's options.
+struct State {
+    datapaths: Vec<Datapath>,
+    flows: Vec<Flow>,
+    flow_versions: Vec<Vec<String>>,
+    verilator_version: String,
+    /// Per width: the cached accuracy, or the path it goes to.
+    accuracy: Vec<Result<WidthAccuracy, PathBuf>>,
+    /// Missing tool jobs.
+    tasks: Vec<CostTask>,
+    /// Finished tool jobs: (result, loaded from the cache).
+    done: HashMap<(u32, String, Job), (Done, bool)>,
+}
+
+impl State {
+    /// Looks every result of `options` up in the cache.
+    fn load(options: &SweepOptions) -> Result<State, String> {
+        let out = &options.out;
+        let cache = options.cache_dir();
+        let verilator = options.synth && synth::tool_works("verilator");
+        let datapaths: Vec<Datapath> = options
+            .bits
+            .iter()
+            .map(|&w| options.config(w).and_then(|c| Datapath::new(&c)))
+            .collect::<Result<_, _>>()
+            .map_err(|e| e.to_string())?;
+        let flows = options.flows();
+        let limit = options.tool_limit.as_secs();
+        let flow_versions: Vec<Vec<String>> = if options.synth {
+            flows
                 .iter()
-                .copied()
-                .filter(|d| options.designs.iter().any(|x| x == d))
-            {
-                let source = design_source(dp, design).expect("known design");
-                let digest = source.digest();
-                let mut jobs: Vec<(Job, String, PathBuf)> = flows
-                    .iter()
-                    .zip(&flow_versions)
-                    .map(|(flow, versions)| {
+                .map(|f| f.tool_versions(options.place_and_route))
+                .collect()
+        } else {
+            vec![Vec::new(); flows.len()]
+        };
+        let verilator_version = if verilator {
+            synth::tool_version("verilator")
+        } else {
+            String::new()
+        };
+        let accuracy = datapaths
+            .iter()
+            .map(|dp| {
+                let w = dp.config.bits;
+                let key = hash_key(&[
+                    SCHEMA,
+                    &dp.hash,
+                    Baseline::NaiveDivide.version(),
+                    &options.exhaustive_max_bits.to_string(),
+                    &options.random_inputs.to_string(),
+                    &options.seed.to_string(),
+                    &format!(
+                        "{:?}",
+                        energy_plan(w, options.exhaustive_max_bits, dp.config.n_max)
+                    ),
+                ]);
+                let path = cache.join(format!("accuracy-w{w}-{key}.json"));
+                load_cached::<WidthAccuracy>(&path).ok_or(path)
+            })
+            .collect();
+        let mut tasks = Vec::new();
+        let mut done = HashMap::new();
+        if options.synth {
+            for dp in &datapaths {
+                let w = dp.config.bits;
+                for design in options.selected_designs() {
+                    let source = design_source(dp, design).expect("known design");
+                    let digest = source.digest();
+                    let mut jobs: Vec<(Job, String, PathBuf)> = flows
+                        .iter()
+                        .zip(&flow_versions)
+                        .map(|(flow, versions)| {
+                            let key = hash_key(&[
+                                SCHEMA,
+                                synth::FLOW_VERSION,
+                                &digest,
+                                &flow.name(),
+                                &versions.join(" | "),
+                                &options.place_and_route.to_string(),
+                            ]);
+                            (
+                                Job::Synth(*flow),
+                                format!("cost-{design}-w{w}-{}-{key}.json", flow.name()),
+                                out.join("work")
+                                    .join(format!("{design}-w{w}-{}", flow.name())),
+                            )
+                        })
+                        .collect();
+                    if verilator {
                         let key = hash_key(&[
                             SCHEMA,
-                            synth::FLOW_VERSION,
                             &digest,
-                            &flow.name(),
-                            &versions.join(" | "),
-                            &options.place_and_route.to_string(),
+                            &verilator_version,
+                            &options.sim_cycles.to_string(),
                         ]);
-                        (
-                            Job::Synth(*flow),
-                            format!("cost-{design}-w{w}-{}-{key}.json", flow.name()),
-                            out.join("work")
-                                .join(format!("{design}-w{w}-{}", flow.name())),
-                        )
-                    })
-                    .collect();
-                if verilator {
-                    let key = hash_key(&[
-                        SCHEMA,
-                        &digest,
-                        &verilator_version,
-                        &options.sim_cycles.to_string(),
-                    ]);
-                    jobs.push((
-                        Job::Sim,
-                        format!("sim-{design}-w{w}-{key}.json"),
-                        out.join("work").join(format!("{design}-w{w}-sim")),
-                    ));
-                }
-                for (job, file, dir) in jobs {
-                    let path = cache.join(file);
-                    let cached = match job {
-                        Job::Synth(_) => load_cached::<Cost>(&path)
-                            .filter(|c| {
-                                let pnr_timeout = c
-                                    .synth
-                                    .as_ref()
-                                    .and_then(|s| s.timing.as_ref())
-                                    .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
-                                usable(&c.synth_error, pnr_timeout, c.tool_limit_s, limit)
-                            })
-                            .map(Done::Synth),
-                        Job::Sim => load_cached::<SimCost>(&path)
-                            .filter(|c| usable(&c.sim_error, false, c.tool_limit_s, limit))
-                            .map(Done::Sim),
-                    };
-                    match cached {
-                        Some(d) => {
-                            done.insert((w, design.to_string(), job), (d, true));
+                        jobs.push((
+                            Job::Sim,
+                            format!("sim-{design}-w{w}-{key}.json"),
+                            out.join("work").join(format!("{design}-w{w}-sim")),
+                        ));
+                    }
+                    for (job, file, dir) in jobs {
+                        let path = cache.join(file);
+                        let cached = match job {
+                            Job::Synth(_) => load_cached::<Cost>(&path)
+                                .filter(|c| {
+                                    let pnr_timeout = c
+                                        .synth
+                                        .as_ref()
+                                        .and_then(|s| s.timing.as_ref())
+                                        .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
+                                    usable(&c.synth_error, pnr_timeout, c.tool_limit_s, limit)
+                                })
+                                .map(Done::Synth),
+                            Job::Sim => load_cached::<SimCost>(&path)
+                                .filter(|c| usable(&c.sim_error, false, c.tool_limit_s, limit))
+                                .map(Done::Sim),
+                        };
+                        match cached {
+                            Some(d) => {
+                                done.insert((w, design.to_string(), job), (d, true));
+                            }
+                            None => tasks.push(CostTask {
+                                bits: w,
+                                design: design.to_string(),
+                                job,
+                                source: source.clone(),
+                                path,
+                                dir,
+                            }),
                         }
-                        None => tasks.push(CostTask {
-                            bits: w,
-                            design: design.to_string(),
-                            job,
-                            source: source.clone(),
-                            path,
-                            dir,
-                        }),
                     }
                 }
             }
         }
+        // The default width first (its headline comparisons are available earliest), then
+        // the smaller widths.
+        tasks.sort_by_key(|t| (t.bits != 16, t.bits));
+        Ok(State {
+            datapaths,
+            flows,
+            flow_versions,
+            verilator_version,
+            accuracy,
+            tasks,
+            done,
+        })
     }
 
-    // The default width first (its headline comparisons are available earliest), then the
-    // smaller widths; within a width the quick targets first.
-    tasks.sort_by_key(|t| (t.bits != 16, t.bits));
+    /// Computes the accuracy of width index `i` and caches it.
+    fn compute_accuracy(&mut self, i: usize, options: &SweepOptions) -> Result<(), String> {
+        if let Err(path) = &self.accuracy[i] {
+            let a = measure_accuracy(&self.datapaths[i], options);
+            let text = serde_json::to_vec_pretty(&a).map_err(|e| e.to_string())?;
+            write_atomic(path, &text).map_err(|e| format!("{}: {e}", path.display()))?;
+            self.accuracy[i] = Ok(a);
+        }
+        Ok(())
+    }
+
+    /// Every job still missing, accuracy first.
+    fn missing(&self) -> Vec<JobSpec> {
+        let mut jobs: Vec<JobSpec> = self
+            .accuracy
+            .iter()
+            .zip(&self.datapaths)
+            .filter_map(|(a, dp)| {
+                let path = a.as_ref().err()?;
+                Some(JobSpec {
+                    bits: dp.config.bits,
+                    design: None,
+                    job: None,
+                    file: path.file_name()?.to_string_lossy().into_owned(),
+                })
+            })
+            .collect();
+        jobs.extend(self.tasks.iter().map(|t| JobSpec {
+            bits: t.bits,
+            design: Some(t.design.clone()),
+            job: Some(t.job),
+            file: t
+                .path
+                .file_name()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned(),
+        }));
+        jobs
+    }
+
+    /// The rows, the summary and the output files from what is in hand.
+    fn assemble(self, options: &SweepOptions, computed: usize) -> Result<SweepSummary, String> {
+        let mut rows = Vec::new();
+        let mut from_cache = Vec::new();
+        let mut longest: Vec<(f64, String)> = Vec::new();
+        let mut cached = self.accuracy.iter().filter(|a| a.is_ok()).count();
+        for (i, dp) in self.datapaths.iter().enumerate() {
+            let w = dp.config.bits;
+            let acc = self.accuracy[i].as_ref().ok();
+            for flow in &self.flows {
+                for design in options.selected_designs() {
+                    let cost = self.done.get(&(w, design.to_string(), Job::Synth(*flow)));
+                    let sim = self.done.get(&(w, design.to_string(), Job::Sim));
+                    let cost_ref = cost.and_then(|(d, _)| match d {
+                        Done::Synth(c) => Some(c),
+                        Done::Sim(_) => None,
+                    });
+                    let sim_ref = sim.and_then(|(d, _)| match d {
+                        Done::Sim(c) => Some(c),
+                        Done::Synth(_) => None,
+                    });
+                    let row = make_row(dp, design, *flow, acc, cost_ref, sim_ref, options);
+                    for (s, what) in [(row.yosys_s, "yosys"), (row.pnr_s, "nextpnr")] {
+                        if let Some(s) = s {
+                            longest.push((s, format!("{what} {design} W={w} {}", flow.name())));
+                        }
+                    }
+                    if cost.is_some_and(|c| c.1) {
+                        cached += 1;
+                    }
+                    from_cache.push(cost.is_none_or(|c| c.1) && sim.is_none_or(|s| s.1));
+                    rows.push(row);
+                }
+            }
+        }
+        longest.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        longest.dedup();
+        longest.truncate(8);
+        let versions: Vec<String> = self
+            .flows
+            .iter()
+            .zip(&self.flow_versions)
+            .filter(|(_, v)| !v.is_empty())
+            .map(|(f, v)| format!("{}: {}", f.name(), v.join(", ")))
+            .chain((!self.verilator_version.is_empty()).then(|| self.verilator_version.clone()))
+            .collect();
+        let summary = SweepSummary {
+            rows,
+            from_cache,
+            widths: self.accuracy.into_iter().filter_map(Result::ok).collect(),
+            computed,
+            cached,
+            longest,
+        };
+        std::fs::create_dir_all(&options.out)
+            .map_err(|e| format!("{}: {e}", options.out.display()))?;
+        write_outputs(options, &summary, &versions.join("; "))?;
+        Ok(summary)
+    }
+}
+
+/// One job of a plan: a width's accuracy (`design` and `job` empty), a synthesis on one
+/// target, or a Verilator run; `file` is its cache entry's name (its key).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct JobSpec {
+    /// W.
+    pub bits: u32,
+    /// The design (tool jobs).
+    pub design: Option<String>,
+    /// The tool job.
+    job: Option<Job>,
+    /// The cache entry's file name.
+    pub file: String,
+}
+
+impl JobSpec {
+    /// A short description: `accuracy W=16`, `synth unit W=16 ecp5`, `sim unit W=16`.
+    pub fn describe(&self) -> String {
+        match (&self.design, self.job) {
+            (Some(d), Some(Job::Synth(f))) => format!("synth {d} W={} {}", self.bits, f.name()),
+            (Some(d), _) => format!("sim {d} W={}", self.bits),
+            _ => format!("accuracy W={}", self.bits),
+        }
+    }
+
+    /// The `sweep-job` arguments that compute exactly this job under `options`.
+    pub fn command_args(&self, options: &SweepOptions) -> Vec<String> {
+        let mut a: Vec<String> = vec![
+            "sweep-job".into(),
+            "--bits".into(),
+            self.bits.to_string(),
+            "--form".into(),
+            options.form.name().into(),
+            "--n-max".into(),
+            options.n_max.to_string(),
+        ];
+        for o in options.overrides.specs() {
+            a.extend(["--override".into(), o]);
+        }
+        match (&self.design, self.job) {
+            (Some(d), Some(job)) => {
+                a.extend(["--design".into(), d.clone()]);
+                match job {
+                    Job::Synth(flow) => {
+                        a.extend([
+                            "--job".into(),
+                            "synth".into(),
+                            "--target".into(),
+                            flow.target.name().into(),
+                            "--yosys".into(),
+                            match flow.yosys {
+                                Yosys::System => "system".into(),
+                                Yosys::Current => "current".into(),
+                            },
+                        ]);
+                        if flow.booth {
+                            a.push("--booth".into());
+                        }
+                        if !options.place_and_route {
+                            a.push("--no-pnr".into());
+                        }
+                    }
+                    Job::Sim => {
+                        a.extend(["--job".into(), "sim".into()]);
+                        a.extend(["--sim-cycles".into(), options.sim_cycles.to_string()]);
+                    }
+                }
+                a.extend(["--tool-limit".into(), options.tool_limit.as_secs().to_string()]);
+            }
+            _ => {
+                a.extend(["--job".into(), "accuracy".into()]);
+                a.extend([
+                    "--exhaustive-max-bits".into(),
+                    options.exhaustive_max_bits.to_string(),
+                    "--random".into(),
+                    options.random_inputs.to_string(),
+                    "--seed".into(),
+                    options.seed.to_string(),
+                ]);
+            }
+        }
+        a.extend([
+            "--cache-dir".into(),
+            options.cache_dir().display().to_string(),
+            "--key".into(),
+            self.file.clone(),
+        ]);
+        a
+    }
+}
+
+/// Quotes a word for a POSIX shell when it needs it.
+pub fn shell_quote(word: &str) -> String {
+    if !word.is_empty()
+        && word
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
+    {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
+}
+
+/// The jobs whose results are missing from the cache (accuracy first, then the tool jobs,
+/// W = 16 first), without running anything.
+pub fn plan(options: &SweepOptions) -> Result<Vec<JobSpec>, String> {
+    Ok(State::load(options)?.missing())
+}
+
+/// Assembles the outputs from the cache alone; returns the summary and the jobs still
+/// missing (their rows say so).
+pub fn collect(options: &SweepOptions) -> Result<(SweepSummary, Vec<JobSpec>), String> {
+    let state = State::load(options)?;
+    let missing = state.missing();
+    Ok((state.assemble(options, 0)?, missing))
+}
+
+/// Computes exactly one job of `options` (one width; for tool jobs one design and one
+/// flow, given by `job`: `accuracy`, `synth` or `sim`) into the cache, atomically. `key`,
+/// when given, must be the job's cache entry name (the plan's line was made by the same
+/// configuration and tools). Returns the entry's path.
+pub fn run_job(options: &SweepOptions, job: &str, key: Option<&str>) -> Result<PathBuf, String> {
+    let mut state = State::load(options)?;
+    let cache = options.cache_dir();
+    std::fs::create_dir_all(&cache).map_err(|e| format!("{}: {e}", cache.display()))?;
+    let mut want = state
+        .missing()
+        .into_iter()
+        .filter(|j| match (job, j.job) {
+            ("accuracy", None) => true,
+            ("synth", Some(Job::Synth(_))) => true,
+            ("sim", Some(Job::Sim)) => true,
+            _ => false,
+        })
+        .collect::<Vec<_>>();
+    if want.is_empty() {
+        // Already computed (by another machine, or an earlier run): nothing to do.
+        let all = State::load(&SweepOptions {
+            cache: Some(PathBuf::from("/nonexistent-schlick-rtl-cache")),
+            ..options.clone()
+        })?
+        .missing();
+        let file = all
+            .iter()
+            .find(|j| {
+                key.is_none_or(|k| j.file == k)
+                    && match (job, j.job) {
+                        ("accuracy", None) => true,
+                        ("synth", Some(Job::Synth(_))) => true,
+                        ("sim", Some(Job::Sim)) => true,
+                        _ => false,
+                    }
+            })
+            .map(|j| j.file.clone())
+            .ok_or_else(|| {
+                format!("the job does not match key {}", key.unwrap_or("(none)"))
+            })?;
+        return Ok(cache.join(file));
+    }
+    if let Some(k) = key {
+        want.retain(|j| j.file == k);
+        if want.is_empty() {
+            return Err(format!(
+                "key {k} is not this job's (another configuration or other tool versions: re-plan)"
+            ));
+        }
+    }
+    if want.len() != 1 {
+        return Err(format!(
+            "{} jobs match; give one width, one design and one target",
+            want.len()
+        ));
+    }
+    let spec = want.remove(0);
+    match spec.job {
+        None => {
+            state.compute_accuracy(0, options)?;
+        }
+        Some(_) => {
+            let task = state
+                .tasks
+                .iter()
+                .find(|t| t.path.file_name().is_some_and(|f| f == spec.file.as_str()))
+                .expect("planned task");
+            execute(task, options);
+        }
+    }
+    let path = cache.join(&spec.file);
+    if !path.exists() {
+        return Err(format!("{}: not written", path.display()));
+    }
+    Ok(path)
+}
+
+/// The host name, recorded in every computed result.
+fn host_name() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_else(|_| "unknown".into())
+}
+
+/// Runs one tool job and writes its cache entry atomically.
+fn execute(task: &CostTask, options: &SweepOptions) -> Done {
+    let result = match task.job {
+        Job::Synth(flow) => Done::Synth(Cost {
+            host: host_name(),
+            ..measure_cost(
+                &task.source,
+                &task.dir,
+                flow,
+                options.place_and_route,
+                options.tool_limit,
+            )
+        }),
+        Job::Sim => Done::Sim(SimCost {
+            host: host_name(),
+            ..measure_sim(
+                &task.source,
+                &task.dir,
+                options.sim_cycles,
+                options.tool_limit,
+            )
+        }),
+    };
+    let text = match &result {
+        Done::Synth(c) => serde_json::to_vec_pretty(c),
+        Done::Sim(c) => serde_json::to_vec_pretty(c),
+    };
+    if let Ok(text) = text {
+        let _ = write_atomic(&task.path, &text);
+    }
+    let _ = std::fs::remove_dir_all(&task.dir);
+    result
+}
+
+/// Runs the sweep and writes `sweep.csv`, `sweep.json`, `report.md` and the plots into
+/// `options.out`.
+pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
+    let cache = options.cache_dir();
+    std::fs::create_dir_all(&cache).map_err(|e| format!("{}: {e}", cache.display()))?;
+    let mut state = State::load(options)?;
+    if options.progress && options.synth {
+        eprintln!(
+            "sweep: {} widths x {} designs x {} targets: {} tool runs to compute, {} from the cache{}",
+            state.datapaths.len(),
+            options.selected_designs().count(),
+            state.flows.len(),
+            state.tasks.len(),
+            state.done.len(),
+            match estimate_seconds(&cache, &state.tasks) {
+                Some((s, n)) => format!(
+                    "; about {:.0} min of tool time (scaled from {n} earlier runs in the cache)",
+                    s / 60.0
+                ),
+                None if state.tasks.is_empty() => String::new(),
+                None => "; no earlier runs in the cache to estimate the time from".into(),
+            }
+        );
+    }
     let started = Instant::now();
     let terminal = options.progress && std::io::stderr().is_terminal();
     let bar = if terminal {
-        let bar = indicatif::ProgressBar::new((datapaths.len() + tasks.len()) as u64);
+        let bar =
+            indicatif::ProgressBar::new((state.datapaths.len() + state.tasks.len()) as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{elapsed_precise} [{bar:40}] {pos}/{len} {msg}",
@@ -1112,44 +1581,21 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
         indicatif::ProgressBar::hidden()
     };
     let mut computed = 0usize;
-    let mut cached = 0usize;
 
     // Accuracy, one width at a time (each uses every core).
-    let mut widths = Vec::new();
-    let mut width_cached = Vec::new();
-    for dp in &datapaths {
-        let w = dp.config.bits;
-        let key = hash_key(&[
-            SCHEMA,
-            &dp.hash,
-            Baseline::NaiveDivide.version(),
-            &options.exhaustive_max_bits.to_string(),
-            &options.random_inputs.to_string(),
-            &options.seed.to_string(),
-            &format!(
-                "{:?}",
-                energy_plan(w, options.exhaustive_max_bits, dp.config.n_max)
-            ),
-        ]);
-        let path = cache.join(format!("accuracy-w{w}-{key}.json"));
-        bar.set_message(format!("accuracy W={w}"));
-        let acc = if let Some(a) = load_cached::<WidthAccuracy>(&path) {
-            cached += 1;
-            width_cached.push(true);
-            a
-        } else {
-            let a = measure_accuracy(dp, options);
-            let text = serde_json::to_vec_pretty(&a).map_err(|e| e.to_string())?;
-            write_atomic(&path, &text).map_err(|e| e.to_string())?;
+    let mut fresh_accuracy = vec![false; state.datapaths.len()];
+    for (i, fresh) in fresh_accuracy.iter_mut().enumerate() {
+        bar.set_message(format!("accuracy W={}", state.datapaths[i].config.bits));
+        if state.accuracy[i].is_err() {
+            state.compute_accuracy(i, options)?;
             computed += 1;
-            width_cached.push(false);
-            a
-        };
-        widths.push(acc);
+            *fresh = true;
+        }
         bar.inc(1);
     }
 
     // Synthesis, place and route, simulation: `jobs` at a time.
+    let tasks = std::mem::take(&mut state.tasks);
     let results: Mutex<Vec<(u32, String, Job, Done)>> = Mutex::new(Vec::new());
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
@@ -1165,29 +1611,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
                         Job::Sim => format!("{} W={} verilator", task.design, task.bits),
                     };
                     bar.set_message(what.clone());
-                    let result = match task.job {
-                        Job::Synth(flow) => Done::Synth(measure_cost(
-                            &task.source,
-                            &task.dir,
-                            flow,
-                            options.place_and_route,
-                            options.tool_limit,
-                        )),
-                        Job::Sim => Done::Sim(measure_sim(
-                            &task.source,
-                            &task.dir,
-                            options.sim_cycles,
-                            options.tool_limit,
-                        )),
-                    };
-                    let text = match &result {
-                        Done::Synth(c) => serde_json::to_vec_pretty(c),
-                        Done::Sim(c) => serde_json::to_vec_pretty(c),
-                    };
-                    if let Ok(text) = text {
-                        let _ = write_atomic(&task.path, &text);
-                    }
-                    let _ = std::fs::remove_dir_all(&task.dir);
+                    let result = execute(task, options);
                     results
                         .lock()
                         .expect("no panic while holding the lock")
@@ -1210,65 +1634,20 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     });
     computed += tasks.len();
     for (bits, design, job, result) in results.into_inner().expect("threads joined") {
-        done.insert((bits, design, job), (result, false));
+        state.done.insert((bits, design, job), (result, false));
     }
     bar.finish_and_clear();
-
-    // Rows: one per width × flow × design.
-    let mut rows = Vec::new();
-    let mut from_cache = Vec::new();
-    let mut longest: Vec<(f64, String)> = Vec::new();
-    for (i, dp) in datapaths.iter().enumerate() {
-        let w = dp.config.bits;
-        for flow in &flows {
-            for design in DESIGNS
-                .iter()
-                .copied()
-                .filter(|d| options.designs.iter().any(|x| x == d))
-            {
-                let cost = done.get(&(w, design.to_string(), Job::Synth(*flow)));
-                let sim = done.get(&(w, design.to_string(), Job::Sim));
-                let cost_ref = cost.and_then(|(d, _)| match d {
-                    Done::Synth(c) => Some(c),
-                    Done::Sim(_) => None,
-                });
-                let sim_ref = sim.and_then(|(d, _)| match d {
-                    Done::Sim(c) => Some(c),
-                    Done::Synth(_) => None,
-                });
-                let row = make_row(dp, design, *flow, &widths[i], cost_ref, sim_ref, options);
-                for (s, what) in [(row.yosys_s, "yosys"), (row.pnr_s, "nextpnr")] {
-                    if let Some(s) = s {
-                        longest.push((s, format!("{what} {design} W={w} {}", flow.name())));
-                    }
-                }
-                if cost.is_some_and(|c| c.1) {
-                    cached += 1;
-                }
-                from_cache
-                    .push(width_cached[i] && cost.is_none_or(|c| c.1) && sim.is_none_or(|s| s.1));
-                rows.push(row);
+    let mut summary = state.assemble(options, computed)?;
+    // Rows of freshly computed accuracy are not from the cache.
+    let per_width = summary.rows.len() / fresh_accuracy.len().max(1);
+    for (i, fresh) in fresh_accuracy.iter().enumerate() {
+        if *fresh {
+            for c in &mut summary.from_cache[i * per_width..(i + 1) * per_width] {
+                *c = false;
             }
+            summary.cached -= 1;
         }
     }
-    longest.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-    longest.dedup();
-    longest.truncate(8);
-    let summary = SweepSummary {
-        rows,
-        from_cache,
-        widths,
-        computed,
-        cached,
-        longest,
-    };
-    let versions: Vec<String> = flows
-        .iter()
-        .zip(&flow_versions)
-        .map(|(f, v)| format!("{}: {}", f.name(), v.join(", ")))
-        .chain((!verilator_version.is_empty()).then(|| verilator_version.clone()))
-        .collect();
-    write_outputs(options, &summary, &versions.join("; "))?;
     Ok(summary)
 }
 
@@ -1276,19 +1655,25 @@ fn make_row(
     dp: &Datapath,
     design: &str,
     flow: Flow,
-    acc: &WidthAccuracy,
+    acc: Option<&WidthAccuracy>,
     cost: Option<&Cost>,
     sim: Option<&SimCost>,
     options: &SweepOptions,
 ) -> Row {
     let mut notes: Vec<String> = Vec::new();
-    let (accuracy, evals) = match design {
-        "unit" => (Some(&acc.unit), Some(acc.evals_per_second[0])),
-        "naive_divide" => (Some(&acc.naive_divide), Some(acc.evals_per_second[1])),
-        "naive_square" => (Some(&acc.naive_square), Some(acc.evals_per_second[2])),
-        "pipelined_divide" => (Some(&acc.pipelined_divide), Some(acc.evals_per_second[3])),
+    let (accuracy, evals) = match (design, acc) {
+        ("unit", Some(acc)) => (Some(&acc.unit), Some(acc.evals_per_second[0])),
+        ("naive_divide", Some(acc)) => (Some(&acc.naive_divide), Some(acc.evals_per_second[1])),
+        ("naive_square", Some(acc)) => (Some(&acc.naive_square), Some(acc.evals_per_second[2])),
+        ("pipelined_divide", Some(acc)) => (
+            Some(&acc.pipelined_divide),
+            Some(acc.evals_per_second[3]),
+        ),
         _ => (None, None),
     };
+    if acc.is_none() {
+        notes.push("accuracy missing: its job has not run (see --plan)".into());
+    }
     let latency = design_latency(dp, design);
     let mut row = Row {
         bits: dp.config.bits,
@@ -1323,7 +1708,7 @@ fn make_row(
     }
     if design == "unit" {
         row.table_rom_bits = Some((dp.table.len() as u64) * u64::from(dp.y0.width()));
-        match &acc.energy {
+        match acc.and_then(|a| a.energy.as_ref()) {
             Some(e) => {
                 row.rho_n_count = Some(e.n_count);
                 row.rho_n_sampled = Some(e.sampled);
@@ -1334,9 +1719,10 @@ fn make_row(
                 row.rho_fit_max_n = Some(e.fit_max.1);
                 row.rho_continuous_max = Some(e.continuous_max.0);
             }
-            None => notes.push(format!(
+            None if acc.is_some() => notes.push(format!(
                 "rho_q not computed above W={ENERGY_MAX_BITS} (2^W evaluations per pass per n)"
             )),
+            None => {}
         }
     }
     match cost {
@@ -1386,7 +1772,7 @@ fn make_row(
             }
         }
         None if !options.synth => notes.push("no --synth: hardware cost not measured".into()),
-        None => notes.push("hardware cost missing".into()),
+        None => notes.push("hardware cost missing: its job has not run (see --plan)".into()),
     }
     if let Some(s) = sim {
         if let Some(r) = &s.sim {
@@ -1396,7 +1782,7 @@ fn make_row(
         if let Some(e) = &s.sim_error {
             notes.push(format!("simulation: {e}"));
         }
-    } else if options.synth {
+    } else if options.synth && synth::find_tool("verilator").is_none() {
         notes.push("verilator not installed: no simulation rate".into());
     }
     row.note = notes.join("; ");

@@ -11,7 +11,7 @@ use std::path::PathBuf;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Widths: a range LO..HI (both ends included), LO..=HI, one width, or a list 8,12,16.
-    #[arg(long, value_name = "RANGE", default_value = "6..32")]
+    #[arg(long, value_name = "RANGE", default_value = "8..12")]
     bits: String,
     /// Which reading of the lobe: integral (default) or printed.
     #[arg(long, value_name = "FORM", default_value = "integral")]
