@@ -9,12 +9,19 @@ command -v nextpnr-ice40  >/dev/null 2>&1 || need+=(nextpnr-ice40)
 command -v icepack        >/dev/null 2>&1 || need+=(fpga-icestorm)
 # The sweep's PNG plots draw their text with this font (plotters + ab_glyph).
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need+=(fonts-dejavu-core)
-if [ ${#need[@]} -eq 0 ]; then
-  exit 0
+# The generated kit's cocotb test: Python's venv module, then cocotb in build/venv (ignored).
+python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
+if [ ${#need[@]} -ne 0 ]; then
+  echo "installing: ${need[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq "${need[@]}" >/dev/null
 fi
-echo "installing: ${need[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq "${need[@]}" >/dev/null
+root="$(cd "$(dirname "$0")/.." && pwd)"
+if [ ! -x "$root/build/venv/bin/cocotb-config" ]; then
+  echo "installing: cocotb (into build/venv)"
+  python3 -m venv "$root/build/venv"
+  "$root/build/venv/bin/pip" install -q 'cocotb>=2.0,<3'
+fi

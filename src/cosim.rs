@@ -122,8 +122,11 @@ pub struct CosimOptions {
     pub bubbles: f64,
     /// Probability that a cycle has the clock enable low.
     pub stalls: f64,
-    /// Verilator: a VCD of the cycles before the first mismatch (a trace-enabled build).
+    /// A waveform, VCD or (by the extension `.fst`) FST: on Verilator of the cycles before the
+    /// first mismatch (a trace-enabled build), or of the whole run with `trace_all`.
     pub trace: Option<PathBuf>,
+    /// Trace the whole run (Verilator on one thread; the only mode on Icarus).
+    pub trace_all: bool,
     /// Verilator: independent models on this many threads, each on a contiguous share
     /// (0: automatic, one per million vectors up to the number of cores).
     pub jobs: usize,
@@ -144,6 +147,7 @@ impl Default for CosimOptions {
             bubbles: 0.05,
             stalls: 0.05,
             trace: None,
+            trace_all: false,
             jobs: 1,
             keep_going: false,
             build_dir: default_build_dir(),
@@ -152,12 +156,25 @@ impl Default for CosimOptions {
     }
 }
 
-/// `$SCHLICK_BUILD_DIR/cosim`, else `build/cosim` under the current directory.
+/// Whether a trace path asks for FST (by its extension `.fst`) rather than VCD.
+pub fn is_fst(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fst"))
+}
+
+/// The project's cache of simulation builds: `$SCHLICK_BUILD_DIR/cosim`, else
+/// `$XDG_CACHE_HOME/schlick-rtl/cosim`, else `$HOME/.cache/schlick-rtl/cosim` — never a
+/// directory made wherever the command happens to run (`--build-dir` overrides it).
 pub fn default_build_dir() -> PathBuf {
-    match std::env::var_os("SCHLICK_BUILD_DIR") {
-        Some(dir) => PathBuf::from(dir).join("cosim"),
-        None => PathBuf::from("build").join("cosim"),
+    let var = |name: &str| std::env::var_os(name).filter(|v| !v.is_empty());
+    if let Some(dir) = var("SCHLICK_BUILD_DIR") {
+        return PathBuf::from(dir).join("cosim");
     }
+    let cache = var("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| var("HOME").map(|h| PathBuf::from(h).join(".cache")))
+        .unwrap_or_else(std::env::temp_dir);
+    cache.join("schlick-rtl").join("cosim")
 }
 
 /// What a co-simulation run found.
@@ -340,18 +357,7 @@ struct IcarusTemplate<'a> {
     scan_format: String,
     outputs: String,
     keep_going: bool,
-}
-
-/// Input ports the testbench drives: (port, column name).
-fn driven_ports(options: &RtlOptions) -> Vec<(&'static str, &'static str)> {
-    let mut ports = vec![("c_in", "c")];
-    if options.constant_n.is_none() {
-        ports.push(("n_in", "n"));
-    }
-    if options.has_coef_port() {
-        ports.push(("coef_in", "coef"));
-    }
-    ports
+    trace: String,
 }
 
 /// The generated testbench files for Verilator: (name, text).
@@ -388,7 +394,7 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
                 .collect(),
         })
         .collect();
-    let drives: Vec<(String, u32)> = driven_ports(options)
+    let drives: Vec<(String, u32)> = rtl::input_ports(options)
         .iter()
         .map(|(port, col)| {
             let c = tb_cols
@@ -403,14 +409,14 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
     let config = TbConfigTemplate {
         hash: &dp.hash,
         options: &describe,
-        top: rtl::TOP,
+        top: &options.top,
         latency: dp.latency(),
         words: total_words,
         out_column,
         columns: &tb_cols,
         stages: &stages,
         drives: &drives,
-        prefix: format!("{}__DOT__", rtl::TOP),
+        prefix: format!("{}__DOT__", options.top),
     }
     .render()
     .expect("tb_config renders")
@@ -422,7 +428,7 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
         .collect();
     public.extend(dp.stages.iter().map(|s| format!("{}_valid", s.name)));
     let vlt = VltTemplate {
-        top: rtl::TOP,
+        top: &options.top,
         public: &public,
     }
     .render()
@@ -469,6 +475,8 @@ pub fn build_verilator(
     let design = rtl::generate(dp, rtl_options);
     let tb = verilator_tb_files(dp, rtl_options);
     let trace = options.trace.is_some();
+    let fst = options.trace.as_deref().is_some_and(is_fst);
+    let trace_level = u8::from(trace) + u8::from(fst);
     let mut args: Vec<String> = vec![
         "--cc".into(),
         "--exe".into(),
@@ -489,12 +497,12 @@ pub fn build_verilator(
             options.cxx_opt, options.cxx_opt
         ),
         "-CFLAGS".into(),
-        format!("-std=c++17 -DTB_TRACE={}", u8::from(trace)),
+        format!("-std=c++17 -DTB_TRACE={trace_level}"),
         "-LDFLAGS".into(),
         "-pthread".into(),
     ];
     if trace {
-        args.push("--trace".into());
+        args.push(if fst { "--trace-fst" } else { "--trace" }.into());
     }
     args.push("cosim.vlt".into());
     args.extend(design.files.iter().map(|(n, _)| n.clone()));
@@ -541,7 +549,7 @@ pub fn build_verilator(
         let mut h = Sha256::new();
         h.update(tool_version("verilator").as_bytes());
         h.update(options.cxx_opt.as_bytes());
-        h.update([u8::from(trace)]);
+        h.update([trace_level]);
         h.finalize()
             .iter()
             .take(6)
@@ -603,7 +611,8 @@ pub fn build_verilator(
     })
 }
 
-fn parse_summary(line: &str) -> Option<(u64, u64)> {
+/// Parses a testbench's last line `N passed, M failed`.
+pub fn parse_summary(line: &str) -> Option<(u64, u64)> {
     let (p, rest) = line.split_once(" passed, ")?;
     let f = rest.strip_suffix(" failed")?;
     Some((p.trim().parse().ok()?, f.trim().parse().ok()?))
@@ -699,21 +708,24 @@ fn report_from(
     })
 }
 
-fn count_vectors(path: &Path) -> Result<u64, CosimError> {
-    let file = std::fs::File::open(path)?;
-    let mut header = String::new();
-    BufReader::new(file).read_line(&mut header)?;
-    header
-        .split_whitespace()
-        .find_map(|t| t.strip_prefix("count="))
-        .and_then(|c| c.parse().ok())
-        .ok_or_else(|| {
-            CosimError::Input(InputError::new(
-                "--vectors",
-                path.display(),
-                "a schlick-rtl vectors file (header with count=)",
-            ))
-        })
+/// Checks a vectors file completely (see [`vectors::check_file`]) and that it was written for
+/// `dp`; returns its vector count.
+fn checked_count(dp: &Datapath, path: &Path) -> Result<u64, CosimError> {
+    let (header, _) = vectors::check_file(path)?;
+    if header.hash != dp.hash {
+        return Err(CosimError::Input(InputError::new(
+            format!("--vectors {}", path.display()),
+            format!(
+                "written for configuration {} (bits={} form={}), the design is {}",
+                header.hash,
+                header.config.bits,
+                header.config.form.name(),
+                dp.hash
+            ),
+            "a vectors file of the design's configuration",
+        )));
+    }
+    Ok(header.count as u64)
 }
 
 /// Co-simulates a vectors file (as written by [`vectors::write_file`] for this datapath).
@@ -745,7 +757,7 @@ fn cosim_file_with_outputs(
     if !(0.0..1.0).contains(&options.stalls) {
         return Err(InputError::new("--stalls", options.stalls, "a probability in [0, 1)").into());
     }
-    let count = count_vectors(path)?;
+    let count = checked_count(dp, path)?;
     let abs = std::fs::canonicalize(path)?;
     match options.simulator {
         Simulator::Verilator => {
@@ -761,6 +773,9 @@ fn cosim_file_with_outputs(
             }
             if let Some(t) = &options.trace {
                 cmd.arg("--trace").arg(t);
+                if options.trace_all {
+                    cmd.arg("--trace-all");
+                }
             }
             if let Some(o) = outputs {
                 cmd.arg("--outputs").arg(o);
@@ -812,6 +827,9 @@ fn cosim_file_with_outputs(
             }
             let mut cmd = Command::new("vvp");
             cmd.args(["-n", "sim.vvp"]).current_dir(dir.path());
+            if options.trace.as_deref().is_some_and(is_fst) {
+                cmd.arg("-fst");
+            }
             let (lines, elapsed, code) = run_streaming(cmd, echo, "loaded", "stats")?;
             let code = if code == 0 {
                 match lines.iter().rev().find_map(|l| parse_summary(l)) {
@@ -865,7 +883,7 @@ fn icarus_tb(
                 .collect(),
         })
         .collect();
-    let drives: Vec<(String, u32, String)> = driven_ports(rtl_options)
+    let drives: Vec<(String, u32, String)> = rtl::input_ports(rtl_options)
         .iter()
         .map(|(port, col)| {
             let c = cols.iter().find(|c| c.name == *col).expect("input column");
@@ -877,7 +895,7 @@ fn icarus_tb(
     IcarusTemplate {
         hash: &dp.hash,
         options: &describe,
-        top: rtl::TOP,
+        top: &rtl_options.top,
         count,
         latency: dp.latency(),
         bubble_thr: thr(options.bubbles),
@@ -892,6 +910,16 @@ fn icarus_tb(
         scan_format: vec!["%h"; cols.len()].join(" "),
         outputs: outputs.map(|p| p.display().to_string()).unwrap_or_default(),
         keep_going: options.keep_going,
+        trace: options
+            .trace
+            .as_ref()
+            .map(|p| {
+                std::path::absolute(p)
+                    .unwrap_or_else(|_| p.clone())
+                    .display()
+                    .to_string()
+            })
+            .unwrap_or_default(),
     }
     .render()
     .expect("icarus testbench renders")

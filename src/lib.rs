@@ -17,6 +17,8 @@ pub mod cosim;
 pub mod datapath;
 pub mod energy;
 pub mod error;
+pub mod fsutil;
+pub mod kit;
 pub mod model;
 pub mod plots;
 pub mod quadrature;

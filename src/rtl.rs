@@ -39,6 +39,22 @@ pub struct RtlOptions {
     /// `false` drops the coefficient multiplier: the unit computes the model with
     /// coef = 1.0 (raw `1 << coef.frac_bits`).
     pub normalize: bool,
+    /// Name of the top module; submodules take it as their prefix (`<top>_lzc`, …), so two
+    /// configurations can live in one design under two names.
+    pub top: String,
+    /// The top's interface: the bare pipeline, or an AXI4-Stream wrapper around it.
+    pub interface: Interface,
+}
+
+/// The interface of the generated top module.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Interface {
+    /// `in_valid`/`ce`/`out_valid` around the pipeline (one result per clock, stall by `ce`).
+    #[default]
+    Pipeline,
+    /// AXI4-Stream: `s_axis_*` in, `m_axis_*` out (`tvalid`/`tready`/`tdata`), backpressure
+    /// through a two-entry skid buffer; the pipeline itself is `<top>_core`.
+    Axis,
 }
 
 impl Default for RtlOptions {
@@ -47,6 +63,8 @@ impl Default for RtlOptions {
             coef: CoefMode::Input,
             constant_n: None,
             normalize: true,
+            top: TOP.to_string(),
+            interface: Interface::Pipeline,
         }
     }
 }
@@ -90,6 +108,20 @@ impl RtlOptions {
                 ),
             ));
         }
+        let ident = |t: &str| {
+            let mut chars = t.chars();
+            chars
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        };
+        if !ident(&self.top) || self.top.len() > 48 {
+            return Err(crate::error::InputError::new(
+                "--top",
+                &self.top,
+                "a Verilog identifier of at most 48 characters: a letter or _, then letters, digits or _",
+            ));
+        }
         if let Some(n) = self.constant_n {
             let lo = (dp.config.n_min as u64) << dp.config.n_frac;
             let hi = (dp.config.n_max as u64) << dp.config.n_frac;
@@ -115,7 +147,23 @@ impl RtlOptions {
             None => "input port n_in".to_string(),
             Some(raw) => format!("constant raw 0x{raw:x} (shift-and-add)"),
         };
-        format!("coef: {coef}; n: {n}")
+        let mut text = format!("coef: {coef}; n: {n}");
+        if self.top != TOP {
+            text.push_str(&format!("; top: {}", self.top));
+        }
+        if self.interface == Interface::Axis {
+            text.push_str("; interface: AXI4-Stream");
+        }
+        text
+    }
+
+    /// The name of the pipeline module: the top itself, or `<top>_core` inside the AXI4-Stream
+    /// wrapper.
+    pub fn core(&self) -> String {
+        match self.interface {
+            Interface::Pipeline => self.top.clone(),
+            Interface::Axis => format!("{}_core", self.top),
+        }
     }
 }
 
@@ -549,8 +597,10 @@ fn header_lines(dp: &Datapath, options: &RtlOptions, what: &str) -> Vec<String> 
 /// text byte for byte.
 pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     let w = dp.config.bits;
-    let lzc_module = format!("{TOP}_lzc");
-    let rom_module = format!("{TOP}_recip_rom");
+    let top = options.top.as_str();
+    let core = options.core();
+    let lzc_module = format!("{top}_lzc");
+    let rom_module = format!("{top}_recip_rom");
     let uses = last_use(dp, options);
 
     let mut ports = vec![
@@ -1016,11 +1066,11 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     let header = header_lines(
         dp,
         options,
-        &format!("{TOP}: normalized modified Schlick lobe, fully pipelined"),
+        &format!("{core}: normalized modified Schlick lobe, fully pipelined"),
     );
     let top_text = TopTemplate {
         header: &header,
-        top: TOP,
+        top: &core,
         ports: &ports,
         constants: &constants,
         stages: &stages,
@@ -1114,17 +1164,120 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     .expect("rom template renders")
         + "\n";
 
-    let files = vec![
+    let mut files = vec![
         (format!("{lzc_module}.v"), lzc_text),
         (format!("{rom_module}.v"), rom_text),
-        (format!("{TOP}.v"), top_text),
+        (format!("{core}.v"), top_text),
     ];
+    let ports = match options.interface {
+        Interface::Pipeline => ports,
+        Interface::Axis => {
+            let (text, ports) = axis_wrapper(dp, options);
+            files.push((format!("{top}.v"), text));
+            ports
+        }
+    };
     let manifest = manifest(dp, options, &files, &ports);
     RtlDesign {
-        top: TOP.to_string(),
+        top: top.to_string(),
         files,
         manifest,
     }
+}
+
+#[derive(Template)]
+#[template(path = "axis_wrapper.v", escape = "none")]
+struct AxisTemplate<'a> {
+    header: &'a [String],
+    top: &'a str,
+    core: &'a str,
+    ports: &'a [String],
+    fields: &'a [(&'static str, u32, u32)],
+    s_width: u32,
+    s_pad: u32,
+    m_width: u32,
+    m_pad: u32,
+    out_width: u32,
+}
+
+/// The pipeline's data input ports under these options, with the vectors column each one
+/// takes: `c_in` always, `n_in` without a constant exponent, `coef_in` with a coefficient port.
+pub fn input_ports(options: &RtlOptions) -> Vec<(&'static str, &'static str)> {
+    let mut ports = vec![("c_in", "c")];
+    if options.constant_n.is_none() {
+        ports.push(("n_in", "n"));
+    }
+    if options.has_coef_port() {
+        ports.push(("coef_in", "coef"));
+    }
+    ports
+}
+
+/// The fields of the AXI4-Stream input word, packed from bit 0 in port order:
+/// (port, width, lsb).
+pub fn axis_fields(dp: &Datapath, options: &RtlOptions) -> Vec<(&'static str, u32, u32)> {
+    let mut lsb = 0;
+    input_ports(options)
+        .into_iter()
+        .map(|(port, column)| {
+            let width = match column {
+                "c" => dp.c.width(),
+                "n" => dp.n.width(),
+                _ => dp.coef.width(),
+            };
+            let field = (port, width, lsb);
+            lsb += width;
+            field
+        })
+        .collect()
+}
+
+/// Widths of `s_axis_tdata` and `m_axis_tdata`: the packed fields and the output, each
+/// rounded up to whole bytes.
+pub fn axis_width(dp: &Datapath, options: &RtlOptions) -> (u32, u32) {
+    let s: u32 = axis_fields(dp, options).iter().map(|f| f.1).sum();
+    (s.div_ceil(8) * 8, dp.out.width().div_ceil(8) * 8)
+}
+
+/// The AXI4-Stream wrapper around `<top>_core` and its ports.
+fn axis_wrapper(dp: &Datapath, options: &RtlOptions) -> (String, Vec<String>) {
+    let fields = axis_fields(dp, options);
+    let (s_width, m_width) = axis_width(dp, options);
+    let used: u32 = fields.iter().map(|f| f.1).sum();
+    let ports = vec![
+        "input  wire clk".to_string(),
+        "input  wire rst".to_string(),
+        "input  wire s_axis_tvalid".to_string(),
+        "output wire s_axis_tready".to_string(),
+        format!("input  wire [{}:0] s_axis_tdata", s_width - 1),
+        "output wire m_axis_tvalid".to_string(),
+        "input  wire m_axis_tready".to_string(),
+        format!("output wire [{}:0] m_axis_tdata", m_width - 1),
+    ];
+    let header = header_lines(
+        dp,
+        options,
+        &format!(
+            "{}: AXI4-Stream interface of the modified Schlick unit",
+            options.top
+        ),
+    );
+    let text = AxisTemplate {
+        header: &header[..7],
+        top: &options.top,
+        core: &options.core(),
+        ports: &ports,
+        fields: &fields,
+        s_width,
+        s_pad: s_width - used,
+        m_width,
+        m_pad: m_width - dp.out.width(),
+        out_width: dp.out.width(),
+    }
+    .render()
+    .expect("axis template renders")
+        + "\n";
+    (text, ports)
 }
 
 /// y·(2 − q) exactly, as y·(1 − 2^(j−p)) + y·o with the narrow offset o = 1 − q + 2^(j−p)
@@ -1267,7 +1420,17 @@ fn manifest(
     };
     json!({
         "generator": "schlick-rtl",
-        "top": TOP,
+        "top": options.top,
+        "core": options.core(),
+        "interface": match options.interface {
+            Interface::Pipeline => json!({"kind": "pipeline"}),
+            Interface::Axis => json!({
+                "kind": "axi4-stream",
+                "s_axis_tdata": axis_fields(dp, options).iter().map(|(n, w, lo)| json!({"field": n, "width": w, "lsb": lo})).collect::<Vec<_>>(),
+                "s_axis_tdata_width": axis_width(dp, options).0,
+                "m_axis_tdata_width": axis_width(dp, options).1,
+            }),
+        },
         "config_hash": dp.hash,
         "config": dp.config,
         "latency_cycles": dp.latency(),

@@ -8,7 +8,7 @@
 //! selection give a byte-identical file.
 
 use crate::contract::{self, Input};
-use crate::datapath::{Datapath, Format, Signal};
+use crate::datapath::{Config, Datapath, Format, Signal};
 use crate::energy;
 use crate::error::InputError;
 use crate::rtl::RtlOptions;
@@ -270,30 +270,13 @@ impl From<std::io::Error> for VectorsError {
     }
 }
 
-/// Writes a vectors file atomically: to a temporary file in the same directory, then renamed.
+/// Writes a vectors file atomically: to a temporary file in the same directory (created if
+/// missing), then renamed; the file gets the ordinary mode (0666 less the umask).
 pub fn write_file(dp: &Datapath, inputs: &[Input], path: &Path) -> Result<(), VectorsError> {
-    write_atomic(path, |w| write_to(dp, inputs, w))
-}
-
-/// Writes `path` through `fill` into a temporary file beside it, renamed into place only when
-/// `fill` succeeds: no half-written output.
-pub fn write_atomic<E: From<std::io::Error>>(
-    path: &Path,
-    fill: impl FnOnce(&mut std::io::BufWriter<&mut std::fs::File>) -> Result<(), E>,
-) -> Result<(), E> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(&dir)?;
-    {
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
-        fill(&mut w)?;
-        w.flush()?;
+    if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        crate::fsutil::create_dir_all(dir)?;
     }
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+    crate::fsutil::write_atomic_with(path, |w| write_to(dp, inputs, w))
 }
 
 /// Reads a vectors file back: the header line and the values of each line.
@@ -309,4 +292,174 @@ pub fn read(path: &Path) -> std::io::Result<(String, Vec<Vec<u128>>)> {
         })
         .collect();
     Ok((header, rows))
+}
+
+/// The first word of a vectors file: the format and its version.
+pub const MAGIC: &str = "# schlick-rtl-vectors v1";
+
+/// The first line of a vectors file, parsed: the configuration it was written for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Header {
+    /// The configuration hash the file claims.
+    pub hash: String,
+    /// The configuration (bits, form, n range, overrides).
+    pub config: Config,
+    /// The pipeline latency the file claims.
+    pub latency: u32,
+    /// How many vector lines follow.
+    pub count: usize,
+    /// The columns, `name:format`.
+    pub columns: Vec<String>,
+}
+
+impl Header {
+    /// Parses a header line; the error says what is missing or malformed.
+    pub fn parse(line: &str) -> Result<Header, String> {
+        let rest = line
+            .strip_prefix(MAGIC)
+            .filter(|r| r.starts_with(' '))
+            .ok_or_else(|| format!("the first line does not start with `{MAGIC}`"))?;
+        let mut fields = std::collections::BTreeMap::new();
+        for token in rest.split_whitespace() {
+            let (k, v) = token
+                .split_once('=')
+                .ok_or_else(|| format!("header token `{token}` is not KEY=VALUE"))?;
+            fields.insert(k, v);
+        }
+        let get = |k: &str| {
+            fields
+                .get(k)
+                .copied()
+                .ok_or_else(|| format!("the header has no {k}="))
+        };
+        let num = |k: &str| -> Result<u64, String> {
+            get(k)?
+                .parse()
+                .map_err(|_| format!("header {k}={} is not a number", get(k).unwrap_or("")))
+        };
+        let form: crate::reference::Form = get("form")?.parse().map_err(|_| {
+            format!(
+                "header form={} is not integral or printed",
+                get("form").unwrap_or("")
+            )
+        })?;
+        let overrides = serde_json::from_str(get("overrides")?)
+            .map_err(|e| format!("header overrides= is not readable: {e}"))?;
+        let small = |k: &str| -> Result<u32, String> {
+            u32::try_from(num(k)?).map_err(|_| format!("header {k}= is out of range"))
+        };
+        Ok(Header {
+            hash: get("hash")?.to_string(),
+            config: Config {
+                bits: small("bits")?,
+                form,
+                n_min: small("n_min")?,
+                n_max: small("n_max")?,
+                n_frac: small("n_frac_bits")?,
+                overrides,
+            },
+            latency: small("latency")?,
+            count: usize::try_from(num("count")?).map_err(|_| "header count= is too large")?,
+            columns: get("columns")?.split(',').map(str::to_string).collect(),
+        })
+    }
+}
+
+/// Checks a whole vectors file before any simulator sees it: the format line, that the
+/// configuration it names derives to the hash, latency and columns it claims, that exactly
+/// `count` vector lines follow, and that every line holds one hex value per column within the
+/// column's width. Returns the header and the datapath of its configuration. Every problem is
+/// an [`InputError`] naming the file (and the line).
+pub fn check_file(path: &Path) -> Result<(Header, Datapath), InputError> {
+    use std::io::BufRead;
+    let field = format!("--vectors {}", path.display());
+    let legal = "a complete schlick-rtl vectors file, as `schlick-rtl vectors` or `gen` writes it";
+    let bad = |what: String| InputError::new(field.clone(), what, legal);
+    let file = std::fs::File::open(path).map_err(|e| bad(format!("cannot be read ({e})")))?;
+    let mut reader = std::io::BufReader::with_capacity(1 << 20, file);
+    let mut first = String::new();
+    reader
+        .read_line(&mut first)
+        .map_err(|e| bad(format!("cannot be read ({e})")))?;
+    let header = Header::parse(first.trim_end_matches(['\n', '\r'])).map_err(bad)?;
+    let dp = Datapath::new(&header.config).map_err(|e| {
+        bad(format!(
+            "its header names an invalid configuration ({} = {}: legal {})",
+            e.field, e.value, e.legal
+        ))
+    })?;
+    if dp.hash != header.hash {
+        return Err(bad(format!(
+            "header hash={} but its configuration derives hash={}",
+            header.hash, dp.hash
+        )));
+    }
+    if dp.latency() != header.latency {
+        return Err(bad(format!(
+            "header latency={} but its configuration has latency {}",
+            header.latency,
+            dp.latency()
+        )));
+    }
+    let cols = columns(&dp);
+    let expect: Vec<String> = cols
+        .iter()
+        .map(|c| format!("{}:{}", c.name, c.format.notation()))
+        .collect();
+    if expect != header.columns {
+        return Err(bad(format!(
+            "header columns ({}) differ from its configuration's ({})",
+            header.columns.len(),
+            expect.len()
+        )));
+    }
+    let mut lines = 0usize;
+    let mut text = String::new();
+    loop {
+        text.clear();
+        let got = reader
+            .read_line(&mut text)
+            .map_err(|e| bad(format!("cannot be read ({e})")))?;
+        if got == 0 {
+            break;
+        }
+        lines += 1;
+        let at = lines + 1;
+        if !text.ends_with('\n') {
+            return Err(bad(format!("line {at} is cut off (no newline)")));
+        }
+        let tokens: Vec<&str> = text.split_whitespace().collect();
+        if tokens.len() != cols.len() {
+            return Err(bad(format!(
+                "line {at} has {} values, the header names {} columns",
+                tokens.len(),
+                cols.len()
+            )));
+        }
+        for (token, col) in tokens.iter().zip(&cols) {
+            let v = u128::from_str_radix(token, 16).map_err(|_| {
+                bad(format!(
+                    "line {at}, column {}: `{token}` is not hex",
+                    col.name
+                ))
+            })?;
+            if v > col.format.max_raw() {
+                return Err(bad(format!(
+                    "line {at}, column {}: 0x{token} exceeds {}",
+                    col.name,
+                    col.format.notation()
+                )));
+            }
+        }
+    }
+    if lines != header.count {
+        return Err(bad(format!(
+            "{lines} vector lines, the header says count={}",
+            header.count
+        )));
+    }
+    if lines == 0 {
+        return Err(bad("no vectors".into()));
+    }
+    Ok((header, dp))
 }

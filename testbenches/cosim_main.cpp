@@ -5,13 +5,14 @@
 // every registered stage at the cycle its vector sits in it, the valid beside it, and the
 // output port at the pipeline's latency. Stops at the first mismatch (unless --keep-going)
 // with the vector index, its inputs, and expected/actual per stage; with --trace FILE (a
-// trace-enabled build) it replays the run and dumps the window of cycles before the mismatch
-// as VCD. The last line is always `N passed, M failed`.
+// trace-enabled build: VCD, or FST when built with TB_TRACE=2) it replays the run and dumps the
+// window of cycles before the mismatch, or with --trace-all the whole run on one thread. The
+// last line is always `N passed, M failed`.
 //
 // The vectors file is parsed once into memory; only the simulation loop is timed.
 //
 // usage: cosim_tb VECTORS [--seed S] [--bubbles P] [--stalls P] [--jobs J|0=auto] [--keep-going]
-//                         [--outputs FILE] [--trace FILE] [--window CYCLES]
+//                         [--outputs FILE] [--trace FILE [--trace-all]] [--window CYCLES]
 // exit: 0 all passed, 1 a mismatch, 2 bad usage or a malformed vectors file.
 
 #include "tb_config.h"
@@ -21,13 +22,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
-#if TB_TRACE
+#if TB_TRACE == 2
+#include "verilated_fst_c.h"
+using TraceFile = VerilatedFstC;
+#elif TB_TRACE
 #include "verilated_vcd_c.h"
+using TraceFile = VerilatedVcdC;
 #endif
 
 namespace {
@@ -41,6 +47,7 @@ struct Options {
     bool keep_going = false;
     const char* outputs = nullptr;
     const char* trace = nullptr;
+    bool trace_all = false;
     long window = 0;
 };
 
@@ -161,9 +168,9 @@ void run_shard(const Options& o, int index, Shard& sh, const char* trace_path, l
 #endif
     auto t = std::make_unique<TbModel>(ctx.get(), "tb");
 #if TB_TRACE
-    std::unique_ptr<VerilatedVcdC> tfp;
+    std::unique_ptr<TraceFile> tfp;
     if (trace_path) {
-        tfp = std::make_unique<VerilatedVcdC>();
+        tfp = std::make_unique<TraceFile>();
         t->trace(tfp.get(), 99);
         tfp->open(trace_path);
     }
@@ -382,6 +389,7 @@ int main(int argc, char** argv) {
         else if (a == "--keep-going") o.keep_going = true;
         else if (a == "--outputs") o.outputs = value("--outputs");
         else if (a == "--trace") o.trace = value("--trace");
+        else if (a == "--trace-all") o.trace_all = true;
         else if (a == "--window") o.window = std::atol(value("--window"));
         else if (!a.empty() && a[0] == '-') die("unknown option ", a);
         else o.vectors = argv[i];
@@ -398,7 +406,8 @@ int main(int argc, char** argv) {
     load(o.vectors);
     if (o.outputs) g_outputs.assign(static_cast<size_t>(g_count) * TB_COLUMN[TB_OUT_COLUMN].words, 0);
     int jobs = o.jobs;
-    if (auto_jobs) {
+    if (o.trace && o.trace_all) jobs = 1;  // one model traced from the first cycle to the last
+    else if (auto_jobs) {
         jobs = static_cast<int>(g_count / 1000000);
         const int cores = static_cast<int>(std::thread::hardware_concurrency());
         if (jobs > cores) jobs = cores;
@@ -414,7 +423,10 @@ int main(int argc, char** argv) {
                 TB_HASH);
     std::fflush(stdout);
     auto start = std::chrono::steady_clock::now();
-    if (jobs == 1) {
+    if (o.trace && o.trace_all) {
+        run_shard(o, 0, shards[0], o.trace, 0, std::numeric_limits<long>::max() - 1);
+        std::printf("trace of the whole run written to %s\n", o.trace);
+    } else if (jobs == 1) {
         run_shard(o, 0, shards[0], nullptr, 0, -1);
     } else {
         std::vector<std::thread> threads;
@@ -442,7 +454,7 @@ int main(int argc, char** argv) {
             std::printf("stopped at the first mismatch: %ld vectors not run\n", g_count - passed - failed);
         }
 #if TB_TRACE
-        if (o.trace) {
+        if (o.trace && !o.trace_all) {
             Shard replay;
             replay.lo = bad->lo;
             replay.hi = bad->hi;

@@ -100,6 +100,13 @@ module cosim_tb;
         end
     endtask
 
+{%- if !trace.is_empty() %}
+    initial begin
+        $dumpfile("{{ trace }}");
+        $dumpvars(0, cosim_tb);
+    end
+{%- endif %}
+
     initial begin
         fd = $fopen("{{ vectors }}", "r");
         if (fd == 0) begin

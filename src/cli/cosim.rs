@@ -1,12 +1,19 @@
-//! `schlick-rtl cosim`: generate, build, run the RTL against the model's vectors.
+//! `schlick-rtl cosim`: generate, build, run the RTL against the model's vectors — the
+//! generated design, its AXI4-Stream wrapper, or a user's own copy (`--rtl DIR`).
 
 use super::Failure;
-use super::common::DatapathArgs;
+use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
-use crate::cosim::{self, CosimError, CosimOptions, Simulator};
+use crate::contract::Input;
+use crate::cosim::{self, CosimError, CosimOptions, CosimReport, Simulator};
+use crate::datapath::Datapath;
 use crate::error::InputError;
-use crate::vectors;
-use std::path::PathBuf;
+use crate::rtl::{Interface, RtlOptions};
+use crate::vectors::{self, Header};
+use crate::{fsutil, kit, rtl};
+use clap::ArgMatches;
+use clap::parser::ValueSource;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `cosim`.
@@ -21,18 +28,32 @@ pub struct Args {
     /// verilator (default) or icarus.
     #[arg(long, value_name = "SIM", default_value = "verilator")]
     sim: String,
-    /// Run this vectors file instead of generating vectors (e.g. a hand-edited one).
+    /// Run this vectors file instead of generating vectors (e.g. a hand-edited one). It is
+    /// checked completely first, and its header gives the configuration (--bits, --form, …
+    /// may be left out; given, they must agree with it).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["exhaustive", "random", "hard"])]
     vectors: Option<PathBuf>,
-    /// Probability of a bubble (in_valid low) per cycle.
+    /// Co-simulate your own copy of the RTL (every *.v/*.sv in DIR but tb_*.v; top module
+    /// --top, ports as generated, any latency) against the model, with the kit's testbench.
+    #[arg(long, value_name = "DIR")]
+    rtl: Option<PathBuf>,
+    /// Probability of a bubble (in_valid low; AXI4-Stream: s_axis_tvalid low) per cycle.
     #[arg(long, default_value_t = 0.05)]
     bubbles: f64,
-    /// Probability of a stall (ce low) per cycle.
+    /// Probability of a stall (ce low; AXI4-Stream: m_axis_tready low) per cycle.
     #[arg(long, default_value_t = 0.05)]
     stalls: f64,
-    /// Verilator: write a VCD of the cycles before the first mismatch to FILE.
+    /// Write a waveform to FILE (.vcd or .fst): the cycles before the first mismatch
+    /// (Verilator), or the whole run with --trace-all.
     #[arg(long, value_name = "FILE")]
     trace: Option<PathBuf>,
+    /// With --trace: the whole run (Verilator on one thread; always so on Icarus, --rtl and
+    /// --interface axis).
+    #[arg(long, requires = "trace")]
+    trace_all: bool,
+    /// Write a JUnit XML report to FILE (for CI dashboards).
+    #[arg(long, value_name = "FILE")]
+    junit: Option<PathBuf>,
     /// Verilator: independent simulation threads, each on a contiguous share of the vectors
     /// (default 0: automatic, one per million vectors up to the number of cores).
     #[arg(long)]
@@ -40,48 +61,223 @@ pub struct Args {
     /// Do not stop at the first mismatch.
     #[arg(long)]
     keep_going: bool,
-    /// Root of the cached builds (default build/cosim).
+    /// Root of the cached builds (default: $SCHLICK_BUILD_DIR/cosim, else
+    /// ~/.cache/schlick-rtl/cosim).
     #[arg(long, value_name = "DIR")]
     build_dir: Option<PathBuf>,
     /// C++ optimization flag of the Verilator build.
     #[arg(long, default_value = "-O3", allow_hyphen_values = true)]
     cxx_opt: String,
+    /// Print the result as JSON instead of text (the testbench's lines in `lines`).
+    #[arg(long)]
+    json: bool,
 }
 
 fn failure(e: CosimError) -> Failure {
     match e {
         CosimError::MissingSimulator(e) | CosimError::Input(e) => Failure::Input(e),
+        CosimError::Io(e) => Failure::Io(e.to_string()),
         other => Failure::Other(other.to_string()),
     }
 }
 
-/// Runs `cosim`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+/// The datapath of a vectors file's header; a flag given on the command line must agree.
+fn from_header(
+    args: &DatapathArgs,
+    matches: &ArgMatches,
+    header: &Header,
+    path: &Path,
+) -> Result<(), InputError> {
+    let given = |id: &str| matches.value_source(id) == Some(ValueSource::CommandLine);
+    let h = &header.config;
+    let flags = [
+        ("bits", "--bits", args.bits.to_string(), h.bits.to_string()),
+        (
+            "form",
+            "--form",
+            args.form.name().into(),
+            h.form.name().into(),
+        ),
+        (
+            "n_max",
+            "--n-max",
+            args.n_max.to_string(),
+            h.n_max.to_string(),
+        ),
+        (
+            "n_frac_bits",
+            "--n-frac-bits",
+            args.n_frac_bits.to_string(),
+            h.n_frac.to_string(),
+        ),
+    ];
+    let conflict = |flag: &str, ours: String, theirs: String| {
+        InputError::new(
+            flag,
+            ours,
+            format!(
+                "{theirs}, the value in the header of {} (or leave {flag} out)",
+                path.display()
+            ),
+        )
+    };
+    for (id, flag, ours, theirs) in flags {
+        if given(id) && ours != theirs {
+            return Err(conflict(flag, ours, theirs));
+        }
+    }
+    if given("overrides") {
+        let ours = args.config()?.overrides;
+        if ours != h.overrides {
+            let json = |o| serde_json::to_string(o).expect("overrides serialize");
+            return Err(conflict("--override", json(&ours), json(&h.overrides)));
+        }
+    }
+    Ok(())
+}
+
+/// The inputs of a vectors file (its c, n and coef columns).
+fn file_inputs(path: &Path) -> Result<Vec<Input>, Failure> {
+    let (_, rows) = vectors::read(path).map_err(|e| fsutil::path_error(e, "read", path))?;
+    Ok(rows
+        .iter()
+        .map(|r| Input {
+            c: r[0] as u64,
+            n: r[1] as u64,
+            coef: r[2] as u64,
+        })
+        .collect())
+}
+
+/// Runs the kit's testbench: on `--rtl DIR`, or on the generated design (AXI4-Stream).
+fn run_kit(
+    dp: &Datapath,
+    options: &RtlOptions,
+    inputs: &mut [Input],
+    rtl_dir: Option<&Path>,
+    copts: &CosimOptions,
+) -> Result<CosimReport, Failure> {
+    vectors::apply_options(dp, options, inputs);
+    fsutil::create_dir_all(&copts.build_dir)?;
+    let generated = tempfile::Builder::new()
+        .prefix(".design-")
+        .tempdir_in(&copts.build_dir)?;
+    let sources = match rtl_dir {
+        Some(dir) => {
+            let found = kit::design_sources(dir)?;
+            if found.is_empty() {
+                return Err(InputError::new(
+                    "--rtl",
+                    dir.display(),
+                    "a directory holding the design's .v or .sv files",
+                )
+                .into());
+            }
+            found
+        }
+        None => {
+            let design = rtl::generate(dp, options);
+            let mut paths = Vec::new();
+            for (name, text) in &design.files {
+                let path = generated.path().join(name);
+                fsutil::write_atomic(&path, text.as_bytes())?;
+                paths.push(path);
+            }
+            paths
+        }
+    };
+    let percent = |p: f64| (p * 100.0).round() as u32;
+    let how = kit::KitRun {
+        simulator: copts.simulator,
+        seed: copts.seed,
+        gaps: percent(copts.bubbles),
+        stalls: percent(copts.stalls),
+        build_dir: copts.build_dir.clone(),
+        trace: copts.trace.clone(),
+    };
+    kit::run(dp, options, inputs, &sources, &how).map_err(failure)
+}
+
+/// Escapes text for XML.
+fn xml(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A JUnit XML report of one co-simulation: one test case, failed when any vector failed.
+fn junit(dp: &Datapath, report: &CosimReport, wall: f64) -> String {
+    let name = format!(
+        "W={} form={} hash={} ({} vectors)",
+        dp.config.bits,
+        dp.config.form.name(),
+        dp.hash,
+        report.vectors
+    );
+    let failed = u8::from(!report.ok());
+    let mut body = String::new();
+    if !report.ok() {
+        body.push_str(&format!(
+            "      <failure message=\"{}\">{}</failure>\n",
+            xml(&report.summary()),
+            xml(&report.lines.join("\n"))
+        ));
+    }
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+         <testsuites tests=\"1\" failures=\"{failed}\" time=\"{wall:.3}\">\n  \
+         <testsuite name=\"schlick-rtl cosim\" tests=\"1\" failures=\"{failed}\" time=\"{wall:.3}\">\n    \
+         <testcase classname=\"schlick-rtl.cosim.{}\" name=\"{}\" time=\"{wall:.3}\">\n{body}\
+         <system-out>{}</system-out>\n    </testcase>\n  </testsuite>\n</testsuites>\n",
+        report.simulator.name(),
+        xml(&name),
+        xml(&report.summary())
+    )
+}
+
+/// Runs `cosim`; `matches` tells which flags were given (a vectors file's header supplies the
+/// rest).
+pub fn run(args: Args, matches: &ArgMatches) -> Result<i32, Failure> {
     let sim: Simulator = args
         .sim
         .parse()
         .map_err(|_| InputError::new("--sim", &args.sim, "verilator or icarus"))?;
-    cosim::require(sim).map_err(failure)?;
-    let dp = args.datapath.datapath()?;
+    let dp = match &args.vectors {
+        Some(path) => {
+            let (header, dp) = vectors::check_file(path)?;
+            from_header(&args.datapath, matches, &header, path)?;
+            dp
+        }
+        None => args.datapath.datapath()?,
+    };
     let options = args.coef.options(&dp)?;
     if !["-O0", "-O1", "-O2", "-O3", "-Os"].contains(&args.cxx_opt.as_str()) {
         return Err(
             InputError::new("--cxx-opt", &args.cxx_opt, "-O0, -O1, -O2, -O3 or -Os").into(),
         );
     }
-    if args.trace.is_some() && sim != Simulator::Verilator {
-        return Err(InputError::new("--trace", "given", "only with --sim verilator").into());
+    if let Some(t) = &args.trace {
+        let ext = t.extension().map(|e| e.to_string_lossy().to_lowercase());
+        if !matches!(ext.as_deref(), Some("vcd" | "fst")) {
+            return Err(InputError::new("--trace", t.display(), "a FILE.vcd or FILE.fst").into());
+        }
     }
+    let kit_run = args.rtl.is_some() || options.interface == Interface::Axis;
+    // Only the Verilator testbench replays a failure window; everything else traces it all.
+    let trace_all = args.trace_all || sim == Simulator::Icarus || kit_run;
     let jobs = args.jobs.unwrap_or(0);
     if jobs > 64 {
         return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());
     }
+    cosim::require(sim).map_err(failure)?;
     let copts = CosimOptions {
         simulator: sim,
         seed: args.selection.seed,
         bubbles: args.bubbles,
         stalls: args.stalls,
         trace: args.trace.clone(),
+        trace_all,
         jobs,
         keep_going: args.keep_going,
         build_dir: args
@@ -90,68 +286,98 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .unwrap_or_else(cosim::default_build_dir),
         cxx_opt: args.cxx_opt.clone(),
     };
-    println!(
-        "cosim W={} form={} hash={} latency={} sim={} {}",
-        dp.config.bits,
-        dp.config.form.name(),
-        dp.hash,
-        dp.latency(),
-        sim.name(),
-        options.describe()
-    );
+    let text = !args.json;
+    if text {
+        println!(
+            "cosim W={} form={} hash={} latency={} sim={} {}",
+            dp.config.bits,
+            dp.config.form.name(),
+            dp.hash,
+            dp.latency(),
+            sim.name(),
+            options.describe()
+        );
+    }
     let start = Instant::now();
-    let report = match &args.vectors {
-        Some(path) => cosim::cosim_file(&dp, &options, path, &copts, true),
+    let mut inputs = match &args.vectors {
+        Some(path) if kit_run => Some(file_inputs(path)?),
+        Some(_) => None,
         None => {
             let selection = args.selection.selection(&dp)?;
-            if let vectors::Selection::Exhaustive { ns } = &selection {
-                let shown: Vec<String> = ns
-                    .iter()
-                    .map(|&n| format!("{}", dp.n.value(n as u128)))
-                    .collect();
+            let inputs = vectors::inputs(&dp, &selection)?;
+            if text {
                 println!(
-                    "vectors: every c code ({}) for n in {{{}}}",
-                    (1u64 << dp.config.bits) + 1,
-                    shown.join(",")
+                    "vectors: {} {} (model evaluated in {:.2} s so far)",
+                    inputs.len(),
+                    args.selection.label(),
+                    start.elapsed().as_secs_f64()
                 );
             }
-            let inputs = vectors::inputs(&dp, &selection)?;
-            println!(
-                "vectors: {} {} (model evaluated in {:.2} s so far)",
-                inputs.len(),
-                args.selection.label(),
-                start.elapsed().as_secs_f64()
-            );
-            cosim::cosim_inputs(&dp, &options, &inputs, &copts, true)
+            Some(inputs)
         }
+    };
+    let report = match (&args.vectors, inputs.as_mut()) {
+        (_, Some(inputs)) if kit_run => {
+            run_kit(&dp, &options, inputs, args.rtl.as_deref(), &copts)?
+        }
+        (_, Some(inputs)) => {
+            cosim::cosim_inputs(&dp, &options, inputs, &copts, text).map_err(failure)?
+        }
+        (Some(path), None) => {
+            cosim::cosim_file(&dp, &options, path, &copts, text).map_err(failure)?
+        }
+        (None, None) => unreachable!("inputs come from a file or a selection"),
+    };
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(path) = &args.junit {
+        fsutil::write_atomic(path, junit(&dp, &report, wall).as_bytes())?;
     }
-    .map_err(failure)?;
-    let summary = report.lines.pop_last_summary();
-    println!(
-        "{}: build {} ({:.2} s), {} vectors in {:.3} s of simulation: {:.3e} vectors/s, {} cycles; wall {:.2} s",
-        sim.name(),
-        if report.cached { "cached" } else { "fresh" },
-        report.build_seconds,
-        report.passed + report.failed,
-        report.sim_seconds,
-        report.vectors_per_second,
-        report.cycles,
-        start.elapsed().as_secs_f64()
-    );
-    println!("{summary}");
+    if args.json {
+        print_json(&serde_json::json!({
+            "simulator": sim.name(),
+            "bits": dp.config.bits,
+            "form": dp.config.form.name(),
+            "config_hash": dp.hash,
+            "latency": dp.latency(),
+            "top": options.top,
+            "interface": match options.interface { Interface::Pipeline => "pipeline", Interface::Axis => "axis" },
+            "rtl_dir": args.rtl.as_ref().map(|p| p.display().to_string()),
+            "vectors": report.vectors,
+            "passed": report.passed,
+            "failed": report.failed,
+            "ok": report.ok(),
+            "cycles": report.cycles,
+            "build_cached": report.cached,
+            "build_seconds": report.build_seconds,
+            "sim_seconds": report.sim_seconds,
+            "vectors_per_second": report.vectors_per_second,
+            "wall_seconds": wall,
+            "trace": args.trace.as_ref().map(|p| p.display().to_string()),
+            "junit": args.junit.as_ref().map(|p| p.display().to_string()),
+            "lines": report.lines,
+        }));
+    } else {
+        if kit_run {
+            for line in report
+                .lines
+                .iter()
+                .filter(|l| cosim::parse_summary(l).is_none())
+            {
+                println!("{line}");
+            }
+        }
+        println!(
+            "{}: build {} ({:.2} s), {} vectors in {:.3} s of simulation: {:.3e} vectors/s, {} cycles; wall {:.2} s",
+            sim.name(),
+            if report.cached { "cached" } else { "fresh" },
+            report.build_seconds,
+            report.passed + report.failed,
+            report.sim_seconds,
+            report.vectors_per_second,
+            report.cycles,
+            wall
+        );
+        println!("{}", report.summary());
+    }
     Ok(if report.ok() { 0 } else { 1 })
-}
-
-trait PopSummary {
-    fn pop_last_summary(&self) -> String;
-}
-
-impl PopSummary for Vec<String> {
-    fn pop_last_summary(&self) -> String {
-        self.iter()
-            .rev()
-            .find(|l| l.contains(" passed, ") && l.ends_with(" failed"))
-            .cloned()
-            .unwrap_or_else(|| "0 passed, 0 failed".into())
-    }
 }

@@ -1,11 +1,11 @@
-//! `schlick-rtl gen`: the Verilog, a vectors file and a JSON manifest of one configuration.
+//! `schlick-rtl gen`: the Verilog, a vectors file, a JSON manifest and the verification kit
+//! (a self-checking testbench, a cocotb test and a Makefile) of one configuration.
 
 use super::Failure;
-use super::common::DatapathArgs;
+use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
-use crate::rtl;
-use crate::vectors;
-use std::io::Write;
+use crate::fsutil::OutputDir;
+use crate::{kit, rtl, vectors};
 use std::path::PathBuf;
 
 /// Arguments of `gen`.
@@ -17,9 +17,13 @@ pub struct Args {
     coef: CoefArgs,
     #[command(flatten)]
     selection: SelectionArgs,
-    /// Directory to write into (created if missing); every file is written atomically.
+    /// Directory to write into (created if missing); the files appear all together or not at
+    /// all.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
+    /// Print the result as JSON (the manifest plus the files written) instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Runs `gen`.
@@ -30,24 +34,40 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let mut inputs = vectors::inputs(&dp, &selection)?;
     vectors::apply_options(&dp, &options, &mut inputs);
     let design = rtl::generate(&dp, &options);
-    std::fs::create_dir_all(&args.out)?;
-    for (name, text) in &design.files {
-        vectors::write_atomic(&args.out.join(name), |w| w.write_all(text.as_bytes()))?;
+    let sources: Vec<String> = design.files.iter().map(|(n, _)| n.clone()).collect();
+    let kit_files = kit::files(&dp, &options, &inputs, &sources);
+    let mut out = OutputDir::create(&args.out)?;
+    for (name, text) in design.files.iter().chain(&kit_files) {
+        out.write(name, text.as_bytes())?;
     }
     let vectors_name = "vectors.txt";
-    vectors::write_file(&dp, &inputs, &args.out.join(vectors_name))
-        .map_err(|e| Failure::Other(e.to_string()))?;
+    out.write_with(vectors_name, |w| vectors::write_to(&dp, &inputs, w))?;
     let mut manifest = design.manifest.clone();
     manifest["vectors"] = serde_json::json!({
         "file": vectors_name,
+        "memh": kit_files.iter().filter(|(n, _)| n.ends_with(".memh")).map(|(n, _)| n.clone()).collect::<Vec<_>>(),
         "selection": args.selection.label(),
         "count": inputs.len(),
         "columns": vectors::columns(&dp).iter().map(|c| format!("{}:{}", c.name, c.format.notation())).collect::<Vec<_>>(),
     });
+    manifest["kit"] = serde_json::json!({
+        "testbench": format!("{}.v", kit::tb_name(&options.top)),
+        "cocotb_test": format!("test_{}.py", options.top),
+        "makefile": "Makefile",
+    });
     let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes") + "\n";
-    vectors::write_atomic(&args.out.join("manifest.json"), |w| {
-        w.write_all(text.as_bytes())
-    })?;
+    out.write("manifest.json", text.as_bytes())?;
+    let written = out.commit()?;
+    if args.json {
+        let mut report = manifest;
+        report["written"] = written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .into();
+        print_json(&report);
+        return Ok(0);
+    }
     println!(
         "W={} form={} hash={} latency={} cycles, {}-entry table, {} Newton step(s); {}",
         dp.config.bits,
@@ -58,19 +78,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         dp.newton_steps,
         options.describe()
     );
-    for (name, text) in &design.files {
-        println!(
-            "  {}  ({} lines)",
-            args.out.join(name).display(),
-            text.lines().count()
-        );
+    for path in &written {
+        println!("  {}", path.display());
     }
     println!(
-        "  {}  ({} {} vectors)",
-        args.out.join(vectors_name).display(),
+        "  ({} {} vectors; `make -C {}` runs the testbench and the cocotb test)",
         inputs.len(),
-        args.selection.label()
+        args.selection.label(),
+        args.out.display()
     );
-    println!("  {}", args.out.join("manifest.json").display());
     Ok(0)
 }

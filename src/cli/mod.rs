@@ -13,7 +13,7 @@ mod sweep;
 mod vectors;
 
 use crate::error::InputError;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 pub use common::{DatapathArgs, parse_c, parse_n_list};
 
 /// schlick-rtl: bit-accurate fixed-point modified Schlick lobe, its Verilog and its proofs.
@@ -44,12 +44,14 @@ enum Command {
     Cosim(cosim::Args),
 }
 
-/// A failure of a subcommand: bad input (exit 2) or anything else (exit 1).
+/// A failure of a subcommand: bad input or an I/O error (exit 2) or anything else (exit 1).
 #[derive(Debug)]
 pub enum Failure {
     /// Bad input: one line, exit status 2.
     Input(InputError),
-    /// A failed check or an I/O problem: exit status 1.
+    /// A file could not be read or written: one line naming the path, exit status 2.
+    Io(String),
+    /// A failed check or a tool that failed: exit status 1.
     Other(String),
 }
 
@@ -61,14 +63,26 @@ impl From<InputError> for Failure {
 
 impl From<std::io::Error> for Failure {
     fn from(e: std::io::Error) -> Self {
-        Failure::Other(e.to_string())
+        Failure::Io(e.to_string())
+    }
+}
+
+impl From<crate::vectors::VectorsError> for Failure {
+    fn from(e: crate::vectors::VectorsError) -> Self {
+        match e {
+            crate::vectors::VectorsError::Io(e) => Failure::Io(e.to_string()),
+            other => Failure::Other(other.to_string()),
+        }
     }
 }
 
 /// Runs the command line; returns the process exit status.
 pub fn run() -> i32 {
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
+    let parsed = Cli::command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let (cli, matches) = match parsed {
+        Ok(parsed) => parsed,
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
@@ -99,12 +113,19 @@ pub fn run() -> i32 {
         Command::Render(args) => render::run(args),
         Command::Gen(args) => gen_cmd::run(args),
         Command::Vectors(args) => vectors::run(args),
-        Command::Cosim(args) => cosim::run(args),
+        Command::Cosim(args) => {
+            let sub = matches.subcommand_matches("cosim").expect("cosim matches");
+            cosim::run(args, sub)
+        }
     };
     match result {
         Ok(code) => code,
         Err(Failure::Input(e)) => {
             eprintln!("{e}");
+            2
+        }
+        Err(Failure::Io(msg)) => {
+            eprintln!("error: {msg}");
             2
         }
         Err(Failure::Other(msg)) => {

@@ -5,7 +5,7 @@ use super::common::{parse_n, parse_n_list};
 use crate::datapath::Datapath;
 use crate::energy;
 use crate::error::InputError;
-use crate::rtl::{CoefMode, RtlOptions};
+use crate::rtl::{CoefMode, Interface, RtlOptions};
 use crate::vectors::{self, Selection};
 
 /// Which vectors (at most one of --exhaustive, --random, --hard; --hard by default).
@@ -18,7 +18,7 @@ pub struct SelectionArgs {
     /// The hard cases plus K random inputs (random c, n and coefficient).
     #[arg(long, value_name = "K", conflicts_with = "hard")]
     pub random: Option<u64>,
-    /// The hard cases of SPEC §6 (the default).
+    /// The hard cases of docs/math.md (the default).
     #[arg(long)]
     pub hard: bool,
     /// Exponents for --exhaustive: a list like 1,2,1000,1023 or a range 1..1023.
@@ -67,9 +67,17 @@ impl SelectionArgs {
     }
 }
 
-/// How the coefficient enters the design.
+/// How the coefficient enters the design, and the top module's name and interface.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CoefArgs {
+    /// Name of the top module; submodules take it as their prefix (`NAME_lzc`, …), so two
+    /// configurations fit in one design.
+    #[arg(long, value_name = "NAME", default_value = crate::rtl::TOP)]
+    pub top: String,
+    /// `pipeline`: in_valid/ce/out_valid; `axis`: an AXI4-Stream wrapper (s_axis_*, m_axis_*,
+    /// backpressure through a skid buffer) around the pipeline `NAME_core`.
+    #[arg(long, value_name = "pipeline|axis", default_value = "pipeline")]
+    pub interface: String,
     /// `input`: a coef_in port (per-material value); `const`: a constant parameter.
     #[arg(long = "coef", value_name = "input|const", default_value = "input")]
     pub coef_mode: String,
@@ -120,8 +128,15 @@ impl CoefArgs {
             }
             other => return Err(InputError::new("--coef", other, "input or const")),
         };
+        let interface = match self.interface.as_str() {
+            "pipeline" => Interface::Pipeline,
+            "axis" => Interface::Axis,
+            other => return Err(InputError::new("--interface", other, "pipeline or axis")),
+        };
         let options = RtlOptions {
             coef,
+            top: self.top.clone(),
+            interface,
             ..RtlOptions::default()
         };
         options.validate(dp)?;

@@ -1,7 +1,7 @@
 //! `schlick-rtl vectors`: test vectors with every stage value, from the model.
 
 use super::Failure;
-use super::common::DatapathArgs;
+use super::common::{DatapathArgs, print_json};
 use super::rtlargs::SelectionArgs;
 use crate::vectors;
 use std::path::PathBuf;
@@ -16,6 +16,9 @@ pub struct Args {
     /// The file to write (atomically).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
+    /// Print the result as JSON instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Runs `vectors`.
@@ -23,7 +26,24 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let selection = args.selection.selection(&dp)?;
     let inputs = vectors::inputs(&dp, &selection)?;
-    vectors::write_file(&dp, &inputs, &args.out).map_err(|e| Failure::Other(e.to_string()))?;
+    vectors::write_file(&dp, &inputs, &args.out)?;
+    let columns: Vec<String> = vectors::columns(&dp)
+        .iter()
+        .map(|c| format!("{}:{}", c.name, c.format.notation()))
+        .collect();
+    if args.json {
+        print_json(&serde_json::json!({
+            "file": args.out.display().to_string(),
+            "count": inputs.len(),
+            "selection": args.selection.label(),
+            "bits": dp.config.bits,
+            "form": dp.config.form.name(),
+            "config_hash": dp.hash,
+            "latency": dp.latency(),
+            "columns": columns,
+        }));
+        return Ok(0);
+    }
     println!(
         "{}: {} {} vectors, W={} form={} hash={}, {} columns",
         args.out.display(),
@@ -32,7 +52,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         dp.config.bits,
         dp.config.form.name(),
         dp.hash,
-        vectors::columns(&dp).len()
+        columns.len()
     );
     Ok(0)
 }

@@ -202,6 +202,7 @@ pub fn rtl_options(spec: &Specialization) -> crate::rtl::RtlOptions {
         },
         constant_n: spec.constant_n,
         normalize: spec.normalize,
+        ..crate::rtl::RtlOptions::default()
     }
 }
 

@@ -1,0 +1,234 @@
+//! Writing outputs: every file through a temporary file in its target directory, given the
+//! ordinary mode (0666 less the umask) and renamed into place, so a reader never sees half a
+//! file; errors that name the path; and [`OutputDir`], which stages a set of files and renames
+//! them all only when every one was written (on failure nothing is left behind).
+
+use std::fs::{File, Permissions};
+use std::io::{self, BufWriter, Write};
+#[cfg(unix)]
+use std::os::unix::fs::PermissionsExt;
+use std::path::{Path, PathBuf};
+
+/// An I/O error whose message names `path` and what was being done (`cannot write out/x:
+/// Permission denied (os error 13)`), keeping the original kind.
+pub fn path_error(e: io::Error, what: &str, path: &Path) -> io::Error {
+    io::Error::new(e.kind(), format!("cannot {what} {}: {e}", path.display()))
+}
+
+/// The directory a file is written into (`.` for a bare name).
+fn parent_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Creates `dir` and its missing ancestors; returns the ones it created, outermost first.
+/// An existing non-directory is an error naming it.
+pub fn create_dir_all(dir: &Path) -> io::Result<Vec<PathBuf>> {
+    let mut missing = Vec::new();
+    let mut at = Some(dir);
+    while let Some(p) = at {
+        if p.as_os_str().is_empty() {
+            break;
+        }
+        match std::fs::metadata(p) {
+            Ok(m) if m.is_dir() => break,
+            Ok(_) => {
+                return Err(io::Error::new(
+                    io::ErrorKind::AlreadyExists,
+                    format!(
+                        "cannot create directory {}: {} exists and is not a directory",
+                        dir.display(),
+                        p.display()
+                    ),
+                ));
+            }
+            Err(_) => missing.push(p.to_path_buf()),
+        }
+        at = p.parent();
+    }
+    missing.reverse();
+    for p in &missing {
+        match std::fs::create_dir(p) {
+            Ok(()) => {}
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && p.is_dir() => {}
+            Err(e) => return Err(path_error(e, "create directory", dir)),
+        }
+    }
+    Ok(missing)
+}
+
+/// A temporary file beside `path`, created with mode 0666 (the kernel applies the umask), and
+/// filled by `fill`. Errors name `path`.
+fn staged<E: From<io::Error>>(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), E>,
+) -> Result<tempfile::NamedTempFile, E> {
+    let dir = parent_of(path);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    #[cfg(unix)]
+    builder.permissions(Permissions::from_mode(0o666));
+    let mut tmp = builder
+        .tempfile_in(&dir)
+        .map_err(|e| path_error(e, "write", path))?;
+    {
+        let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+        fill(&mut w)?;
+        w.flush().map_err(|e| path_error(e, "write", path))?;
+    }
+    Ok(tmp)
+}
+
+/// Renames a staged file onto `path`.
+fn place(tmp: tempfile::NamedTempFile, path: &Path) -> io::Result<()> {
+    tmp.persist(path)
+        .map(drop)
+        .map_err(|e| path_error(e.error, "write", path))
+}
+
+/// Writes `bytes` to `path` atomically with the ordinary file mode (0666 & !umask). The
+/// directory must exist.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// Writes `path` through `fill` into a temporary file beside it, renamed into place only when
+/// `fill` succeeds (for outputs too large to hold in memory). The directory must exist.
+pub fn write_atomic_with<E: From<io::Error>>(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), E>,
+) -> Result<(), E> {
+    let tmp = staged(path, fill)?;
+    place(tmp, path).map_err(E::from)
+}
+
+/// A set of files written into one directory as a unit: each is staged as a temporary file
+/// beside its target, and [`OutputDir::commit`] renames them all into place. Dropped without
+/// a commit (an error on the way), it removes the staged files and the directories it created.
+pub struct OutputDir {
+    root: PathBuf,
+    created: Vec<PathBuf>,
+    staged: Vec<(tempfile::NamedTempFile, PathBuf)>,
+    committed: bool,
+}
+
+impl OutputDir {
+    /// Opens (creating if missing) the directory `root`.
+    pub fn create(root: &Path) -> io::Result<Self> {
+        let created = create_dir_all(root)?;
+        Ok(OutputDir {
+            root: root.to_path_buf(),
+            created,
+            staged: Vec::new(),
+            committed: false,
+        })
+    }
+
+    /// The path of `name` inside the directory.
+    pub fn path(&self, name: impl AsRef<Path>) -> PathBuf {
+        self.root.join(name)
+    }
+
+    /// Stages `bytes` as `name` (a relative path; subdirectories are created).
+    pub fn write(&mut self, name: impl AsRef<Path>, bytes: &[u8]) -> io::Result<()> {
+        self.write_with(name, |w| w.write_all(bytes))
+    }
+
+    /// Stages `name` through `fill`.
+    pub fn write_with<E: From<io::Error>>(
+        &mut self,
+        name: impl AsRef<Path>,
+        fill: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let target = self.root.join(name);
+        let made = create_dir_all(&parent_of(&target))?;
+        self.created.extend(made);
+        let tmp = staged(&target, fill)?;
+        self.staged.push((tmp, target));
+        Ok(())
+    }
+
+    /// Removes files a previous run left in the directory that this run did not write:
+    /// `owned` lists them relative to the directory; missing ones are skipped.
+    pub fn remove_stale(&self, owned: &[PathBuf]) -> io::Result<()> {
+        for name in owned {
+            let target = self.root.join(name);
+            if self.staged.iter().any(|(_, t)| *t == target) {
+                continue;
+            }
+            match std::fs::remove_file(&target) {
+                Err(e) if e.kind() != io::ErrorKind::NotFound => {
+                    return Err(path_error(e, "remove", &target));
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Renames every staged file into place; returns their paths in the order written.
+    pub fn commit(mut self) -> io::Result<Vec<PathBuf>> {
+        let mut placed = Vec::new();
+        for (tmp, target) in std::mem::take(&mut self.staged) {
+            place(tmp, &target)?;
+            placed.push(target);
+        }
+        self.committed = true;
+        Ok(placed)
+    }
+}
+
+impl Drop for OutputDir {
+    fn drop(&mut self) {
+        if self.committed {
+            return;
+        }
+        // Staged temporaries delete themselves; then the directories this run created.
+        self.staged.clear();
+        for dir in self.created.iter().rev() {
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_uncommitted_output_dir_leaves_nothing() {
+        let base = tempfile::tempdir().unwrap();
+        let root = base.path().join("a/b");
+        {
+            let mut out = OutputDir::create(&root).unwrap();
+            out.write("x.txt", b"x").unwrap();
+            out.write("sub/y.txt", b"y").unwrap();
+        }
+        assert!(!base.path().join("a").exists());
+        let mut out = OutputDir::create(&root).unwrap();
+        out.write("x.txt", b"x").unwrap();
+        let placed = out.commit().unwrap();
+        assert_eq!(placed, [root.join("x.txt")]);
+        assert_eq!(std::fs::read(root.join("x.txt")).unwrap(), b"x");
+        assert_eq!(std::fs::read_dir(&root).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_file_in_the_way_is_named() {
+        let base = tempfile::tempdir().unwrap();
+        let file = base.path().join("f");
+        std::fs::write(&file, b"").unwrap();
+        let e = create_dir_all(&file.join("d")).unwrap_err();
+        assert!(
+            e.to_string().contains("f exists and is not a directory"),
+            "{e}"
+        );
+    }
+}

@@ -1,0 +1,361 @@
+//! The verification kit `gen` writes beside the Verilog, for a user's own flow with no Rust:
+//! the vectors as `$readmemh` files (`vectors_<column>.memh`), a self-checking Verilog
+//! testbench `tb_<top>.v` that ends with `N passed, M failed`, a cocotb test `test_<top>.py`
+//! driving the same vectors, and a `Makefile` running both. [`run`] runs the same testbench on
+//! a design (the generated one, an AXI4-Stream wrapper, or a user's edited copy) against the
+//! model.
+
+use crate::contract::Input;
+use crate::cosim::{CosimError, CosimReport, Simulator};
+use crate::datapath::Datapath;
+use crate::rtl::{self, Interface, RtlOptions};
+use askama::Template;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The cocotb test (static).
+const COCOTB_TEST: &str = include_str!("../testbenches/kit_test.py");
+/// Prefix of the `$readmemh` files.
+pub const MEMH_PREFIX: &str = "vectors_";
+
+#[derive(Template)]
+#[template(path = "kit_tb.v", escape = "none")]
+struct TbTemplate<'a> {
+    top: &'a str,
+    tb: &'a str,
+    hash: &'a str,
+    options: &'a str,
+    prefix: &'a str,
+    count: usize,
+    latency: u32,
+    axis: bool,
+    columns: &'a [(&'static str, u32)],
+    drives: &'a [(&'static str, u32, &'static str)],
+    fields: &'a [(&'static str, u32, u32, &'static str)],
+    s_width: u32,
+    m_width: u32,
+    out_width: u32,
+    sources: &'a [String],
+    trace: &'a str,
+}
+
+#[derive(Template)]
+#[template(path = "kit_Makefile", escape = "none")]
+struct MakefileTemplate<'a> {
+    top: &'a str,
+    tb: &'a str,
+    test: &'a str,
+    hash: &'a str,
+    sources: &'a [String],
+}
+
+#[derive(Template)]
+#[template(path = "kit_cocotb.mk", escape = "none")]
+struct CocotbMkTemplate<'a> {
+    top: &'a str,
+    test: &'a str,
+    sources: &'a [String],
+}
+
+/// The name of the kit's testbench module (and file stem) for a top module.
+pub fn tb_name(top: &str) -> String {
+    format!("tb_{top}")
+}
+
+/// The four `$readmemh` columns and their widths: the inputs (as the design sees them) and the
+/// model's output.
+fn columns(dp: &Datapath) -> [(&'static str, u32); 4] {
+    [
+        ("c", dp.c.width()),
+        ("n", dp.n.width()),
+        ("coef", dp.coef.width()),
+        ("out", dp.out.width()),
+    ]
+}
+
+/// The `$readmemh` files of `inputs` (already passed through [`crate::vectors::apply_options`]):
+/// (file name, text), each a comment line then one hex value per line.
+pub fn memh_files(dp: &Datapath, inputs: &[Input]) -> Vec<(String, String)> {
+    use std::fmt::Write as _;
+    let outs: Vec<u128> = inputs
+        .iter()
+        .map(|i| crate::model::evaluate(dp, i.c, i.n, i.coef).get(crate::datapath::Signal::Out))
+        .collect();
+    columns(dp)
+        .iter()
+        .map(|&(name, width)| {
+            let digits = width.div_ceil(4) as usize;
+            let mut text = format!(
+                "// schlick-rtl vectors, column {name} ({width} bits), {} values, configuration {}\n",
+                inputs.len(),
+                dp.hash
+            );
+            for (i, input) in inputs.iter().enumerate() {
+                let v = match name {
+                    "c" => input.c as u128,
+                    "n" => input.n as u128,
+                    "coef" => input.coef as u128,
+                    _ => outs[i],
+                };
+                let _ = writeln!(text, "{v:0digits$x}");
+            }
+            (format!("{MEMH_PREFIX}{name}.memh"), text)
+        })
+        .collect()
+}
+
+/// The self-checking testbench of the design under `options`, reading `prefix`<column>.memh;
+/// `sources` are the design's files, named in its usage comment; `trace` (a `.vcd` or `.fst`
+/// path, empty for none) dumps the whole run.
+pub fn testbench(
+    dp: &Datapath,
+    options: &RtlOptions,
+    count: usize,
+    prefix: &str,
+    sources: &[String],
+    trace: &str,
+) -> String {
+    let cols = columns(dp);
+    let width = |column: &str| cols.iter().find(|c| c.0 == column).map_or(0, |c| c.1);
+    let drives: Vec<(&'static str, u32, &'static str)> = rtl::input_ports(options)
+        .into_iter()
+        .map(|(port, column)| (port, width(column), column))
+        .collect();
+    let fields: Vec<(&'static str, u32, u32, &'static str)> = rtl::axis_fields(dp, options)
+        .into_iter()
+        .zip(&drives)
+        .map(|((port, w, lsb), d)| (port, w, lsb, d.2))
+        .collect();
+    let (s_width, m_width) = rtl::axis_width(dp, options);
+    let describe = options.describe();
+    TbTemplate {
+        top: &options.top,
+        tb: &tb_name(&options.top),
+        hash: &dp.hash,
+        options: &describe,
+        prefix,
+        count: count.max(1),
+        latency: dp.latency(),
+        axis: options.interface == Interface::Axis,
+        columns: &cols,
+        drives: &drives,
+        fields: &fields,
+        s_width,
+        m_width,
+        out_width: dp.out.width(),
+        sources,
+        trace,
+    }
+    .render()
+    .expect("kit testbench renders")
+        + "\n"
+}
+
+/// Every kit file `gen` writes beside the design's `sources`: the `$readmemh` vectors, the
+/// testbench, the cocotb test, the Makefile and cocotb's makefile. (name, text).
+pub fn files(
+    dp: &Datapath,
+    options: &RtlOptions,
+    inputs: &[Input],
+    sources: &[String],
+) -> Vec<(String, String)> {
+    let top = options.top.as_str();
+    let tb = tb_name(top);
+    let test = format!("test_{top}");
+    let mut out = memh_files(dp, inputs);
+    out.push((
+        format!("{tb}.v"),
+        testbench(dp, options, inputs.len(), MEMH_PREFIX, sources, ""),
+    ));
+    out.push((format!("{test}.py"), COCOTB_TEST.to_string()));
+    let makefile = MakefileTemplate {
+        top,
+        tb: &tb,
+        test: &test,
+        hash: &dp.hash,
+        sources,
+    }
+    .render()
+    .expect("kit makefile renders")
+        + "\n";
+    out.push(("Makefile".into(), makefile));
+    let mk = CocotbMkTemplate {
+        top,
+        test: &test,
+        sources,
+    }
+    .render()
+    .expect("cocotb makefile renders")
+        + "\n";
+    out.push(("cocotb.mk".into(), mk));
+    out
+}
+
+/// The Verilog files of a user's design directory: every `*.v` and `*.sv` but the kit's own
+/// testbenches (`tb_*.v`), sorted.
+pub fn design_sources(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| crate::fsutil::path_error(e, "read", dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            let name = p.file_name().unwrap_or_default().to_string_lossy();
+            (name.ends_with(".v") || name.ends_with(".sv")) && !name.starts_with("tb_")
+        })
+        .collect();
+    out.sort();
+    Ok(out)
+}
+
+/// How a kit run simulates.
+#[derive(Clone, Debug)]
+pub struct KitRun {
+    /// Icarus, or Verilator (`--binary --timing`).
+    pub simulator: Simulator,
+    /// Seed of the random gaps, stalls and backpressure.
+    pub seed: u64,
+    /// Percent of cycles with a bubble (pipeline) or a gap (AXI4-Stream).
+    pub gaps: u32,
+    /// Percent of cycles with `ce` low (pipeline) or `m_axis_tready` low (AXI4-Stream).
+    pub stalls: u32,
+    /// Where the temporary simulation directory goes.
+    pub build_dir: PathBuf,
+    /// A waveform of the whole run (`.vcd`, or `.fst` with Icarus/Verilator's FST writer).
+    pub trace: Option<PathBuf>,
+}
+
+fn tool_failure(what: &str, out: &std::process::Output) -> CosimError {
+    CosimError::Build(format!(
+        "{what}:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    ))
+}
+
+/// Runs the kit's testbench on the design `sources` (top module `options.top`, interface
+/// `options.interface`) with `inputs` (already through `apply_options`): the model's outputs
+/// are the reference, the latency is whatever the design has.
+pub fn run(
+    dp: &Datapath,
+    options: &RtlOptions,
+    inputs: &[Input],
+    sources: &[PathBuf],
+    how: &KitRun,
+) -> Result<CosimReport, CosimError> {
+    crate::cosim::require(how.simulator)?;
+    let start = std::time::Instant::now();
+    crate::fsutil::create_dir_all(&how.build_dir)?;
+    let dir = tempfile::Builder::new()
+        .prefix(&format!(".kit-{}-", dp.hash))
+        .tempdir_in(&how.build_dir)?;
+    for (name, text) in memh_files(dp, inputs) {
+        std::fs::write(dir.path().join(name), text)?;
+    }
+    let tb = tb_name(&options.top);
+    let abs: Vec<PathBuf> = sources
+        .iter()
+        .map(std::fs::canonicalize)
+        .collect::<Result<_, _>>()?;
+    let names: Vec<String> = abs.iter().map(|p| p.display().to_string()).collect();
+    let trace = match &how.trace {
+        Some(t) => std::path::absolute(t)?.display().to_string(),
+        None => String::new(),
+    };
+    let text = testbench(dp, options, inputs.len(), MEMH_PREFIX, &names, &trace);
+    std::fs::write(dir.path().join(format!("{tb}.v")), text)?;
+    let seed = format!("-P{tb}.SEED={}", (how.seed as u32).max(1));
+    let gaps = how.gaps.min(99);
+    let stalls = how.stalls.min(99);
+    let (gap_name, stall_name) = match options.interface {
+        Interface::Pipeline => ("BUBBLES", "STALLS"),
+        Interface::Axis => ("GAPS", "BACKPRESSURE"),
+    };
+    let build_seconds;
+    let run_out = match how.simulator {
+        Simulator::Icarus => {
+            let out = Command::new("iverilog")
+                .args(["-g2005", "-s", &tb, "-o", "tb.vvp", &seed])
+                .arg(format!("-P{tb}.{gap_name}={gaps}"))
+                .arg(format!("-P{tb}.{stall_name}={stalls}"))
+                .arg(format!("{tb}.v"))
+                .args(&names)
+                .current_dir(dir.path())
+                .output()?;
+            if !out.status.success() {
+                return Err(tool_failure("iverilog failed", &out));
+            }
+            build_seconds = start.elapsed().as_secs_f64();
+            let mut cmd = Command::new("vvp");
+            cmd.args(["-n", "tb.vvp"]);
+            if how
+                .trace
+                .as_ref()
+                .is_some_and(|t| t.extension().is_some_and(|e| e == "fst"))
+            {
+                cmd.arg("-fst");
+            }
+            cmd.current_dir(dir.path()).output()?
+        }
+        Simulator::Verilator => {
+            let mut cmd = Command::new("verilator");
+            cmd.args([
+                "--binary",
+                "--timing",
+                "-Wno-fatal",
+                "-Wno-lint",
+                "-Wno-style",
+            ])
+            .args(["--top-module", &tb, "-o", "tb", "-j", "2"])
+            .arg(format!("-G{}={}", "SEED", (how.seed as u32).max(1)))
+            .arg(format!("-G{gap_name}={gaps}"))
+            .arg(format!("-G{stall_name}={stalls}"));
+            if let Some(t) = &how.trace {
+                cmd.arg(if t.extension().is_some_and(|e| e == "fst") {
+                    "--trace-fst"
+                } else {
+                    "--trace"
+                });
+            }
+            let out = cmd
+                .arg(format!("{tb}.v"))
+                .args(&names)
+                .current_dir(dir.path())
+                .output()?;
+            if !out.status.success() {
+                return Err(tool_failure("verilator failed", &out));
+            }
+            build_seconds = start.elapsed().as_secs_f64();
+            Command::new(dir.path().join("obj_dir").join("tb"))
+                .current_dir(dir.path())
+                .output()?
+        }
+    };
+    let lines: Vec<String> = String::from_utf8_lossy(&run_out.stdout)
+        .lines()
+        .map(str::to_string)
+        .collect();
+    let summary = lines
+        .iter()
+        .rev()
+        .find_map(|l| crate::cosim::parse_summary(l))
+        .ok_or_else(|| {
+            CosimError::Run(format!(
+                "{}{}",
+                lines.join("\n"),
+                String::from_utf8_lossy(&run_out.stderr)
+            ))
+        })?;
+    let sim_seconds = start.elapsed().as_secs_f64() - build_seconds;
+    Ok(CosimReport {
+        simulator: how.simulator,
+        vectors: inputs.len() as u64,
+        passed: summary.0,
+        failed: summary.1,
+        cycles: 0,
+        sim_seconds,
+        vectors_per_second: (summary.0 + summary.1) as f64 / sim_seconds.max(1e-9),
+        build_seconds,
+        cached: false,
+        build_dir: how.build_dir.clone(),
+        lines,
+    })
+}
