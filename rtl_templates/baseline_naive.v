@@ -2,7 +2,7 @@
 // Baseline (b), "naive square": c^2 rounded to W = {{ w }} fraction bits before n*(1 - c^2),
 // then the same plain `/` as baseline (a):
 //   s = round(c^2, {{ w }} bits),  out = sat(round(coef * s / d)),  d = {{ denominator }}
-// Rounding c^2 first loses about log2(n) bits near c = 1 (SPEC section 6).
+// Rounding c^2 first loses about log2(n) bits near c = 1 (docs/math.md §6).
 {% else -%}
 // Baseline (a), "naive divide": the same function as the unit, written with a plain `/`.
 //   out = sat(round(coef * c^2 / d)),  d = {{ denominator }}

@@ -1,4 +1,4 @@
-//! The accuracy contract (SPEC §4) and the energy requirement (SPEC §5), checked against any
+//! The accuracy contract (docs/math.md §4) and the energy requirement (docs/math.md §5), checked against any
 //! evaluator — the model itself, or a corrupted one in the tests that prove the check can fail.
 
 use crate::datapath::Datapath;
@@ -261,7 +261,7 @@ fn code_below(v: f64, frac: u32) -> u64 {
     (v * (frac as f64).exp2()).floor().max(0.0) as u64
 }
 
-/// The hard cases of SPEC §6 as raw inputs, each with the continuous coefficient rounded
+/// The hard cases of docs/math.md §6 as raw inputs, each with the continuous coefficient rounded
 /// toward zero, and with the largest coefficient the format holds (the saturation corner).
 pub fn hard_cases(dp: &Datapath) -> Vec<Input> {
     let w = dp.config.bits;

@@ -1,4 +1,4 @@
-//! Co-simulation (SPEC §7, issue 3): the generated RTL against the model's vectors, cycle by
+//! Co-simulation (docs/math.md §7, issue 3): the generated RTL against the model's vectors, cycle by
 //! cycle, on Verilator (the C++ testbench of `testbenches/`, built with
 //! `--cc --exe --build -O3` and cached per configuration) and on Icarus Verilog (a generated
 //! Verilog testbench, the second, independent simulator).

@@ -1,4 +1,4 @@
-//! The single description of the datapath (SPEC §2, §3): every stage, every signal's format,
+//! The single description of the datapath (docs/math.md §2, §3): every stage, every signal's format,
 //! the reciprocal table's contents, the Newton–Raphson schedule and the latency.
 //!
 //! Everything downstream — the bit-accurate model, the Verilog templates, the vectors, the
@@ -79,15 +79,20 @@ impl Overrides {
         let (name, value) = spec
             .split_once('=')
             .ok_or_else(|| InputError::new("--override", spec, legal.clone()))?;
-        let value: u32 = value
-            .parse()
-            .map_err(|_| InputError::new(format!("--override {name}"), value, "0..=127"))?;
-        if value > 127 {
-            return Err(InputError::new(
-                format!("--override {name}"),
-                value,
-                "0..=127",
-            ));
+        if !Self::NAMES.contains(&name) {
+            return Err(InputError::new("--override", name, legal));
+        }
+        // The same legal range whether the value is not a number or a number out of range.
+        let (lo, hi) = match name {
+            "table_bits" => (1, MAX_TABLE_BITS),
+            "newton_steps" => (0, MAX_NEWTON_STEPS),
+            "table_entry_frac" => (1, MAX_ENTRY_FRAC),
+            _ => (0, 127),
+        };
+        let range = || InputError::new(format!("--override {name}"), value, format!("{lo}..={hi}"));
+        let value: u32 = value.parse().map_err(|_| range())?;
+        if !(lo..=hi).contains(&value) {
+            return Err(range());
         }
         let slot = match name {
             "scale_frac" => &mut self.scale_frac,
@@ -330,7 +335,7 @@ pub struct Ranges {
     pub out_max: f64,
 }
 
-/// The error budget in output ulps (SPEC §4): the sum must stay below 1.
+/// The error budget in output ulps (docs/math.md §4): the sum must stay below 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ErrorBudget {
     /// From rounding a = n·u to G fraction bits.

@@ -1,4 +1,4 @@
-//! Energy of the quantized unit (SPEC §5) and the coefficient that normalizes the unit as
+//! Energy of the quantized unit (docs/math.md §5) and the coefficient that normalizes the unit as
 //! built.
 //!
 //! ρ_q(n) = 2π Σ_k F_model(c_k, n)·w_k with w_k = ∫ t dt over the interval code k stands for

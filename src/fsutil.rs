@@ -12,7 +12,13 @@ use std::path::{Path, PathBuf};
 /// An I/O error whose message names `path` and what was being done (`cannot write out/x:
 /// Permission denied (os error 13)`), keeping the original kind.
 pub fn path_error(e: io::Error, what: &str, path: &Path) -> io::Error {
-    io::Error::new(e.kind(), format!("cannot {what} {}: {e}", path.display()))
+    // tempfile appends the temporary file's name; the user asked for `path`.
+    let text = e.to_string();
+    let reason = text.split(" at path \"").next().unwrap_or(&text);
+    io::Error::new(
+        e.kind(),
+        format!("cannot {what} {}: {reason}", path.display()),
+    )
 }
 
 /// The directory a file is written into (`.` for a bare name).
@@ -35,13 +41,14 @@ pub fn create_dir_all(dir: &Path) -> io::Result<Vec<PathBuf>> {
         match std::fs::metadata(p) {
             Ok(m) if m.is_dir() => break,
             Ok(_) => {
+                let what = if p == dir {
+                    "a file of that name exists".to_string()
+                } else {
+                    format!("{} is a file, not a directory", p.display())
+                };
                 return Err(io::Error::new(
                     io::ErrorKind::AlreadyExists,
-                    format!(
-                        "cannot create directory {}: {} exists and is not a directory",
-                        dir.display(),
-                        p.display()
-                    ),
+                    format!("cannot create directory {}: {what}", dir.display()),
                 ));
             }
             Err(_) => missing.push(p.to_path_buf()),

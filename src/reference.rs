@@ -1,4 +1,4 @@
-//! Reference mathematics in f64 (SPEC §1): the lobe, its normalization integral in closed form
+//! Reference mathematics in f64 (docs/math.md §1): the lobe, its normalization integral in closed form
 //! and by quadrature, the exact and fitted coefficients, and the directional albedo.
 //!
 //! Written for large n: `1 − c²` is formed as `(1 − c)(1 + c)` and every denominator is a sum of
@@ -8,7 +8,7 @@ use crate::quadrature::integrate;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Which reading of the article's formula (SPEC §1).
+/// Which reading of the article's formula (docs/math.md §1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum Form {
@@ -55,7 +55,7 @@ pub fn denominator(form: Form, c: f64, n: f64) -> f64 {
     kappa * (n * ((1.0 - c) * (1.0 + c)) + beta * c + gamma)
 }
 
-/// The un-normalized lobe f(c, n) (SPEC §1). Zero for c ≤ 0.
+/// The un-normalized lobe f(c, n) (docs/math.md §1). Zero for c ≤ 0.
 pub fn lobe(form: Form, c: f64, n: f64) -> f64 {
     if c <= 0.0 {
         return 0.0;

@@ -1,4 +1,4 @@
-//! Verilog generation (SPEC §2, issue 3): the pipeline of a [`Datapath`] rendered from the askama
+//! Verilog generation (docs/math.md §2, issue 3): the pipeline of a [`Datapath`] rendered from the askama
 //! templates in `rtl_templates/`.
 //!
 //! Every width, shift and constant comes from the datapath; this module only turns them into

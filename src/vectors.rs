@@ -1,4 +1,4 @@
-//! Test vectors (SPEC §7): inputs, every stage's value and the output, from the bit-accurate
+//! Test vectors (docs/math.md §7): inputs, every stage's value and the output, from the bit-accurate
 //! model, one vector per line in hex.
 //!
 //! Line 1 names the format and the full configuration:
@@ -84,7 +84,7 @@ pub enum Selection {
         /// Seed.
         seed: u64,
     },
-    /// The hard cases of SPEC §6 (`contract::hard_cases`).
+    /// The hard cases of docs/math.md §6 (`contract::hard_cases`).
     Hard,
 }
 

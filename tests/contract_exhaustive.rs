@@ -1,4 +1,4 @@
-//! The accuracy contract (SPEC §4) and the energy requirement (SPEC §5), exhaustively at
+//! The accuracy contract (docs/math.md §4) and the energy requirement (docs/math.md §5), exhaustively at
 //! widths up to 16: every c code × every integer n in 1..=1023, each n with the unit's
 //! coefficient. Run at release speed (`cargo test --release`).
 
@@ -90,7 +90,7 @@ fn random_above_16_with_hard_cases() {
 
 #[test]
 fn ten_million_random_inputs_at_w32() {
-    // SPEC §4 above W = 16: at least 10⁷ random inputs plus all the hard cases.
+    // docs/math.md §4 above W = 16: at least 10⁷ random inputs plus all the hard cases.
     let dp = Datapath::new(&Config::new(32, Form::Integral).unwrap()).unwrap();
     let report = contract::check_random(&dp, 10_000_000, 7, &contract::model_eval);
     assert!(report.errors.inputs >= 10_000_000);

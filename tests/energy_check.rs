@@ -1,4 +1,4 @@
-//! The energy check (SPEC §5) can fail: a coefficient that is not the unit's own is caught.
+//! The energy check (docs/math.md §5) can fail: a coefficient that is not the unit's own is caught.
 
 use schlick_rtl::contract::summarize_energy;
 use schlick_rtl::datapath::{Config, Datapath};
@@ -7,7 +7,7 @@ use schlick_rtl::reference::{self, Form};
 
 #[test]
 fn continuous_coefficient_gains_energy_at_coarse_widths_and_large_n() {
-    // SPEC §5: the code at c = 1 takes the peak over its whole interval, so coef(n) rounded
+    // docs/math.md §5: the code at c = 1 takes the peak over its whole interval, so coef(n) rounded
     // toward zero gains energy when the lobe is narrow; the unit's coefficient does not.
     let dp = Datapath::new(&Config::new(8, Form::Integral).unwrap()).unwrap();
     let n = 1000;

@@ -1,4 +1,4 @@
-//! The hard cases of SPEC §6, each a named test, at several widths and both forms.
+//! The hard cases of docs/math.md §6, each a named test, at several widths and both forms.
 
 use schlick_rtl::contract::{self, Input, error_ulps, table_boundary_codes};
 use schlick_rtl::datapath::{Config, Datapath};

@@ -152,7 +152,7 @@ fn malformed_files_are_errors_not_panics() {
     assert_eq!((line, field.as_str()), (4, "image.width"));
     let (_, field, legal) = err(&with("material = \"m\"\n\n[[objects]]", "\n[[objects]]"));
     assert_eq!(field, "objects[0].material");
-    assert!(legal.contains("missing field"));
+    assert!(legal.contains("missing"), "{legal}");
     let (_, field, _) = err(&with("type = \"plane\"", "type = \"cone\""));
     assert_eq!(field, "objects[1].type");
     let (_, field, _) = err(&with("material = \"m\"", "material = \"gold\""));

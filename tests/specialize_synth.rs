@@ -36,6 +36,7 @@ fn single_exponent_design_is_smaller_than_the_general_unit() {
         coef: CoefMode::Input,
         constant_n: Some(200),
         normalize: true,
+        ..RtlOptions::default()
     };
     let verilog = generate(&dp, &single)
         .files

@@ -1,4 +1,4 @@
-//! `schlick-rtl check`: the accuracy contract of SPEC §4 at one width.
+//! `schlick-rtl check`: the accuracy contract of docs/math.md §4 at one width.
 
 use super::Failure;
 use super::common::{DatapathArgs, print_json};

@@ -333,7 +333,9 @@ impl Scene {
     }
 }
 
-/// A scene error: where, which field, what was found, what is legal.
+/// A scene error: where, which field, what was found, what is legal. An empty `value` marks a
+/// problem that is not a bad value (unknown or repeated key, syntax): `legal` then says what
+/// is wrong.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SceneError {
     /// 1-based line, when known.
@@ -353,7 +355,11 @@ impl SceneError {
             Some(line) => format!("{file}:{line}: {}", self.field),
             None => format!("{file}: {}", self.field),
         };
-        InputError::new(at, self.value, self.legal)
+        if self.value.is_empty() {
+            InputError::described(at, self.legal)
+        } else {
+            InputError::new(at, self.value, self.legal)
+        }
     }
 }
 
@@ -361,6 +367,9 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if let Some(line) = self.line {
             write!(f, "line {line}: ")?;
+        }
+        if self.value.is_empty() {
+            return write!(f, "{}: {}", self.field, self.legal);
         }
         write!(
             f,
@@ -427,6 +436,42 @@ fn table_path(src: &str, line: usize) -> String {
     path
 }
 
+/// What is wrong, in plain words, when a toml/serde message is about a key rather than a value
+/// (unknown, repeated or missing); `None` for a bad value.
+fn problem(message: &str) -> Option<String> {
+    let first = message.lines().next().unwrap_or("");
+    if let Some(rest) = first.strip_prefix("unknown field") {
+        return Some(match rest.split_once("expected") {
+            Some((_, list)) => format!(
+                "unknown field; this table takes {}",
+                list.trim().replace('`', "")
+            ),
+            None => "unknown field".to_string(),
+        });
+    }
+    if first.starts_with("duplicate key") {
+        return Some("given twice; each key may appear once in its table".into());
+    }
+    if first.starts_with("missing field") {
+        return Some("required, and missing".into());
+    }
+    None
+}
+
+/// serde's `invalid type: string "six", expected u32` as what is legal, in words.
+fn expected_in_words(message: &str) -> String {
+    let Some((_, expected)) = message.split_once(", expected ") else {
+        return message.to_string();
+    };
+    let kind = match expected.trim() {
+        "u32" | "u64" | "usize" => "a whole number ≥ 0",
+        "f64" | "f32" => "a number",
+        "a boolean" | "bool" => "true or false",
+        other => other,
+    };
+    kind.replace('`', "")
+}
+
 /// Turns a toml/serde error into a [`SceneError`] naming the line and the field.
 fn from_toml(src: &str, err: &toml::de::Error) -> SceneError {
     let message = err.message().trim().to_string();
@@ -459,6 +504,30 @@ fn from_toml(src: &str, err: &toml::de::Error) -> SceneError {
         (false, true) => table,
         (false, false) => format!("{table}.{leaf}"),
     };
+    let first = message.lines().next().unwrap_or("");
+    let words = |s: &str| s.replace('`', "");
+    let described = problem(first);
+    let syntax = described.is_none()
+        && ["unclosed", "expected", "invalid table header", "unexpected"]
+            .iter()
+            .any(|k| first.starts_with(k))
+        && !first.starts_with("expected a");
+    if syntax {
+        return SceneError {
+            line: Some(line),
+            field: "syntax error".into(),
+            value: String::new(),
+            legal: format!("{} in `{}`", words(first), line_text.trim()),
+        };
+    }
+    if let Some(what) = described {
+        return SceneError {
+            line: Some(line),
+            field,
+            value: String::new(),
+            legal: what,
+        };
+    }
     let value: String = if text.is_empty() {
         "(missing)".into()
     } else {
@@ -468,7 +537,7 @@ fn from_toml(src: &str, err: &toml::de::Error) -> SceneError {
         line: Some(line),
         field,
         value,
-        legal: message.lines().next().unwrap_or("").to_string(),
+        legal: expected_in_words(first),
     }
 }
 
@@ -599,13 +668,16 @@ impl Checker<'_> {
                     .map(str::to_string);
                 let missing = message.starts_with("missing field");
                 let key = named.or(key_in).unwrap_or_default();
+                if let Some(what) = problem(&message) {
+                    return self.fail(&key, "", what);
+                }
                 let value = if missing {
                     "(missing)".to_string()
                 } else {
                     self.written(key.split('.').next().unwrap_or(""))
                         .unwrap_or_else(|| "(malformed)".into())
                 };
-                self.fail(&key, value, message)
+                self.fail(&key, value, expected_in_words(&message))
             })
     }
 
