@@ -162,12 +162,14 @@ impl OutputDir {
         Ok(())
     }
 
-    /// Removes files a previous run left in the directory that this run did not write:
-    /// `owned` lists them relative to the directory; missing ones are skipped.
-    pub fn remove_stale(&self, owned: &[PathBuf]) -> io::Result<()> {
+    /// [`OutputDir::commit`], then removes the files an earlier run left that this one did
+    /// not write: `owned` lists them relative to the directory (missing ones are skipped).
+    pub fn commit_replacing(self, owned: &[PathBuf]) -> io::Result<Vec<PathBuf>> {
+        let root = self.root.clone();
+        let placed = self.commit()?;
         for name in owned {
-            let target = self.root.join(name);
-            if self.staged.iter().any(|(_, t)| *t == target) {
+            let target = root.join(name);
+            if placed.contains(&target) {
                 continue;
             }
             match std::fs::remove_file(&target) {
@@ -177,7 +179,7 @@ impl OutputDir {
                 _ => {}
             }
         }
-        Ok(())
+        Ok(placed)
     }
 
     /// Renames every staged file into place; returns their paths in the order written.
@@ -225,6 +227,12 @@ mod tests {
         assert_eq!(placed, [root.join("x.txt")]);
         assert_eq!(std::fs::read(root.join("x.txt")).unwrap(), b"x");
         assert_eq!(std::fs::read_dir(&root).unwrap().count(), 1);
+        // A second run that writes y.txt and owns x.txt replaces it.
+        let mut out = OutputDir::create(&root).unwrap();
+        out.write("y.txt", b"y").unwrap();
+        out.commit_replacing(&[PathBuf::from("x.txt")]).unwrap();
+        assert!(!root.join("x.txt").exists());
+        assert!(root.join("y.txt").exists());
     }
 
     #[test]

@@ -6,6 +6,10 @@ use std::process::Command;
 fn bin() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_schlick-rtl"));
     c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c.env(
+        "SCHLICK_BUILD_DIR",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/build"),
+    );
     c
 }
 
@@ -39,17 +43,25 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
     assert_eq!(
         names,
         [
+            "Makefile",
+            "cocotb.mk",
             "manifest.json",
             "schlick_unit.v",
             "schlick_unit_lzc.v",
             "schlick_unit_recip_rom.v",
-            "vectors.txt"
+            "tb_schlick_unit.v",
+            "test_schlick_unit.py",
+            "vectors.txt",
+            "vectors_c.memh",
+            "vectors_coef.memh",
+            "vectors_n.memh",
+            "vectors_out.memh",
         ]
     );
-    let manifest: serde_json::Value = serde_json::from_slice(&outputs[0][0].1).unwrap();
+    let manifest: serde_json::Value = serde_json::from_slice(&outputs[0][2].1).unwrap();
     assert!(manifest["latency_cycles"].as_u64().unwrap() >= 11);
     assert!(manifest["vectors"]["count"].as_u64().unwrap() > 100);
-    let vectors = String::from_utf8(outputs[0][4].1.clone()).unwrap();
+    let vectors = String::from_utf8(outputs[0][8].1.clone()).unwrap();
     assert!(vectors.starts_with("# schlick-rtl-vectors v1 hash="));
     assert!(vectors.lines().next().unwrap().contains("form=printed"));
 }
@@ -216,5 +228,8 @@ fn vectors_of_another_configuration_are_refused_with_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.contains("another configuration"), "{err}");
+    assert!(
+        err.contains("--bits: 9") && err.contains("8, the value in the header"),
+        "{err}"
+    );
 }

@@ -1,6 +1,7 @@
 //! `schlick-rtl render`: a scene through the exact lobe, the model and the RTL.
 
 use super::Failure;
+use super::common::print_json;
 use crate::error::InputError;
 use crate::scene::specular::Evaluation;
 use crate::scene::{self, RenderError, RenderOptions, Simulator};
@@ -27,6 +28,13 @@ pub struct Args {
     /// Simulator for the RTL evaluation: verilator or icarus.
     #[arg(long, value_name = "SIM", default_value = "verilator")]
     sim: String,
+    /// Render at WxH pixels instead of the scene's image size; the scene's strip crop scales
+    /// with it.
+    #[arg(long, value_name = "WxH")]
+    size: Option<String>,
+    /// Print the summary (summary.json) as JSON instead of text.
+    #[arg(long)]
+    json: bool,
     /// Keep the general unit (coefficient and n as inputs) instead of specializing it to the
     /// scene's materials and effects.
     #[arg(long)]
@@ -77,6 +85,37 @@ fn parse_crop(text: &str) -> Result<[u32; 4], InputError> {
     <[u32; 4]>::try_from(parts).map_err(|_| InputError::new("--crop", text, legal))
 }
 
+fn parse_size(text: &str) -> Result<[u32; 2], InputError> {
+    let max = scene::format::MAX_SIDE;
+    let legal = format!("WxH with W and H in 1..={max}, e.g. 256x256");
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| InputError::new("--size", text, legal.clone()))?;
+    let side = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|v| (1..=max).contains(v))
+            .ok_or_else(|| InputError::new("--size", text, legal.clone()))
+    };
+    Ok([side(w)?, side(h)?])
+}
+
+/// Resizes a scene's image, scaling its strip crop by the same factors (at least one pixel,
+/// kept inside the image).
+fn resize(scene: &mut scene::format::Scene, [w, h]: [u32; 2]) {
+    let (w0, h0) = (scene.image.width as u64, scene.image.height as u64);
+    if let Some(strip) = scene.strip.as_mut() {
+        let [x, y, cw, ch] = strip.crop;
+        let sx = |v: u32| (v as u64 * w as u64 / w0) as u32;
+        let sy = |v: u32| (v as u64 * h as u64 / h0) as u32;
+        let (nx, ny) = (sx(x).min(w - 1), sy(y).min(h - 1));
+        strip.crop = [nx, ny, sx(cw).clamp(1, w - nx), sy(ch).clamp(1, h - ny)];
+    }
+    scene.image.width = w;
+    scene.image.height = h;
+}
+
 /// Runs `render`; exit 1 when the RTL disagrees with the model.
 pub fn run(args: Args) -> Result<i32, Failure> {
     let simulator = match args.sim.as_str() {
@@ -99,14 +138,25 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let name = args.scene.to_string_lossy().into_owned();
     let text = std::fs::read_to_string(&args.scene)
         .map_err(|e| InputError::new("SCENE", &name, format!("a readable scene file ({e})")))?;
-    let scene = scene::format::parse(&text).map_err(|e| e.into_input_error(&name))?;
+    let mut scene = scene::format::parse(&text).map_err(|e| e.into_input_error(&name))?;
+    if let Some(size) = args.size.as_deref().map(parse_size).transpose()? {
+        resize(&mut scene, size);
+    }
     let rendered = scene::render(&scene, &name, &options).map_err(|e| match e {
         RenderError::Input(e) => Failure::Input(e),
         RenderError::Rtl(msg) => Failure::Other(format!("rtl: {msg}")),
-        RenderError::Io(e) => Failure::Other(e.to_string()),
+        RenderError::Io(e) => Failure::Io(e.to_string()),
     })?;
     scene::write_outputs(&args.out, &rendered)?;
-    let mut status = 0;
+    let status = i32::from(rendered.summary.widths.iter().any(|w| {
+        w.rtl
+            .as_ref()
+            .is_some_and(|r| r.vector_mismatches > 0 || !r.png_identical)
+    }));
+    if args.json {
+        print_json(&rendered.summary);
+        return Ok(status);
+    }
     for w in &rendered.summary.widths {
         let c = &w.counts;
         println!(
@@ -131,9 +181,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 rtl.vector_mismatches,
                 if rtl.png_identical { "==" } else { "!=" }
             );
-            if rtl.vector_mismatches > 0 || !rtl.png_identical {
-                status = 1;
-            }
         }
     }
     for (path, _) in &rendered.files {

@@ -473,22 +473,54 @@ pub fn render(
     Ok(Rendered { summary, files })
 }
 
-/// Writes every file under `dir`, each through a temporary file renamed into place.
-pub fn write_outputs(dir: &Path, rendered: &Rendered) -> std::io::Result<()> {
-    for (path, bytes) in &rendered.files {
-        let target = dir.join(path);
-        let parent = target.parent().unwrap_or(dir);
-        std::fs::create_dir_all(parent)?;
-        let mut tmp = tempfile::NamedTempFile::new_in(parent)?;
-        std::io::Write::write_all(&mut tmp, bytes)?;
-        // Temporary files are private; outputs are ordinary files.
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            tmp.as_file()
-                .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+/// The files an earlier render left in `dir`, as its `summary.json` lists them (relative paths,
+/// the summary itself included); empty when there is none.
+fn previous_outputs(dir: &Path) -> Vec<PathBuf> {
+    let Ok(text) = std::fs::read_to_string(dir.join("summary.json")) else {
+        return Vec::new();
+    };
+    let Ok(old) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return Vec::new();
+    };
+    if old.get("summary_version").is_none() {
+        return Vec::new();
+    }
+    let mut owned = vec![PathBuf::from("summary.json")];
+    if let Some(strip) = old["strip"].as_str() {
+        owned.push(PathBuf::from(strip));
+    }
+    for width in old["widths"].as_array().into_iter().flatten() {
+        for file in width["files"].as_array().into_iter().flatten() {
+            if let Some(name) = file.as_str() {
+                owned.push(PathBuf::from(name));
+            }
         }
-        tmp.persist(&target).map_err(|e| e.error)?;
+    }
+    // Only plain relative paths inside the directory.
+    owned.retain(|p| {
+        p.components()
+            .all(|c| matches!(c, std::path::Component::Normal(_)))
+    });
+    owned
+}
+
+/// Writes every file under `dir` as one set (each through a temporary file, all renamed into
+/// place together, mode 0666 less the umask), and removes the files of an earlier render there
+/// that this one does not write, so no stale image sits beside a new one.
+pub fn write_outputs(dir: &Path, rendered: &Rendered) -> std::io::Result<()> {
+    let previous = previous_outputs(dir);
+    let mut out = crate::fsutil::OutputDir::create(dir)?;
+    for (path, bytes) in &rendered.files {
+        out.write(path, bytes)?;
+    }
+    out.commit_replacing(&previous)?;
+    // Subdirectories (w08/, rtl/) an earlier render made and this one emptied.
+    for name in &previous {
+        let mut parent = name.parent();
+        while let Some(p) = parent.filter(|p| !p.as_os_str().is_empty()) {
+            let _ = std::fs::remove_dir(dir.join(p));
+            parent = p.parent();
+        }
     }
     Ok(())
 }
