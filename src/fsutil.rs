@@ -242,7 +242,7 @@ mod tests {
         std::fs::write(&file, b"").unwrap();
         let e = create_dir_all(&file.join("d")).unwrap_err();
         assert!(
-            e.to_string().contains("f exists and is not a directory"),
+            e.to_string().contains("f is a file, not a directory"),
             "{e}"
         );
     }
