@@ -59,7 +59,9 @@ fn summary(text: &str) -> String {
         .rev()
         .find_map(|l| {
             let t: Vec<&str> = l.split_whitespace().collect();
-            let i = t.windows(4).position(|w| w[1] == "passed," && w[3] == "failed")?;
+            let i = t
+                .windows(4)
+                .position(|w| w[1] == "passed," && w[3] == "failed")?;
             Some(format!("{} passed, {} failed", t[i], t[i + 2]))
         })
         .unwrap_or_default()

@@ -179,8 +179,15 @@ pub fn heatmap(image: &Rgb8, reference: &Rgb8, full_scale: u8) -> Rgb8 {
 /// Gap between strip panels, in pixels.
 pub const STRIP_GAP: u32 = 4;
 
+/// Background grey of the strip and the colour bar.
+const GROUND: [u8; 3] = [96, 96, 96];
+/// Text colour.
+const INK: [u8; 3] = [255, 255, 255];
+
 /// The same crop `[x, y, w, h]` of each image, magnified `zoom` times, side by side on a grey
-/// ground, each panel labelled below with its text.
+/// ground, each panel labelled below with its text — drawn at the largest dot size that fits
+/// the panel's width, cut short if even the smallest does not, so no label runs into its
+/// neighbour.
 pub fn strip(panels: &[(&Rgb8, String)], crop: [u32; 4], zoom: u32) -> Rgb8 {
     let [x0, y0, cw, ch] = crop;
     let zoom = zoom.max(1);
@@ -189,7 +196,7 @@ pub fn strip(panels: &[(&Rgb8, String)], crop: [u32; 4], zoom: u32) -> Rgb8 {
     let width = count * w + (count + 1) * STRIP_GAP;
     let label_height = 5 * LABEL_SCALE + 2 * STRIP_GAP;
     let height = h + 2 * STRIP_GAP + label_height;
-    let mut out = Rgb8::filled(width, height, [96, 96, 96]);
+    let mut out = Rgb8::filled(width, height, GROUND);
     for (i, (image, label)) in panels.iter().enumerate() {
         let left = STRIP_GAP + i as u32 * (w + STRIP_GAP);
         for y in 0..h {
@@ -198,7 +205,136 @@ pub fn strip(panels: &[(&Rgb8, String)], crop: [u32; 4], zoom: u32) -> Rgb8 {
                 out.set(left + x, STRIP_GAP + y, px);
             }
         }
-        draw_text(&mut out, left, h + 2 * STRIP_GAP + STRIP_GAP, label);
+        let (text, scale) = fit_label(label, w);
+        draw_text(&mut out, left, h + 2 * STRIP_GAP + STRIP_GAP, &text, scale);
+    }
+    out
+}
+
+/// The dot size (3, 2 or 1) at which `label` fits `width` pixels, and the label, cut short
+/// when it does not fit even at size 1.
+fn fit_label(label: &str, width: u32) -> (String, u32) {
+    for scale in (1..=LABEL_SCALE).rev() {
+        if text_width(label, scale) <= width {
+            return (label.to_string(), scale);
+        }
+    }
+    let keep = ((width + 1) / 4) as usize;
+    (label.chars().take(keep).collect(), 1)
+}
+
+/// Pixel width of `text` at dot size `scale` (3 dots per glyph, 1 between).
+pub fn text_width(text: &str, scale: u32) -> u32 {
+    (text.chars().count() as u32 * 4).saturating_sub(1) * scale
+}
+
+/// Lines of at most `width` pixels at dot size `scale`, broken at spaces.
+fn wrap(text: &str, width: u32, scale: u32) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        match lines.last_mut() {
+            Some(line) if text_width(&format!("{line} {word}"), scale) <= width => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
+/// `image` with `text` below it on the grey ground, wrapped to its width (dot size 1 or 2).
+pub fn caption(image: &Rgb8, text: &str) -> Rgb8 {
+    let scale = if image.width >= 400 { 2 } else { 1 };
+    let usable = image.width.saturating_sub(2 * STRIP_GAP).max(4);
+    let lines = wrap(text, usable, scale);
+    let line_height = 6 * scale + 2;
+    let band = Rgb8::filled(
+        image.width,
+        lines.len() as u32 * line_height + 2 * STRIP_GAP,
+        GROUND,
+    );
+    let mut out = stack(image, &band);
+    for (i, line) in lines.iter().enumerate() {
+        let (line, _) = fit_label(line, usable);
+        draw_text(
+            &mut out,
+            STRIP_GAP,
+            image.height + STRIP_GAP + i as u32 * line_height,
+            &line,
+            scale,
+        );
+    }
+    out
+}
+
+/// The tick values of a colour bar from 0 to `full_scale` output levels: whole numbers,
+/// distinct and increasing, 0 and `full_scale` included, at most six.
+pub fn ticks(full_scale: u8) -> Vec<u8> {
+    let top = full_scale.max(1);
+    let step = [1u8, 2, 5, 10, 20, 25, 50, 100]
+        .into_iter()
+        .find(|&s| top / s <= 5)
+        .unwrap_or(100);
+    let mut out: Vec<u8> = (0..=top).step_by(step as usize).collect();
+    if *out.last().expect("0 is a tick") != top {
+        // Keep the ends; drop an inner tick that would crowd the top one.
+        if out.len() > 1 && top - out[out.len() - 1] < step / 2 {
+            out.pop();
+        }
+        out.push(top);
+    }
+    out
+}
+
+/// The heat-map with a colour bar on its right: the ramp from 0 (black) to `full_scale`
+/// output levels (8-bit levels of the tone-mapped image), whole-number ticks, titled
+/// `LEVELS`. The scale is absolute: the same colour means the same error in every image.
+pub fn with_colour_bar(heat: &Rgb8, full_scale: u8) -> Rgb8 {
+    let scale = 2;
+    let top = full_scale.max(1);
+    let labels: Vec<String> = ticks(full_scale).iter().map(|t| t.to_string()).collect();
+    let label_w = labels
+        .iter()
+        .map(|l| text_width(l, scale))
+        .max()
+        .unwrap_or(0);
+    let title = "LEVELS";
+    let bar_w = 12;
+    let panel_w = (bar_w + 4 + label_w).max(text_width(title, scale)) + 2 * STRIP_GAP;
+    let title_h = 5 * scale + STRIP_GAP;
+    let height = heat.height.max(6 * 5 * scale + title_h + 2 * STRIP_GAP);
+    let width = heat.width + panel_w;
+    let mut out = Rgb8::filled(width, height, GROUND);
+    for y in 0..heat.height {
+        for x in 0..heat.width {
+            out.set(x, y, heat.get(x, y));
+        }
+    }
+    let left = heat.width + STRIP_GAP;
+    draw_text(&mut out, left, STRIP_GAP, title, scale);
+    let bar_top = STRIP_GAP + title_h + 5 * scale / 2;
+    let bar_h = height - bar_top - STRIP_GAP - 5 * scale / 2;
+    // Level v sits at the bar's row for v / top, 0 at the bottom; the colour of a row is the
+    // colour the heat-map gives the level it stands for.
+    for y in 0..bar_h {
+        let t = 1.0 - y as f64 / (bar_h - 1).max(1) as f64;
+        let level = (t * top as f64).round();
+        let colour = if level == 0.0 {
+            [0, 0, 0]
+        } else {
+            ramp(level / top as f64)
+        };
+        for x in 0..bar_w {
+            out.set(left + x, bar_top + y, colour);
+        }
+    }
+    for (tick, label) in ticks(full_scale).iter().zip(&labels) {
+        let y = bar_top + ((1.0 - *tick as f64 / top as f64) * (bar_h - 1) as f64).round() as u32;
+        for x in bar_w..bar_w + 3 {
+            out.set(left + x, y, INK);
+        }
+        draw_text(&mut out, left + bar_w + 4, y - 5 * scale / 2, label, scale);
     }
     out
 }
@@ -217,7 +353,8 @@ pub fn stack(top: &Rgb8, bottom: &Rgb8) -> Rgb8 {
 /// Pixel size of one label font dot.
 const LABEL_SCALE: u32 = 3;
 
-/// A 3×5 dot font for the labels the strip needs (digits, `W`, `=`, `exact`, `err`).
+/// A 3×5 dot font: digits, capital letters and the punctuation the captions use (lower case
+/// is drawn as upper case).
 fn glyph(ch: char) -> [u8; 5] {
     match ch.to_ascii_uppercase() {
         '0' => [7, 5, 5, 5, 7],
@@ -230,37 +367,122 @@ fn glyph(ch: char) -> [u8; 5] {
         '7' => [7, 1, 1, 1, 1],
         '8' => [7, 5, 7, 5, 7],
         '9' => [7, 5, 7, 1, 7],
-        'W' => [5, 5, 5, 7, 5],
-        '=' => [0, 7, 0, 7, 0],
-        'E' => [7, 4, 7, 4, 7],
-        'X' => [5, 5, 2, 5, 5],
         'A' => [2, 5, 7, 5, 5],
+        'B' => [6, 5, 6, 5, 6],
         'C' => [7, 4, 4, 4, 7],
-        'T' => [7, 2, 2, 2, 2],
+        'D' => [6, 5, 5, 5, 6],
+        'E' => [7, 4, 7, 4, 7],
+        'F' => [7, 4, 7, 4, 4],
+        'G' => [7, 4, 5, 5, 7],
+        'H' => [5, 5, 7, 5, 5],
+        'I' => [7, 2, 2, 2, 7],
+        'J' => [1, 1, 1, 5, 7],
+        'K' => [5, 5, 6, 5, 5],
+        'L' => [4, 4, 4, 4, 7],
+        'M' => [5, 7, 7, 5, 5],
+        'N' => [7, 5, 5, 5, 5],
+        'O' => [2, 5, 5, 5, 2],
+        'P' => [7, 5, 7, 4, 4],
+        'Q' => [2, 5, 5, 6, 3],
         'R' => [6, 5, 6, 5, 5],
+        'S' => [3, 4, 2, 1, 6],
+        'T' => [7, 2, 2, 2, 2],
+        'U' => [5, 5, 5, 5, 7],
+        'V' => [5, 5, 5, 5, 2],
+        'W' => [5, 5, 5, 7, 5],
+        'X' => [5, 5, 2, 5, 5],
+        'Y' => [5, 5, 2, 2, 2],
+        'Z' => [7, 1, 2, 4, 7],
+        '=' => [0, 7, 0, 7, 0],
+        '.' => [0, 0, 0, 0, 2],
+        ',' => [0, 0, 0, 2, 4],
+        ':' => [0, 2, 0, 2, 0],
+        ';' => [0, 2, 0, 2, 4],
+        '-' => [0, 0, 7, 0, 0],
+        '+' => [0, 2, 7, 2, 0],
+        '(' => [1, 2, 2, 2, 1],
+        ')' => [4, 2, 2, 2, 4],
+        '/' => [1, 1, 2, 4, 4],
+        '>' => [4, 2, 1, 2, 4],
+        '<' => [1, 2, 4, 2, 1],
         _ => [0; 5],
     }
 }
 
-fn draw_text(image: &mut Rgb8, left: u32, top: u32, text: &str) {
+/// Draws `text` with its top-left corner at (left, top), `scale` pixels per dot.
+fn draw_text(image: &mut Rgb8, left: u32, top: u32, text: &str, scale: u32) {
     for (i, ch) in text.chars().enumerate() {
         let rows = glyph(ch);
-        let gx = left + i as u32 * 4 * LABEL_SCALE;
+        let gx = left + i as u32 * 4 * scale;
         for (r, bits) in rows.iter().enumerate() {
             for c in 0..3u32 {
                 if bits & (4 >> c) == 0 {
                     continue;
                 }
-                for dy in 0..LABEL_SCALE {
-                    for dx in 0..LABEL_SCALE {
-                        let x = gx + c * LABEL_SCALE + dx;
-                        let y = top + r as u32 * LABEL_SCALE + dy;
+                for dy in 0..scale {
+                    for dx in 0..scale {
+                        let x = gx + c * scale + dx;
+                        let y = top + r as u32 * scale + dy;
                         if x < image.width && y < image.height {
-                            image.set(x, y, [255, 255, 255]);
+                            image.set(x, y, INK);
                         }
                     }
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_distinct_whole_numbers_from_zero_to_full_scale() {
+        for full in [0u8, 1, 2, 3, 4, 5, 7, 9, 10, 11, 23, 64, 99, 100, 101, 255] {
+            let t = ticks(full);
+            assert_eq!(t[0], 0, "{full}");
+            assert_eq!(*t.last().unwrap(), full.max(1), "{full}");
+            assert!(t.windows(2).all(|w| w[0] < w[1]), "{full}: {t:?}");
+            assert!(t.len() <= 7, "{full}: {t:?}");
+        }
+        assert_eq!(ticks(4), [0, 1, 2, 3, 4]);
+        assert_eq!(ticks(1), [0, 1]);
+    }
+
+    #[test]
+    fn strip_labels_stay_inside_their_panels() {
+        let img = Rgb8::filled(30, 30, [10, 20, 30]);
+        let panels = vec![
+            (&img, "EXACT".to_string()),
+            (&img, "W=12".to_string()),
+            (&img, "A LONG LABEL THAT CANNOT FIT".to_string()),
+        ];
+        let out = strip(&panels, [0, 0, 10, 10], 1);
+        // No ink in the gaps between panels, below the images.
+        for i in 0..=panels.len() as u32 {
+            let gap = i * (10 + STRIP_GAP);
+            for x in gap..gap + STRIP_GAP {
+                for y in 10 + STRIP_GAP..out.height {
+                    assert_ne!(out.get(x, y), INK, "ink at ({x}, {y})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn colour_bar_runs_from_black_to_the_full_scale_colour() {
+        let heat = Rgb8::filled(40, 40, [0, 0, 0]);
+        let out = with_colour_bar(&heat, 4);
+        assert!(out.width > heat.width);
+        let column: Vec<[u8; 3]> = (0..out.height)
+            .map(|y| out.get(heat.width + STRIP_GAP + 2, y))
+            .collect();
+        assert!(
+            column.contains(&ramp(1.0)),
+            "the full-scale colour is on the bar"
+        );
+        assert!(column.contains(&ramp(0.25)), "level 1 is on the bar");
+        assert!(column.contains(&[0, 0, 0]), "level 0 is black");
     }
 }

@@ -369,7 +369,10 @@ pub fn render(
         }
         let model_vs_exact = image::compare(&model, &exact);
         if options.evals.contains(&Evaluation::Model) || options.evals.contains(&Evaluation::Rtl) {
-            let heat = image::heatmap(&model, &exact, model_vs_exact.max_levels);
+            let heat = image::with_colour_bar(
+                &image::heatmap(&model, &exact, model_vs_exact.max_levels),
+                model_vs_exact.max_levels,
+            );
             push("error_model_vs_exact.png", heat.png(), &mut written);
         }
         let distinct = vectors.inputs.len() as u64;
@@ -433,15 +436,20 @@ pub fn render(
         // Below each panel its error against exact on one fixed scale, so widths compare.
         let heats: Vec<(Rgb8, String)> = strip_panels
             .iter()
-            .map(|(i, _)| {
-                let heat = image::heatmap(i, &exact, STRIP_ERROR_SCALE);
-                (heat, format!("ERR {STRIP_ERROR_SCALE}"))
-            })
+            .map(|(i, _)| (image::heatmap(i, &exact, STRIP_ERROR_SCALE), "ERROR".into()))
             .collect();
         let heat_panels: Vec<(&Rgb8, String)> = heats.iter().map(|(i, l)| (i, l.clone())).collect();
-        let strip = image::stack(
-            &image::strip(&panels, crop, zoom),
-            &image::strip(&heat_panels, crop, zoom),
+        let [cx, cy, cw, ch] = crop;
+        let strip = image::caption(
+            &image::stack(
+                &image::strip(&panels, crop, zoom),
+                &image::strip(&heat_panels, crop, zoom),
+            ),
+            &format!(
+                "Top: the model at each width W, and exact; crop {cw}x{ch} at ({cx},{cy}), zoom {zoom}. \
+                 Bottom: per-pixel error against exact, black = 0, brightest = {STRIP_ERROR_SCALE} or more \
+                 output levels (8-bit)."
+            ),
         );
         files.push((PathBuf::from("strip.png"), strip.png()));
         strip_name = Some("strip.png".to_string());
