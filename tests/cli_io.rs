@@ -354,3 +354,97 @@ fn walk(root: &Path) -> Vec<String> {
     }
     out
 }
+
+#[test]
+fn messages_name_the_field_once_in_plain_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            TINY_SCENE.replacen(
+                "type = \"directional\"",
+                "type = \"directional\"\nlight = 3",
+                1,
+            ),
+            "lights[0].light: unknown field; this table takes one of direction",
+        ),
+        (
+            TINY_SCENE.replacen("width = 24", "width = 24\nwidth = 9", 1),
+            "image.width: given twice",
+        ),
+        (
+            TINY_SCENE.replacen("[camera]", "[camera", 1),
+            "syntax error: unclosed table",
+        ),
+    ];
+    for (text, want) in cases {
+        let p = dir.path().join("s.toml");
+        std::fs::write(&p, text).unwrap();
+        let out = run(&[
+            "render",
+            p.to_str().unwrap(),
+            "--out",
+            dir.path().join("o").to_str().unwrap(),
+        ]);
+        let err = refused(&out, &[want]);
+        assert!(
+            !err.contains("(legal:"),
+            "a problem, not a bad value: {err}"
+        );
+        let field = want.split(':').next().unwrap();
+        assert_eq!(err.matches(field).count(), 1, "the field once: {err}");
+        assert!(!dir.path().join("o").exists());
+    }
+    // Not a number and out of range: the same legal range.
+    let a = refused(
+        &run(&[
+            "eval",
+            "--c",
+            "0.5",
+            "--n",
+            "3",
+            "--override",
+            "table_bits=abc",
+        ]),
+        &["1..=12"],
+    );
+    let b = refused(
+        &run(&[
+            "eval",
+            "--c",
+            "0.5",
+            "--n",
+            "3",
+            "--override",
+            "table_bits=30",
+        ]),
+        &["1..=12"],
+    );
+    assert_eq!(a.replace("abc", "30"), b);
+}
+
+#[test]
+fn cosim_builds_in_the_cache_not_where_it_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let home = dir.path().join("home");
+    let work = dir.path().join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_schlick-rtl"))
+        .args(["cosim", "--bits", "6", "--sim", "icarus"])
+        .current_dir(&work)
+        .env_remove("SCHLICK_BUILD_DIR")
+        .env_remove("XDG_CACHE_HOME")
+        .env("HOME", &home)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_dir(&work).unwrap().count(),
+        0,
+        "nothing in the working directory"
+    );
+    assert!(home.join(".cache/schlick-rtl/cosim").is_dir());
+}
