@@ -295,3 +295,43 @@ fn out_width(dir: &Path) -> u64 {
         serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
     manifest["formats"]["out"]["width"].as_u64().unwrap()
 }
+
+#[test]
+fn verilator_writes_an_fst_of_the_failure_window() {
+    let tmp = tempfile::tempdir().unwrap();
+    let good = tmp.path().join("v.txt");
+    let mut c = bin();
+    c.args(["vectors", "--bits", "7", "--out"]).arg(&good);
+    ok(c.output().unwrap(), "vectors");
+    // A hardware mismatch, not a malformed file: one expected output off by one code.
+    let text = std::fs::read_to_string(&good).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut cols: Vec<String> = lines[40].split(' ').map(str::to_string).collect();
+    let last = cols.last_mut().unwrap();
+    *last = format!("{:x}", u128::from_str_radix(last, 16).unwrap() ^ 1);
+    lines[40] = cols.join(" ");
+    let bad = tmp.path().join("bad.txt");
+    std::fs::write(&bad, lines.join("\n") + "\n").unwrap();
+    let fst = tmp.path().join("fail.fst");
+    let junit = tmp.path().join("junit.xml");
+    let out = cosim(&[
+        "--vectors",
+        bad.to_str().unwrap(),
+        "--cxx-opt",
+        "-O0",
+        "--trace",
+        fst.to_str().unwrap(),
+        "--junit",
+        junit.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("MISMATCH at vector 39"), "{text}");
+    assert!(text.contains("trace of cycles"), "{text}");
+    assert!(std::fs::metadata(&fst).unwrap().len() > 100);
+    assert!(
+        std::fs::read_to_string(&junit)
+            .unwrap()
+            .contains("<failure")
+    );
+}
