@@ -22,6 +22,8 @@ fi
 root="$(cd "$(dirname "$0")/.." && pwd)"
 if [ ! -x "$root/build/venv/bin/cocotb-config" ]; then
   echo "installing: cocotb (into build/venv)"
-  python3 -m venv "$root/build/venv"
-  "$root/build/venv/bin/pip" install -q 'cocotb>=2.0,<3'
+  # Not fatal offline: only the kit's cocotb test (tests/kit.rs, `make cocotb`) needs it.
+  if ! { python3 -m venv "$root/build/venv" && "$root/build/venv/bin/pip" install -q 'cocotb>=2.0,<3'; }; then
+    echo "warning: cocotb could not be installed into build/venv; the kit's cocotb test will fail" >&2
+  fi
 fi
