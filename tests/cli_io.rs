@@ -187,6 +187,18 @@ fn io_errors_name_the_path_exit_2_and_leave_nothing() {
         !err.contains(".tmp"),
         "names the file asked for, not a temporary: {err}"
     );
+    refused(
+        &run(&[
+            "cosim",
+            "--bits",
+            "8",
+            "--sim",
+            "icarus",
+            "--rtl",
+            "/proc/schlick-x",
+        ]),
+        &["cannot read /proc/schlick-x"],
+    );
     // Nothing partial: the directory holding the file is untouched.
     let names: Vec<PathBuf> = std::fs::read_dir(dir.path())
         .unwrap()

@@ -149,12 +149,26 @@ fn file_inputs(path: &Path) -> Result<Vec<Input>, Failure> {
         .collect())
 }
 
-/// Runs the kit's testbench: on `--rtl DIR`, or on the generated design (AXI4-Stream).
+/// The design files of `--rtl DIR`; an empty or unreadable directory is an error.
+fn user_sources(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let found = kit::design_sources(dir)?;
+    if found.is_empty() {
+        return Err(InputError::new(
+            "--rtl",
+            dir.display(),
+            "a directory holding the design's .v or .sv files",
+        )
+        .into());
+    }
+    Ok(found)
+}
+
+/// Runs the kit's testbench: on `--rtl DIR`'s files, or on the generated design (AXI4-Stream).
 fn run_kit(
     dp: &Datapath,
     options: &RtlOptions,
     inputs: &mut [Input],
-    rtl_dir: Option<&Path>,
+    user_sources: Option<Vec<PathBuf>>,
     copts: &CosimOptions,
 ) -> Result<CosimReport, Failure> {
     vectors::apply_options(dp, options, inputs);
@@ -162,19 +176,8 @@ fn run_kit(
     let generated = tempfile::Builder::new()
         .prefix(".design-")
         .tempdir_in(&copts.build_dir)?;
-    let sources = match rtl_dir {
-        Some(dir) => {
-            let found = kit::design_sources(dir)?;
-            if found.is_empty() {
-                return Err(InputError::new(
-                    "--rtl",
-                    dir.display(),
-                    "a directory holding the design's .v or .sv files",
-                )
-                .into());
-            }
-            found
-        }
+    let sources = match user_sources {
+        Some(found) => found,
         None => {
             let design = rtl::generate(dp, options);
             let mut paths = Vec::new();
@@ -271,6 +274,7 @@ pub fn run(args: Args, matches: &ArgMatches) -> Result<i32, Failure> {
         return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());
     }
     cosim::require(sim).map_err(failure)?;
+    let rtl_sources = args.rtl.as_deref().map(user_sources).transpose()?;
     let copts = CosimOptions {
         simulator: sim,
         seed: args.selection.seed,
@@ -317,9 +321,7 @@ pub fn run(args: Args, matches: &ArgMatches) -> Result<i32, Failure> {
         }
     };
     let report = match (&args.vectors, inputs.as_mut()) {
-        (_, Some(inputs)) if kit_run => {
-            run_kit(&dp, &options, inputs, args.rtl.as_deref(), &copts)?
-        }
+        (_, Some(inputs)) if kit_run => run_kit(&dp, &options, inputs, rtl_sources, &copts)?,
         (_, Some(inputs)) => {
             cosim::cosim_inputs(&dp, &options, inputs, &copts, text).map_err(failure)?
         }
