@@ -21,6 +21,8 @@ pub mod datapath;
 pub mod energy;
 pub mod interrupt;
 pub mod error;
+pub mod fsutil;
+pub mod kit;
 pub mod model;
 pub mod plots;
 pub mod quadrature;
