@@ -10,6 +10,7 @@ command -v iverilog       >/dev/null 2>&1 || need+=(iverilog)
 command -v yosys          >/dev/null 2>&1 || need+=(yosys)
 command -v nextpnr-ice40  >/dev/null 2>&1 || need+=(nextpnr-ice40)
 command -v icepack        >/dev/null 2>&1 || need+=(fpga-icestorm)
+command -v parallel       >/dev/null 2>&1 || need+=(parallel)
 # Python's venv module: the PyPI tools below live in build/venv (ignored).
 python3 -c 'import venv, ensurepip' >/dev/null 2>&1 || need+=(python3-venv)
 # The sweep's PNG plots draw their text with this font (plotters + ab_glyph).

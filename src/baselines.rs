@@ -6,7 +6,7 @@
 //!   give (½ ulp); its cost is a full-width combinational divider.
 //! * (b) [`Baseline::NaiveSquare`]: the same, but `c²` rounded to W fraction bits before
 //!   `n·(1 − c²)`: near c = 1 the error of `u` is multiplied by n, losing about log2(n) bits
-//!   (SPEC §6). [`lost_bits_model`] predicts how many; the sweep measures them.
+//!   (docs/math.md §6). [`lost_bits_model`] predicts how many; the sweep measures them.
 //! * (c) [`Baseline::Multiplier`]: a lone registered W×W multiplier, the Fmax ceiling of any
 //!   pipeline with such a multiplier in a stage (on a DSP target, one DSP multiplier).
 //! * (d) [`Baseline::PipelinedDivide`]: the numerator and denominator of (a) into a restoring

@@ -31,7 +31,11 @@ pub fn install(resume_hint: &'static str) {
 fn kill_all() {
     let pids: Vec<u32> = CHILDREN
         .lock()
-        .map(|g| g.as_ref().map(|s| s.iter().copied().collect()).unwrap_or_default())
+        .map(|g| {
+            g.as_ref()
+                .map(|s| s.iter().copied().collect())
+                .unwrap_or_default()
+        })
         .unwrap_or_default();
     for pid in pids {
         // SAFETY: killpg only sends a signal; the group was created for this child alone.

@@ -5,7 +5,7 @@
 //! * Accuracy (unit, naive divide, naive square) against exact math, [`crate::contract`]'s
 //!   statistics: exhaustive over every c code × every integer n up to
 //!   [`SweepOptions::exhaustive_max_bits`] (each n with the unit's coefficient,
-//!   [`energy::unit_coefficient`]); above, the hard cases of SPEC §6 plus
+//!   [`energy::unit_coefficient`]); above, the hard cases of docs/math.md §6 plus
 //!   [`SweepOptions::random_inputs`] random inputs. The baselines see exactly the same inputs.
 //! * ρ_q over n ∈ [1, 1000] with the unit's coefficient and with the article's fit
 //!   ([`reference::coef_fit`] rounded toward zero). The unit's coefficient costs 2^W model
@@ -24,6 +24,7 @@ use crate::contract::{self, ErrorStats, Input, Worst, check_codes, check_inputs,
 use crate::datapath::{Config, Datapath, Overrides};
 use crate::energy;
 use crate::error::InputError;
+use crate::fsutil::write_atomic;
 use crate::model::Trace;
 use crate::reference::{self, Form};
 use crate::synth::{self, Design, Flow, SimReport, SynthOptions, SynthReport, Yosys};
@@ -44,7 +45,7 @@ pub const SCHEMA: &str = "schlick-rtl sweep v2";
 pub const ENERGY_MAX_BITS: u32 = 24;
 /// The exponents at which the naive square's lost bits are tabulated.
 pub const LOST_BITS_N: [u32; 12] = [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1000, 1023];
-/// Largest n of the ρ_q range (SPEC §5).
+/// Largest n of the ρ_q range (docs/math.md §5).
 pub const RHO_N_MAX: u32 = 1000;
 
 /// The designs of a sweep row, in report order.
@@ -933,16 +934,6 @@ fn hash_key(parts: &[&str]) -> String {
         .collect()
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    std::io::Write::write_all(&mut tmp, bytes)?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
-}
-
 fn load_cached<T: for<'de> Deserialize<'de>>(path: &Path) -> Option<T> {
     let text = std::fs::read_to_string(path).ok()?;
     serde_json::from_str(&text).ok()
@@ -1230,16 +1221,18 @@ impl State {
                 })
             })
             .collect();
-        jobs.extend(self.tasks.iter().map(|t| JobSpec {
-            bits: t.bits,
-            design: Some(t.design.clone()),
-            job: Some(t.job),
-            file: t
-                .path
-                .file_name()
-                .unwrap_or_default()
-                .to_string_lossy()
-                .into_owned(),
+        jobs.extend(self.tasks.iter().map(|t| {
+            JobSpec {
+                bits: t.bits,
+                design: Some(t.design.clone()),
+                job: Some(t.job),
+                file: t
+                    .path
+                    .file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned(),
+            }
         }));
         jobs
     }
@@ -1371,7 +1364,10 @@ impl JobSpec {
                         a.extend(["--sim-cycles".into(), options.sim_cycles.to_string()]);
                     }
                 }
-                a.extend(["--tool-limit".into(), options.tool_limit.as_secs().to_string()]);
+                a.extend([
+                    "--tool-limit".into(),
+                    options.tool_limit.as_secs().to_string(),
+                ]);
             }
             _ => {
                 a.extend(["--job".into(), "accuracy".into()]);
@@ -1459,9 +1455,7 @@ pub fn run_job(options: &SweepOptions, job: &str, key: Option<&str>) -> Result<P
                     }
             })
             .map(|j| j.file.clone())
-            .ok_or_else(|| {
-                format!("the job does not match key {}", key.unwrap_or("(none)"))
-            })?;
+            .ok_or_else(|| format!("the job does not match key {}", key.unwrap_or("(none)")))?;
         return Ok(cache.join(file));
     }
     if let Some(k) = key {
@@ -1567,8 +1561,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     let started = Instant::now();
     let terminal = options.progress && std::io::stderr().is_terminal();
     let bar = if terminal {
-        let bar =
-            indicatif::ProgressBar::new((state.datapaths.len() + state.tasks.len()) as u64);
+        let bar = indicatif::ProgressBar::new((state.datapaths.len() + state.tasks.len()) as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{elapsed_precise} [{bar:40}] {pos}/{len} {msg}",
@@ -1665,10 +1658,9 @@ fn make_row(
         ("unit", Some(acc)) => (Some(&acc.unit), Some(acc.evals_per_second[0])),
         ("naive_divide", Some(acc)) => (Some(&acc.naive_divide), Some(acc.evals_per_second[1])),
         ("naive_square", Some(acc)) => (Some(&acc.naive_square), Some(acc.evals_per_second[2])),
-        ("pipelined_divide", Some(acc)) => (
-            Some(&acc.pipelined_divide),
-            Some(acc.evals_per_second[3]),
-        ),
+        ("pipelined_divide", Some(acc)) => {
+            (Some(&acc.pipelined_divide), Some(acc.evals_per_second[3]))
+        }
         _ => (None, None),
     };
     if acc.is_none() {

@@ -44,7 +44,10 @@ fn interrupt_run(signal: i32, expected_status: i32) {
     // Wait for a Yosys run to be under way.
     let start = Instant::now();
     loop {
-        if processes_under(&out).iter().any(|(_, c)| c.starts_with("yosys")) {
+        if processes_under(&out)
+            .iter()
+            .any(|(_, c)| c.starts_with("yosys"))
+        {
             break;
         }
         assert!(

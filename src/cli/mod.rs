@@ -36,6 +36,8 @@ enum Command {
     Check(check::Args),
     /// Bit-width sweep: accuracy, area and time per width and target, beside the baselines.
     Sweep(sweep::Args),
+    /// Compute one job of a sweep plan (`sweep --plan`) into the shared cache.
+    SweepJob(sweep::JobArgs),
     /// Synthesize one design for one target: cells, fits, Fmax, latency, tool versions.
     Synth(synth::Args),
     /// Render a scene with the exact lobe, the model and the RTL; images, heat-map, summary.
@@ -116,6 +118,7 @@ pub fn run() -> i32 {
         Command::Coef(args) => coef::run(args),
         Command::Check(args) => check::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::SweepJob(args) => sweep::run_job(args),
         Command::Synth(args) => synth::run(args),
         Command::Render(args) => render::run(args),
         Command::Gen(args) => gen_cmd::run(args),

@@ -1,18 +1,17 @@
-//! `schlick-rtl sweep`: accuracy, area and time per width, beside the naive designs.
+//! `schlick-rtl sweep` (accuracy, area and time per width and target, beside the baselines;
+//! `--plan` and `--collect` for farms) and `schlick-rtl sweep-job` (one result of a plan).
 
 use super::Failure;
+use super::common::print_json;
 use crate::datapath::{MAX_N, Overrides};
 use crate::error::InputError;
 use crate::reference::Form;
 use crate::sweep::{self, SweepOptions};
 use std::path::PathBuf;
 
-/// Arguments of `sweep`.
-#[derive(clap::Args, Debug)]
-pub struct Args {
-    /// Widths: a range LO..HI (both ends included), LO..=HI, one width, or a list 8,12,16.
-    #[arg(long, value_name = "RANGE", default_value = "8..12")]
-    bits: String,
+/// The options a sweep and each of its jobs share (they are part of every cache key).
+#[derive(clap::Args, Debug, Clone)]
+pub struct SweepConfig {
     /// Which reading of the lobe: integral (default) or printed.
     #[arg(long, value_name = "FORM", default_value = "integral")]
     form: Form,
@@ -22,9 +21,6 @@ pub struct Args {
     /// Per-stage width override NAME=VALUE applied at every width (repeatable).
     #[arg(long = "override", value_name = "NAME=VALUE")]
     overrides: Vec<String>,
-    /// Also synthesize (Yosys), place and route (nextpnr) and simulate (Verilator).
-    #[arg(long)]
-    synth: bool,
     /// Targets, comma-separated: hx8k (iCE40 HX8K), up5k (iCE40 UltraPlus 5K, DSPs), ecp5
     /// (ECP5-85F, DSPs), gates (generic gates, an ASIC proxy).
     #[arg(long, value_name = "LIST", default_value = "hx8k")]
@@ -35,15 +31,9 @@ pub struct Args {
     /// Run Yosys' booth pass (radix-4 Booth multipliers) before mapping; needs --yosys current.
     #[arg(long)]
     booth: bool,
-    /// Cache directory (default OUT/cache); results are keyed by everything they depend on.
-    #[arg(long, value_name = "DIR")]
-    cache_dir: Option<PathBuf>,
-    /// With --synth: Yosys cell counts only, no nextpnr (much faster; no Fmax).
+    /// Yosys cell counts only, no nextpnr (much faster; no Fmax).
     #[arg(long)]
     no_pnr: bool,
-    /// Synthesis runs in parallel (1..=64).
-    #[arg(long, value_name = "J", default_value_t = 1)]
-    jobs: usize,
     /// Widest W checked exhaustively (6..=16); sampled above.
     #[arg(long, value_name = "W", default_value_t = 16)]
     exhaustive_max_bits: u32,
@@ -56,6 +46,106 @@ pub struct Args {
     /// Clock cycles of each Verilator throughput run (1000..=100000000).
     #[arg(long, value_name = "CYCLES", default_value_t = 200_000)]
     sim_cycles: u64,
+    /// Time limit of each tool run in seconds (60..=86400); a run stopped there is reported.
+    #[arg(long, value_name = "SECONDS", default_value_t = 900)]
+    tool_limit: u64,
+    /// Cache directory (default OUT/cache); results are keyed by everything they depend on.
+    #[arg(long, value_name = "DIR")]
+    cache_dir: Option<PathBuf>,
+}
+
+impl SweepConfig {
+    /// The validated options for `bits` into `out`, with every width's configuration checked.
+    fn options(
+        &self,
+        bits: Vec<u32>,
+        out: PathBuf,
+        synth: bool,
+    ) -> Result<SweepOptions, InputError> {
+        let mut overrides = Overrides::default();
+        for spec in &self.overrides {
+            overrides.set(spec)?;
+        }
+        if !(1..=MAX_N).contains(&self.n_max) {
+            return Err(InputError::new(
+                "--n-max",
+                self.n_max,
+                format!("1..={MAX_N}"),
+            ));
+        }
+        if !(6..=16).contains(&self.exhaustive_max_bits) {
+            return Err(InputError::new(
+                "--exhaustive-max-bits",
+                self.exhaustive_max_bits,
+                "6..=16",
+            ));
+        }
+        if !(1000..=100_000_000).contains(&self.sim_cycles) {
+            return Err(InputError::new(
+                "--sim-cycles",
+                self.sim_cycles,
+                "1000..=100000000",
+            ));
+        }
+        if !(60..=86_400).contains(&self.tool_limit) {
+            return Err(InputError::new(
+                "--tool-limit",
+                self.tool_limit,
+                "60..=86400 seconds",
+            ));
+        }
+        let targets = crate::target::Target::parse_list(&self.target)?;
+        let yosys = crate::synth::Yosys::parse(&self.yosys)?;
+        if self.booth && yosys != crate::synth::Yosys::Current {
+            return Err(InputError::new(
+                "--booth",
+                "with --yosys system",
+                "--booth needs --yosys current (Yosys 0.23 has no booth pass)",
+            ));
+        }
+        if self.no_pnr && !synth {
+            return Err(InputError::new(
+                "--no-pnr",
+                "without --synth",
+                "--no-pnr only with --synth",
+            ));
+        }
+        let mut options = SweepOptions::new(bits, out);
+        options.form = self.form;
+        options.n_max = self.n_max;
+        options.overrides = overrides;
+        options.synth = synth;
+        options.place_and_route = !self.no_pnr;
+        options.exhaustive_max_bits = self.exhaustive_max_bits;
+        options.random_inputs = self.random;
+        options.seed = self.seed;
+        options.sim_cycles = self.sim_cycles;
+        options.tool_limit = std::time::Duration::from_secs(self.tool_limit);
+        options.targets = targets;
+        options.yosys = yosys;
+        options.booth = self.booth;
+        options.cache = self.cache_dir.clone();
+        for &w in &options.bits {
+            crate::datapath::Datapath::new(&options.config(w)?)?;
+        }
+        Ok(options)
+    }
+}
+
+/// Arguments of `sweep`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Widths: a range LO..HI (both ends included), LO..=HI, one width, or a list 8,12,16.
+    #[arg(long, value_name = "RANGE", default_value = "8..12")]
+    bits: String,
+    #[command(flatten)]
+    config: SweepConfig,
+    /// Also synthesize (Yosys), place and route (nextpnr) and simulate (Verilator).
+    #[arg(long)]
+    synth: bool,
+    /// Synthesis runs in parallel (1..=64).
+    #[arg(long, value_name = "J", default_value_t = 1)]
+    jobs: usize,
     /// Designs to include, comma-separated: unit, naive_divide, naive_square, multiplier,
     /// pipelined_divide.
     #[arg(
@@ -64,56 +154,24 @@ pub struct Args {
         default_value = "unit,naive_divide,naive_square,multiplier,pipelined_divide"
     )]
     designs: String,
-    /// Time limit of each tool run in seconds (60..=86400); a run stopped there is reported.
-    #[arg(long, value_name = "SECONDS", default_value_t = 900)]
-    tool_limit: u64,
+    /// Write the missing jobs to FILE, one `schlick-rtl sweep-job …` command a line (for GNU
+    /// Parallel, Slurm or any job engine); compute nothing.
+    #[arg(long, value_name = "FILE", conflicts_with = "collect")]
+    plan: Option<PathBuf>,
+    /// Assemble the outputs from the cache alone and list the jobs still missing.
+    #[arg(long)]
+    collect: bool,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
     /// Output directory (sweep.csv, sweep.json, report.md, plots, cache/).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
 }
 
-/// Runs `sweep`.
-pub fn run(args: Args) -> Result<i32, Failure> {
-    let bits = sweep::parse_bits(&args.bits)?;
-    let mut overrides = Overrides::default();
-    for spec in &args.overrides {
-        overrides.set(spec)?;
-    }
-    if !(1..=MAX_N).contains(&args.n_max) {
-        return Err(InputError::new("--n-max", args.n_max, format!("1..={MAX_N}")).into());
-    }
-    if !(1..=64).contains(&args.jobs) {
-        return Err(InputError::new("--jobs", args.jobs, "1..=64").into());
-    }
-    if !(6..=16).contains(&args.exhaustive_max_bits) {
-        return Err(
-            InputError::new("--exhaustive-max-bits", args.exhaustive_max_bits, "6..=16").into(),
-        );
-    }
-    if !(1000..=100_000_000).contains(&args.sim_cycles) {
-        return Err(InputError::new("--sim-cycles", args.sim_cycles, "1000..=100000000").into());
-    }
-    let targets = crate::target::Target::parse_list(&args.target)?;
-    let yosys = crate::synth::Yosys::parse(&args.yosys)?;
-    if args.booth && yosys != crate::synth::Yosys::Current {
-        return Err(InputError::new(
-            "--booth",
-            "with --yosys system",
-            "--booth needs --yosys current (Yosys 0.23 has no booth pass)",
-        )
-        .into());
-    }
-    if args.no_pnr && !args.synth {
-        return Err(
-            InputError::new("--no-pnr", "without --synth", "--no-pnr only with --synth").into(),
-        );
-    }
-    if !(60..=86_400).contains(&args.tool_limit) {
-        return Err(InputError::new("--tool-limit", args.tool_limit, "60..=86400 seconds").into());
-    }
+fn parse_designs(text: &str) -> Result<Vec<String>, InputError> {
     let legal = "a comma-separated subset of unit, naive_divide, naive_square, multiplier, pipelined_divide";
-    let designs: Vec<String> = args
-        .designs
+    let designs: Vec<String> = text
         .split(',')
         .map(|d| d.trim().to_string())
         .filter(|d| !d.is_empty())
@@ -123,25 +181,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .iter()
             .any(|d| !sweep::DESIGNS.contains(&d.as_str()))
     {
-        return Err(InputError::new("--designs", &args.designs, legal).into());
+        return Err(InputError::new("--designs", text, legal));
     }
-    let mut options = SweepOptions::new(bits, args.out);
-    options.designs = designs;
-    options.place_and_route = !args.no_pnr;
-    options.tool_limit = std::time::Duration::from_secs(args.tool_limit);
-    options.form = args.form;
-    options.n_max = args.n_max;
-    options.overrides = overrides;
-    options.synth = args.synth;
-    options.jobs = args.jobs;
-    options.exhaustive_max_bits = args.exhaustive_max_bits;
-    options.random_inputs = args.random;
-    options.seed = args.seed;
-    options.sim_cycles = args.sim_cycles;
-    options.targets = targets;
-    options.yosys = yosys;
-    options.booth = args.booth;
-    options.cache = args.cache_dir;
+    Ok(designs)
+}
+
+fn check_tools(options: &SweepOptions) -> Result<(), InputError> {
     if options.synth {
         for flow in options.flows() {
             crate::synth::check_flow_tools(&flow, options.place_and_route).map_err(|e| {
@@ -153,19 +198,149 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             })?;
         }
     }
-    // Every width's configuration is checked before anything runs.
-    for &w in &options.bits {
-        crate::datapath::Datapath::new(&options.config(w)?)?;
+    Ok(())
+}
+
+/// Runs `sweep`.
+pub fn run(args: Args) -> Result<i32, Failure> {
+    let bits = sweep::parse_bits(&args.bits)?;
+    if !(1..=64).contains(&args.jobs) {
+        return Err(InputError::new("--jobs", args.jobs, "1..=64").into());
     }
+    let mut options = args.config.options(bits, args.out.clone(), args.synth)?;
+    options.designs = parse_designs(&args.designs)?;
+    options.jobs = args.jobs;
+    options.progress = !args.json;
+    if let Some(file) = &args.plan {
+        check_tools(&options)?;
+        let jobs = sweep::plan(&options).map_err(Failure::Other)?;
+        let exe = std::env::current_exe()
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|_| "schlick-rtl".into());
+        let text: String = jobs
+            .iter()
+            .map(|j| {
+                std::iter::once(exe.clone())
+                    .chain(j.command_args(&options))
+                    .map(|w| sweep::shell_quote(&w))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+                    + "\n"
+            })
+            .collect();
+        crate::fsutil::write_atomic(file, text.as_bytes())?;
+        if args.json {
+            print_json(&serde_json::json!({
+                "plan": file,
+                "jobs": jobs.iter().map(|j| j.describe()).collect::<Vec<_>>(),
+            }));
+        } else {
+            println!(
+                "sweep: {} jobs missing from {} -> {}",
+                jobs.len(),
+                options.cache_dir().display(),
+                file.display()
+            );
+        }
+        return Ok(0);
+    }
+    if args.collect {
+        let (summary, missing) = sweep::collect(&options).map_err(Failure::Other)?;
+        if args.json {
+            print_json(&serde_json::json!({
+                "rows": summary.rows.len(),
+                "report": options.out.join("report.md"),
+                "missing": missing.iter().map(|j| j.describe()).collect::<Vec<_>>(),
+            }));
+        } else {
+            for j in &missing {
+                println!("missing: {}", j.describe());
+            }
+            println!(
+                "sweep: {} rows assembled from the cache, {} jobs missing -> {}",
+                summary.rows.len(),
+                missing.len(),
+                options.out.join("report.md").display()
+            );
+        }
+        return Ok(0);
+    }
+    check_tools(&options)?;
     crate::interrupt::install("rerun the same command to resume");
     let summary = sweep::run(&options).map_err(Failure::Other)?;
-    println!(
-        "sweep: {} rows over {} widths ({} results computed, {} from cache) -> {}",
-        summary.rows.len(),
-        summary.widths.len(),
-        summary.computed,
-        summary.cached,
-        options.out.join("report.md").display()
-    );
+    if args.json {
+        print_json(&serde_json::json!({
+            "rows": summary.rows,
+            "computed": summary.computed,
+            "cached": summary.cached,
+            "longest_runs": summary.longest,
+            "report": options.out.join("report.md"),
+        }));
+    } else {
+        println!(
+            "sweep: {} rows over {} widths ({} results computed, {} from cache) -> {}",
+            summary.rows.len(),
+            summary.widths.len(),
+            summary.computed,
+            summary.cached,
+            options.out.join("report.md").display()
+        );
+    }
+    Ok(0)
+}
+
+/// Arguments of `sweep-job`.
+#[derive(clap::Args, Debug)]
+pub struct JobArgs {
+    /// W: the one width of this job.
+    #[arg(long, value_name = "W")]
+    bits: u32,
+    /// What to compute: accuracy (one width), synth (one design on one target) or sim (one
+    /// design's Verilator run).
+    #[arg(long, value_name = "JOB", value_parser = ["accuracy", "synth", "sim"])]
+    job: String,
+    /// The design (synth and sim jobs).
+    #[arg(long, value_name = "DESIGN", required_if_eq_any = [("job", "synth"), ("job", "sim")])]
+    design: Option<String>,
+    #[command(flatten)]
+    config: SweepConfig,
+    /// The cache entry this job must produce (from the plan); refused when the configuration
+    /// or the tools here give another.
+    #[arg(long, value_name = "KEY")]
+    key: Option<String>,
+}
+
+/// Runs `sweep-job`.
+pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
+    let Some(cache) = args.config.cache_dir.clone() else {
+        return Err(InputError::new(
+            "--cache-dir",
+            "(missing)",
+            "the cache directory shared by the sweep's jobs",
+        )
+        .into());
+    };
+    let work = tempfile::tempdir()?;
+    let synth = args.job != "accuracy";
+    let mut options = args
+        .config
+        .options(vec![args.bits], work.path().to_path_buf(), synth)?;
+    options.cache = Some(cache);
+    options.progress = false;
+    if let Some(d) = &args.design {
+        options.designs = parse_designs(d)?;
+        if options.designs.len() != 1 {
+            return Err(InputError::new("--design", d, "one design").into());
+        }
+    }
+    if synth && options.targets.len() != 1 {
+        return Err(InputError::new("--target", &args.config.target, "one target").into());
+    }
+    if args.job == "synth" {
+        check_tools(&options)?;
+    }
+    crate::interrupt::install("no cache entry was written; rerun the job");
+    let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
+    println!("sweep-job: {}", path.display());
     Ok(0)
 }

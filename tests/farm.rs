@@ -1,0 +1,254 @@
+//! Sweeps on a job engine: a plan run through GNU Parallel gives the same rows as a plain
+//! sweep; a job killed mid-run leaves no cache entry and its rerun completes; a second plan
+//! lists nothing; `--collect` lists what is missing. Skipped, with a message, where GNU
+//! Parallel or Yosys is missing (`make test` installs them).
+
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_schlick-rtl"))
+}
+
+fn have(tool: &str) -> bool {
+    Command::new(tool)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+const SWEEP: [&str; 10] = [
+    "--bits",
+    "6",
+    "--designs",
+    "unit,multiplier",
+    "--target",
+    "hx8k,gates",
+    "--synth",
+    "--sim-cycles",
+    "5000",
+    "--tool-limit=600",
+];
+
+/// The rows of `sweep.json` without what is measured in seconds (it differs between runs).
+fn rows(out: &Path) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(out.join("sweep.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            let mut r = r.clone();
+            for k in [
+                "yosys_s",
+                "pnr_s",
+                "verilator_build_s",
+                "vectors_per_s",
+                "model_evals_per_s",
+                "from_cache",
+            ] {
+                r[k] = serde_json::Value::Null;
+            }
+            r
+        })
+        .collect()
+}
+
+#[test]
+fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
+    if !have("parallel") || !have("yosys") {
+        eprintln!("GNU parallel or yosys not installed: farm test skipped (run `make tools`)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain");
+    let farm = dir.path().join("farm");
+    let out = bin()
+        .arg("sweep")
+        .args(SWEEP)
+        .arg("--jobs=2")
+        .arg("--out")
+        .arg(&plain)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let plan = dir.path().join("plan.txt");
+    let run_plan = |plan: &Path| {
+        let out = bin()
+            .arg("sweep")
+            .args(SWEEP)
+            .arg("--out")
+            .arg(&farm)
+            .arg("--plan")
+            .arg(plan)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read_to_string(plan).unwrap()
+    };
+    let lines = run_plan(&plan);
+    // 1 accuracy + 2 designs × (2 targets + 1 Verilator run).
+    assert_eq!(lines.lines().count(), 7, "{lines}");
+    assert!(lines.lines().all(|l| l.contains(" sweep-job ")));
+    // Nothing computed yet: --collect lists every job as missing.
+    let collect = bin()
+        .arg("sweep")
+        .args(SWEEP)
+        .arg("--out")
+        .arg(&farm)
+        .arg("--collect")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&collect.stdout);
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("missing: ")).count(),
+        7,
+        "{text}"
+    );
+
+    let par = Command::new("parallel")
+        .args(["--jobs", "2", "--halt", "now,fail=1"])
+        .stdin(std::fs::File::open(&plan).unwrap())
+        .output()
+        .unwrap();
+    assert!(
+        par.status.success(),
+        "{}",
+        String::from_utf8_lossy(&par.stderr)
+    );
+    assert!(
+        run_plan(&dir.path().join("plan2.txt")).is_empty(),
+        "a second plan lists nothing"
+    );
+    let collect = bin()
+        .arg("sweep")
+        .args(SWEEP)
+        .arg("--out")
+        .arg(&farm)
+        .arg("--collect")
+        .output()
+        .unwrap();
+    assert!(collect.status.success());
+    assert!(String::from_utf8_lossy(&collect.stdout).contains(", 0 jobs missing"));
+    let (a, b) = (rows(&plain), rows(&farm));
+    assert_eq!(a.len(), 4);
+    assert_eq!(a, b, "the same accuracy, cell counts and Fmax");
+    let fmax = a.iter().filter(|r| r["fmax_mhz"].is_number()).count();
+    assert!(fmax >= 1, "placed designs have an Fmax: {a:?}");
+}
+
+#[test]
+fn a_killed_job_leaves_no_entry_and_its_rerun_completes() {
+    if !have("yosys") {
+        eprintln!("yosys not installed: farm test skipped (run `make tools`)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cache = dir.path().join("cache");
+    let plan = dir.path().join("plan.txt");
+    let out = bin()
+        .args([
+            "sweep",
+            "--bits",
+            "8",
+            "--designs",
+            "naive_divide",
+            "--synth",
+            "--no-pnr",
+            "--out",
+        ])
+        .arg(dir.path().join("out"))
+        .arg("--cache-dir")
+        .arg(&cache)
+        .arg("--plan")
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&plan).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.contains("--job synth"))
+        .expect("a synthesis job")
+        .to_string();
+    let key = line.rsplit(' ').next().unwrap().to_string();
+    // Run the job in a process group of its own, as a job engine does, and kill the whole
+    // group (a node lost, or `scancel`) once Yosys is under way.
+    use std::os::unix::process::CommandExt;
+    let mut child = Command::new("sh")
+        .args(["-c", &line])
+        .process_group(0)
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    let yosys_running = || {
+        std::fs::read_dir("/proc").unwrap().flatten().any(|e| {
+            std::fs::read_to_string(e.path().join("cmdline"))
+                .is_ok_and(|c| c.contains("baseline_naive_divide_w8"))
+        })
+    };
+    while !yosys_running() {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "yosys never started"
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    // SAFETY: kills the process group made for this child above.
+    unsafe {
+        libc::killpg(child.id() as libc::pid_t, libc::SIGKILL);
+    }
+    let _ = child.wait();
+    let names = || -> Vec<String> {
+        std::fs::read_dir(&cache)
+            .map(|d| {
+                d.flatten()
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    assert!(!names().contains(&key), "no entry for a killed job");
+    assert!(
+        names().iter().all(|n| n.ends_with(".json")),
+        "no partial file: {:?}",
+        names()
+    );
+    let rerun = Command::new("sh").args(["-c", &line]).output().unwrap();
+    assert!(
+        rerun.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rerun.stderr)
+    );
+    assert!(names().contains(&key));
+    // The entry records the machine that computed it and the tools.
+    let entry: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cache.join(&key)).unwrap()).unwrap();
+    assert!(!entry["host"].as_str().unwrap().is_empty());
+    assert!(
+        entry["synth"]["tools"][0]
+            .as_str()
+            .unwrap()
+            .contains("Yosys")
+    );
+    // A job line from another configuration is refused with one line.
+    let wrong = line.replace(&key, "cost-naive_divide-w8-hx8k-0000000000000000.json");
+    let out = Command::new("sh").args(["-c", &wrong]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
+}
