@@ -151,13 +151,26 @@ pub struct Config {
 impl Config {
     /// The default configuration at width `bits` and form `form`, validated.
     pub fn new(bits: u32, form: Form) -> Result<Self, InputError> {
+        Config::build(bits, form, 1023, 0, Overrides::default())
+    }
+
+    /// The one constructor of a configuration: n ∈ [1, `n_max`] in steps of 2^−`n_frac`,
+    /// every field checked against its legal range (the command line, the sweep and the
+    /// scenes all build theirs here).
+    pub fn build(
+        bits: u32,
+        form: Form,
+        n_max: u32,
+        n_frac: u32,
+        overrides: Overrides,
+    ) -> Result<Self, InputError> {
         let config = Config {
             bits,
             form,
             n_min: 1,
-            n_max: 1023,
-            n_frac: 0,
-            overrides: Overrides::default(),
+            n_max,
+            n_frac,
+            overrides,
         };
         config.validate()?;
         Ok(config)
@@ -173,7 +186,11 @@ impl Config {
             ));
         }
         if !(1..=MAX_N).contains(&self.n_max) {
-            return Err(InputError::new("n_max", self.n_max, format!("1..={MAX_N}")));
+            return Err(InputError::new(
+                "--n-max",
+                self.n_max,
+                format!("1..={MAX_N}"),
+            ));
         }
         if !(1..=self.n_max).contains(&self.n_min) {
             return Err(InputError::new(

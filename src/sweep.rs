@@ -66,6 +66,8 @@ pub struct SweepOptions {
     pub form: Form,
     /// Largest exponent.
     pub n_max: u32,
+    /// Fraction bits of n.
+    pub n_frac: u32,
     /// Per-stage overrides applied at every width.
     pub overrides: Overrides,
     /// Run Yosys, nextpnr and Verilator.
@@ -107,6 +109,7 @@ impl SweepOptions {
             bits,
             form: Form::Integral,
             n_max: 1023,
+            n_frac: 0,
             overrides: Overrides::default(),
             synth: false,
             jobs: 1,
@@ -153,16 +156,13 @@ impl SweepOptions {
 
     /// The configuration at width `bits`.
     pub fn config(&self, bits: u32) -> Result<Config, InputError> {
-        let config = Config {
+        Config::build(
             bits,
-            form: self.form,
-            n_min: 1,
-            n_max: self.n_max,
-            n_frac: 0,
-            overrides: self.overrides.clone(),
-        };
-        config.validate()?;
-        Ok(config)
+            self.form,
+            self.n_max,
+            self.n_frac,
+            self.overrides.clone(),
+        )
     }
 }
 
@@ -964,6 +964,7 @@ enum Job {
 }
 
 struct CostTask {
+    limit: Duration,
     bits: u32,
     design: String,
     job: Job,
@@ -1022,26 +1023,88 @@ fn cached_times(cache: &Path) -> Vec<(String, u32, String, f64)> {
     out
 }
 
-/// An estimate of the tool seconds `tasks` will take: each synthesis job from the nearest
-/// width of the same design and flow in the cache, scaled by (W / W')² (products grow with
-/// the square of the width); with how many jobs had such a reference.
-fn estimate_seconds(cache: &Path, tasks: &[CostTask]) -> Option<(f64, usize)> {
+/// An estimate of the tool seconds each synthesis job of `tasks` will take: from the nearest
+/// width of the same design and flow in the cache, scaled by (W / W')² (products grow with the
+/// square of the width); `None` for a job with no such reference.
+fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
     let known = cached_times(cache);
-    let mut total = 0.0;
-    let mut based = 0;
-    for t in tasks {
-        let Job::Synth(flow) = t.job else { continue };
-        let name = flow.name();
-        if let Some((_, w, _, s)) = known
+    tasks
+        .iter()
+        .map(|t| {
+            let Job::Synth(flow) = t.job else {
+                return None;
+            };
+            let name = flow.name();
+            known
+                .iter()
+                .filter(|k| k.0 == t.design && k.2 == name)
+                .min_by_key(|k| k.1.abs_diff(t.bits))
+                .map(|(_, w, _, s)| {
+                    // A job stops at the time limit of each of its two tools.
+                    let cap = 2.0 * t.limit.as_secs_f64();
+                    (s * (f64::from(t.bits) / f64::from(*w)).powi(2)).min(cap)
+                })
+        })
+        .collect()
+}
+
+/// The estimated tool seconds of `tasks` in all and how many jobs had a reference.
+fn estimate_seconds(cache: &Path, tasks: &[CostTask]) -> Option<(f64, usize)> {
+    let each: Vec<f64> = estimate_each(cache, tasks).into_iter().flatten().collect();
+    (!each.is_empty()).then(|| (each.iter().sum(), each.len()))
+}
+
+/// What a plan is expected to cost, from the cache's own measured runs (see
+/// [`SweepOptions::cache_dir`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct PlanEstimate {
+    /// Synthesis jobs in the plan.
+    pub synth_jobs: usize,
+    /// Of those, the ones with a measured reference (same design and flow, another width).
+    pub estimated_jobs: usize,
+    /// Their estimated tool seconds in all.
+    pub total_seconds: f64,
+    /// The longest single job's estimate, seconds (no farm finishes sooner).
+    pub longest_seconds: f64,
+    /// The longest job.
+    pub longest_job: String,
+}
+
+impl PlanEstimate {
+    /// Wall seconds on `machines` machines of one job slot each: the total spread over them,
+    /// but never less than the longest job.
+    pub fn wall_seconds(&self, machines: usize) -> f64 {
+        (self.total_seconds / machines.max(1) as f64).max(self.longest_seconds)
+    }
+}
+
+/// The estimate of the jobs missing for `options`.
+pub fn estimate_plan(options: &SweepOptions) -> Result<PlanEstimate, String> {
+    let state = State::load(options)?;
+    let each = estimate_each(&options.cache_dir(), &state.tasks);
+    let mut e = PlanEstimate {
+        synth_jobs: state
+            .tasks
             .iter()
-            .filter(|k| k.0 == t.design && k.2 == name)
-            .min_by_key(|k| k.1.abs_diff(t.bits))
-        {
-            total += s * (f64::from(t.bits) / f64::from(*w)).powi(2);
-            based += 1;
+            .filter(|t| matches!(t.job, Job::Synth(_)))
+            .count(),
+        estimated_jobs: 0,
+        total_seconds: 0.0,
+        longest_seconds: 0.0,
+        longest_job: String::new(),
+    };
+    for (t, s) in state.tasks.iter().zip(each) {
+        let Some(s) = s else { continue };
+        e.estimated_jobs += 1;
+        e.total_seconds += s;
+        if s > e.longest_seconds {
+            e.longest_seconds = s;
+            if let Job::Synth(f) = t.job {
+                e.longest_job = format!("{} W={} {}", t.design, t.bits, f.name());
+            }
         }
     }
-    (based > 0).then_some((total, based))
+    Ok(e)
 }
 
 /// What the cache holds and what is missing for a sweep's options.
@@ -1168,6 +1231,7 @@ impl State {
                                 done.insert((w, design.to_string(), job), (d, true));
                             }
                             None => tasks.push(CostTask {
+                                limit: options.tool_limit,
                                 bits: w,
                                 design: design.to_string(),
                                 job,
@@ -1332,6 +1396,8 @@ impl JobSpec {
             options.form.name().into(),
             "--n-max".into(),
             options.n_max.to_string(),
+            "--n-frac-bits".into(),
+            options.n_frac.to_string(),
         ];
         for o in options.overrides.specs() {
             a.extend(["--override".into(), o]);

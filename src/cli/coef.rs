@@ -1,7 +1,8 @@
 //! `schlick-rtl coef`: the normalization, exact and fitted, continuous and as built.
 
 use super::Failure;
-use super::common::{DatapathArgs, parse_n_list, print_json};
+use super::common::{ConfigArgs, parse_n_list, print_json};
+use crate::datapath::Datapath;
 use crate::energy::{self, LoadedCoef, UnitCoefficient};
 use crate::reference::{self, Form};
 use serde::Serialize;
@@ -19,11 +20,8 @@ pub struct Args {
     /// Also report the quantized unit at this width (its coefficient and ρ_q).
     #[arg(long, value_name = "W")]
     bits: Option<u32>,
-    #[arg(long, value_name = "FORM", default_value = "integral")]
-    form: Form,
-    /// Largest legal exponent n (1..=4095).
-    #[arg(long, value_name = "N", default_value_t = 1023)]
-    n_max: u32,
+    #[command(flatten)]
+    config: ConfigArgs,
     /// Machine-readable output.
     #[arg(long)]
     json: bool,
@@ -83,16 +81,9 @@ struct Report {
 
 /// Runs `coef`.
 pub fn run(args: Args) -> Result<i32, Failure> {
-    let dp_args = DatapathArgs {
-        bits: args.bits.unwrap_or(16),
-        form: args.form,
-        n_max: args.n_max,
-        n_frac_bits: 0,
-        overrides: Vec::new(),
-    };
-    let dp = dp_args.datapath()?;
+    let dp = Datapath::new(&args.config.config(args.bits.unwrap_or(16))?)?;
     let ns = parse_n_list(&args.n, &dp)?;
-    let form = args.form;
+    let form = dp.config.form;
     let rows: Vec<Row> = ns
         .iter()
         .map(|&n_raw| {

@@ -5,50 +5,76 @@ use crate::error::InputError;
 use crate::reference::Form;
 use clap::Args;
 
-/// The datapath configuration as given on the command line.
-#[derive(Args, Debug, Clone)]
-pub struct DatapathArgs {
-    /// W: input c is UQ1.W, the output has W fraction bits (6..=32).
-    #[arg(long, value_name = "W", default_value_t = 16)]
-    pub bits: u32,
-    /// Which reading of the lobe: integral (default) or printed.
-    #[arg(long, value_name = "FORM", default_value = "integral")]
-    pub form: Form,
-    /// Largest legal exponent n (1..=4095).
-    #[arg(long, value_name = "N", default_value_t = 1023)]
-    pub n_max: u32,
-    /// Fraction bits of n (0..=8; 0 means integer exponents).
-    #[arg(long, value_name = "BITS", default_value_t = 0)]
-    pub n_frac_bits: u32,
+/// The configuration flags every subcommand that builds a datapath shares, besides the
+/// width (one `--bits W`, or a list for `sweep` and `render`). A flag left out takes its
+/// default, or for `render` and `cosim --vectors` the scene's or the vectors file's value.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ConfigArgs {
+    /// Which reading of the lobe: integral or printed [default: integral].
+    #[arg(long, value_name = "FORM")]
+    pub form: Option<Form>,
+    /// Largest legal exponent n (1..=4095) [default: 1023].
+    #[arg(long, value_name = "N")]
+    pub n_max: Option<u32>,
+    /// Fraction bits of n (0..=8; 0 means integer exponents) [default: 0].
+    #[arg(long, value_name = "BITS")]
+    pub n_frac_bits: Option<u32>,
     /// Per-stage width override NAME=VALUE (repeatable), e.g. scale_frac=20.
     #[arg(long = "override", value_name = "NAME=VALUE")]
     pub overrides: Vec<String>,
 }
 
-impl DatapathArgs {
-    /// The validated configuration.
-    pub fn config(&self) -> Result<Config, InputError> {
+impl ConfigArgs {
+    /// The overrides, parsed.
+    pub fn parsed_overrides(&self) -> Result<Overrides, InputError> {
         let mut overrides = Overrides::default();
         for spec in &self.overrides {
             overrides.set(spec)?;
         }
-        if !(1..=MAX_N).contains(&self.n_max) {
-            return Err(InputError::new(
-                "--n-max",
-                self.n_max,
-                format!("1..={MAX_N}"),
-            ));
+        Ok(overrides)
+    }
+
+    /// The validated configuration at width `bits`, with the defaults for what is left out.
+    pub fn config(&self, bits: u32) -> Result<Config, InputError> {
+        self.config_over(&Config::new(16, Form::Integral)?, bits)
+    }
+
+    /// The validated configuration at width `bits`, taking from `base` what is left out.
+    pub fn config_over(&self, base: &Config, bits: u32) -> Result<Config, InputError> {
+        let n_max = self.n_max.unwrap_or(base.n_max);
+        if !(1..=MAX_N).contains(&n_max) {
+            return Err(InputError::new("--n-max", n_max, format!("1..={MAX_N}")));
         }
-        let config = Config {
-            bits: self.bits,
-            form: self.form,
-            n_min: 1,
-            n_max: self.n_max,
-            n_frac: self.n_frac_bits,
-            overrides,
+        let overrides = if self.overrides.is_empty() {
+            base.overrides.clone()
+        } else {
+            self.parsed_overrides()?
         };
-        config.validate()?;
-        Ok(config)
+        Config::build(
+            bits,
+            self.form.unwrap_or(base.form),
+            n_max,
+            self.n_frac_bits.unwrap_or(base.n_frac),
+            overrides,
+        )
+    }
+}
+
+/// One configuration as given on the command line: `--bits W` and the shared flags.
+#[derive(Args, Debug, Clone)]
+pub struct DatapathArgs {
+    /// W: input c is UQ1.W, the output has W fraction bits (6..=32) [default: 16].
+    #[arg(long, value_name = "W")]
+    pub bits: Option<u32>,
+    /// The shared configuration flags.
+    #[command(flatten)]
+    pub config: ConfigArgs,
+}
+
+impl DatapathArgs {
+    /// The validated configuration.
+    pub fn config(&self) -> Result<Config, InputError> {
+        self.config.config(self.bits.unwrap_or(16))
     }
 
     /// The derived datapath.

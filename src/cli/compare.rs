@@ -1,7 +1,7 @@
 //! `schlick-rtl compare`: the modified lobe beside Phong, Schlick and Gauss, measured.
 
 use super::Failure;
-use super::common::{DatapathArgs, parse_n_list, print_json};
+use super::common::{ConfigArgs, DatapathArgs, parse_n_list, print_json};
 use crate::compare::{self, PhongMatch, Row};
 use crate::error::InputError;
 use crate::reference::Form;
@@ -72,11 +72,12 @@ fn write_plots(dir: &Path, form: Form, n_max: u32) -> Result<Vec<String>, Failur
 /// Runs `compare`.
 pub fn run(args: Args) -> Result<i32, Failure> {
     let dp_args = DatapathArgs {
-        bits: 16,
-        form: args.form,
-        n_max: args.n_max,
-        n_frac_bits: 0,
-        overrides: Vec::new(),
+        bits: None,
+        config: ConfigArgs {
+            form: Some(args.form),
+            n_max: Some(args.n_max),
+            ..ConfigArgs::default()
+        },
     };
     let config = dp_args.config()?;
     let form = args.form;

@@ -11,8 +11,6 @@ use crate::error::InputError;
 use crate::rtl::{Interface, RtlOptions};
 use crate::vectors::{self, Header};
 use crate::{fsutil, kit, rtl};
-use clap::ArgMatches;
-use clap::parser::ValueSource;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -82,32 +80,28 @@ fn failure(e: CosimError) -> Failure {
 }
 
 /// The datapath of a vectors file's header; a flag given on the command line must agree.
-fn from_header(
-    args: &DatapathArgs,
-    matches: &ArgMatches,
-    header: &Header,
-    path: &Path,
-) -> Result<(), InputError> {
-    let given = |id: &str| matches.value_source(id) == Some(ValueSource::CommandLine);
+fn from_header(args: &DatapathArgs, header: &Header, path: &Path) -> Result<(), InputError> {
     let h = &header.config;
+    let c = &args.config;
     let flags = [
-        ("bits", "--bits", args.bits.to_string(), h.bits.to_string()),
         (
-            "form",
+            "--bits",
+            args.bits.map(|v| v.to_string()),
+            h.bits.to_string(),
+        ),
+        (
             "--form",
-            args.form.name().into(),
+            c.form.map(|f| f.name().into()),
             h.form.name().into(),
         ),
         (
-            "n_max",
             "--n-max",
-            args.n_max.to_string(),
+            c.n_max.map(|v| v.to_string()),
             h.n_max.to_string(),
         ),
         (
-            "n_frac_bits",
             "--n-frac-bits",
-            args.n_frac_bits.to_string(),
+            c.n_frac_bits.map(|v| v.to_string()),
             h.n_frac.to_string(),
         ),
     ];
@@ -121,13 +115,15 @@ fn from_header(
             ),
         )
     };
-    for (id, flag, ours, theirs) in flags {
-        if given(id) && ours != theirs {
+    for (flag, ours, theirs) in flags {
+        if let Some(ours) = ours
+            && ours != theirs
+        {
             return Err(conflict(flag, ours, theirs));
         }
     }
-    if given("overrides") {
-        let ours = args.config()?.overrides;
+    if !c.overrides.is_empty() {
+        let ours = c.parsed_overrides()?;
         if ours != h.overrides {
             let json = |o| serde_json::to_string(o).expect("overrides serialize");
             return Err(conflict("--override", json(&ours), json(&h.overrides)));
@@ -239,9 +235,8 @@ fn junit(dp: &Datapath, report: &CosimReport, wall: f64) -> String {
     )
 }
 
-/// Runs `cosim`; `matches` tells which flags were given (a vectors file's header supplies the
-/// rest).
-pub fn run(args: Args, matches: &ArgMatches) -> Result<i32, Failure> {
+/// Runs `cosim`; with `--vectors` the file's header supplies the configuration flags left out.
+pub fn run(args: Args) -> Result<i32, Failure> {
     let sim: Simulator = args
         .sim
         .parse()
@@ -249,7 +244,7 @@ pub fn run(args: Args, matches: &ArgMatches) -> Result<i32, Failure> {
     let dp = match &args.vectors {
         Some(path) => {
             let (header, dp) = vectors::check_file(path)?;
-            from_header(&args.datapath, matches, &header, path)?;
+            from_header(&args.datapath, &header, path)?;
             dp
         }
         None => args.datapath.datapath()?,

@@ -15,7 +15,7 @@ mod synth;
 mod vectors;
 
 use crate::error::InputError;
-use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use clap::{Parser, Subcommand};
 pub use common::{DatapathArgs, parse_c, parse_n_list};
 
 /// schlick-rtl: bit-accurate fixed-point modified Schlick lobe, its Verilog and its proofs.
@@ -86,11 +86,8 @@ impl From<crate::vectors::VectorsError> for Failure {
 
 /// Runs the command line; returns the process exit status.
 pub fn run() -> i32 {
-    let parsed = Cli::command()
-        .try_get_matches()
-        .and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
-    let (cli, matches) = match parsed {
-        Ok(parsed) => parsed,
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
@@ -123,10 +120,7 @@ pub fn run() -> i32 {
         Command::Render(args) => render::run(args),
         Command::Gen(args) => gen_cmd::run(args),
         Command::Vectors(args) => vectors::run(args),
-        Command::Cosim(args) => {
-            let sub = matches.subcommand_matches("cosim").expect("cosim matches");
-            cosim::run(args, sub)
-        }
+        Command::Cosim(args) => cosim::run(args),
         Command::Compare(args) => compare::run(args),
     };
     match result {

@@ -1,7 +1,7 @@
 //! `schlick-rtl render`: a scene through the exact lobe, the model and the RTL.
 
 use super::Failure;
-use super::common::print_json;
+use super::common::{ConfigArgs, print_json};
 use crate::error::InputError;
 use crate::scene::specular::Evaluation;
 use crate::scene::{self, RenderError, RenderOptions, Simulator};
@@ -39,6 +39,9 @@ pub struct Args {
     /// scene's materials and effects.
     #[arg(long)]
     no_specialize: bool,
+    /// The shared configuration flags; each one given replaces the scene's `[unit]` value.
+    #[command(flatten)]
+    config: ConfigArgs,
 }
 
 fn parse_bits(text: &str) -> Result<Vec<u32>, InputError> {
@@ -142,6 +145,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     if let Some(size) = args.size.as_deref().map(parse_size).transpose()? {
         resize(&mut scene, size);
     }
+    // The one configuration constructor checks the merged values.
+    let unit = &mut scene.unit;
+    let merged = args
+        .config
+        .config_over(&unit.config(unit.bits)?, unit.bits)?;
+    (unit.form, unit.n_max, unit.n_frac, unit.overrides) =
+        (merged.form, merged.n_max, merged.n_frac, merged.overrides);
     let rendered = scene::render(&scene, &name, &options).map_err(|e| match e {
         RenderError::Input(e) => Failure::Input(e),
         RenderError::Rtl(msg) => Failure::Other(format!("rtl: {msg}")),

@@ -2,25 +2,17 @@
 //! `--plan` and `--collect` for farms) and `schlick-rtl sweep-job` (one result of a plan).
 
 use super::Failure;
-use super::common::print_json;
-use crate::datapath::{MAX_N, Overrides};
+use super::common::{ConfigArgs, print_json};
 use crate::error::InputError;
-use crate::reference::Form;
 use crate::sweep::{self, SweepOptions};
 use std::path::PathBuf;
 
 /// The options a sweep and each of its jobs share (they are part of every cache key).
 #[derive(clap::Args, Debug, Clone)]
 pub struct SweepConfig {
-    /// Which reading of the lobe: integral (default) or printed.
-    #[arg(long, value_name = "FORM", default_value = "integral")]
-    form: Form,
-    /// Largest legal exponent n (1..=4095).
-    #[arg(long, value_name = "N", default_value_t = 1023)]
-    n_max: u32,
-    /// Per-stage width override NAME=VALUE applied at every width (repeatable).
-    #[arg(long = "override", value_name = "NAME=VALUE")]
-    overrides: Vec<String>,
+    /// The shared configuration flags, applied at every width.
+    #[command(flatten)]
+    config: ConfigArgs,
     /// Targets, comma-separated: hx8k (iCE40 HX8K), up5k (iCE40 UltraPlus 5K, DSPs), ecp5
     /// (ECP5-85F, DSPs), gates (generic gates, an ASIC proxy).
     #[arg(long, value_name = "LIST", default_value = "hx8k")]
@@ -62,15 +54,12 @@ impl SweepConfig {
         out: PathBuf,
         synth: bool,
     ) -> Result<SweepOptions, InputError> {
-        let mut overrides = Overrides::default();
-        for spec in &self.overrides {
-            overrides.set(spec)?;
-        }
-        if !(1..=MAX_N).contains(&self.n_max) {
+        let base = self.config.config(16)?;
+        if base.n_frac != 0 {
             return Err(InputError::new(
-                "--n-max",
-                self.n_max,
-                format!("1..={MAX_N}"),
+                "--n-frac-bits",
+                base.n_frac,
+                "0 (the sweep checks integer exponents)",
             ));
         }
         if !(6..=16).contains(&self.exhaustive_max_bits) {
@@ -111,9 +100,10 @@ impl SweepConfig {
             ));
         }
         let mut options = SweepOptions::new(bits, out);
-        options.form = self.form;
-        options.n_max = self.n_max;
-        options.overrides = overrides;
+        options.form = base.form;
+        options.n_max = base.n_max;
+        options.n_frac = base.n_frac;
+        options.overrides = base.overrides;
         options.synth = synth;
         options.place_and_route = !self.no_pnr;
         options.exhaustive_max_bits = self.exhaustive_max_bits;
@@ -158,6 +148,9 @@ pub struct Args {
     /// Parallel, Slurm or any job engine); compute nothing.
     #[arg(long, value_name = "FILE", conflicts_with = "collect")]
     plan: Option<PathBuf>,
+    /// With --plan: the number of machines (one job slot each) to estimate the wall time for.
+    #[arg(long, value_name = "M", default_value_t = 100, requires = "plan")]
+    machines: usize,
     /// Assemble the outputs from the cache alone and list the jobs still missing.
     #[arg(long)]
     collect: bool,
@@ -228,11 +221,19 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                     + "\n"
             })
             .collect();
+        if let Some(parent) = file.parent().filter(|p| !p.as_os_str().is_empty()) {
+            crate::fsutil::create_dir_all(parent)?;
+        }
         crate::fsutil::write_atomic(file, text.as_bytes())?;
+        let estimate = sweep::estimate_plan(&options).map_err(Failure::Other)?;
+        let wall = estimate.wall_seconds(args.machines);
         if args.json {
             print_json(&serde_json::json!({
                 "plan": file,
                 "jobs": jobs.iter().map(|j| j.describe()).collect::<Vec<_>>(),
+                "estimate": estimate,
+                "machines": args.machines,
+                "wall_seconds": wall,
             }));
         } else {
             println!(
@@ -241,6 +242,18 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 options.cache_dir().display(),
                 file.display()
             );
+            if estimate.estimated_jobs > 0 {
+                println!(
+                    "estimate ({} of {} synthesis jobs scaled from measured runs in the cache): {:.1} h of tool time; longest job {:.0} min ({}); on {} machines about {:.1} h of wall time",
+                    estimate.estimated_jobs,
+                    estimate.synth_jobs,
+                    estimate.total_seconds / 3600.0,
+                    estimate.longest_seconds / 60.0,
+                    estimate.longest_job,
+                    args.machines,
+                    wall / 3600.0
+                );
+            }
         }
         return Ok(0);
     }

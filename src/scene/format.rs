@@ -103,6 +103,9 @@ pub struct Unit {
     /// Fraction bits of n.
     #[serde(default)]
     pub n_frac: u32,
+    /// Per-stage width overrides (from the command line; not a scene field).
+    #[serde(skip)]
+    pub overrides: Overrides,
 }
 
 impl Default for Unit {
@@ -112,21 +115,21 @@ impl Default for Unit {
             form: Form::Integral,
             n_max: default_n_max(),
             n_frac: 0,
+            overrides: Overrides::default(),
         }
     }
 }
 
 impl Unit {
     /// The datapath configuration at width `bits`.
-    pub fn config(&self, bits: u32) -> Config {
-        Config {
+    pub fn config(&self, bits: u32) -> Result<Config, InputError> {
+        Config::build(
             bits,
-            form: self.form,
-            n_min: 1,
-            n_max: self.n_max,
-            n_frac: self.n_frac,
-            overrides: Overrides::default(),
-        }
+            self.form,
+            self.n_max,
+            self.n_frac,
+            self.overrides.clone(),
+        )
     }
 }
 

@@ -124,7 +124,7 @@ impl UnitSetup {
                 format!("{}..={MAX_BITS}", crate::datapath::MIN_BITS),
             ));
         }
-        let dp = Datapath::new(&scene.unit.config(bits))?;
+        let dp = Datapath::new(&scene.unit.config(bits)?)?;
         let used: BTreeSet<usize> = scene.object_material.iter().copied().collect();
         let used_materials: Vec<usize> = used.into_iter().collect();
         let bypass: Vec<Option<Bypass>> = (0..scene.materials.len())
