@@ -37,8 +37,12 @@ last_log() {
   grep -v '^\s*$' "$1" | tail -n 1 | cut -c1-300
 }
 
-alive() { # alive PIDFILE
-  [ -s "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null
+alive() { # alive PIDFILE: its process runs, and is the daemon the file is named after
+  [ -s "$1" ] || return 1
+  local pid name
+  pid=$(cat "$1")
+  name=$(basename "$1" .pid)
+  kill -0 "$pid" 2>/dev/null && [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ]
 }
 
 install_missing() {
