@@ -184,7 +184,10 @@ fn a_plan_as_a_slurm_job_array_gives_the_plain_sweeps_rows() {
     assert!(after.status.success(), "{}", text(&after));
     let after = String::from_utf8_lossy(&after.stdout).into_owned();
     assert!(after.contains(", 0 jobs missing"), "{after}");
-    assert!(!after.lines().any(|l| l.starts_with("missing: ")), "{after}");
+    assert!(
+        !after.lines().any(|l| l.starts_with("missing: ")),
+        "{after}"
+    );
     let (a, b) = (rows(&plain), rows(&farm));
     assert_eq!(a.len(), 4);
     assert_eq!(a, b, "the same accuracy, cell counts and Fmax");
