@@ -136,6 +136,21 @@ impl RtlOptions {
         Ok(())
     }
 
+    /// The design's hash: the configuration hash and these options together (two designs of
+    /// one configuration, say a coefficient port and a constant coefficient, differ here).
+    pub fn design_hash(&self, dp: &Datapath) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        h.update(dp.hash.as_bytes());
+        h.update([0u8]);
+        h.update(self.describe().as_bytes());
+        h.finalize()
+            .iter()
+            .take(8)
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+
     /// A short stable description, used in headers, manifests and build keys.
     pub fn describe(&self) -> String {
         let coef = match (self.normalize, self.coef) {
@@ -559,6 +574,10 @@ fn header_lines(dp: &Datapath, options: &RtlOptions, what: &str) -> Vec<String> 
         format!("overrides: {ov}"),
         format!("configuration hash: {}", dp.hash),
         format!("design options: {}", options.describe()),
+        format!(
+            "design hash: {} (configuration and design options)",
+            options.design_hash(dp)
+        ),
         format!(
             "latency: {} cycles; reciprocal: {}-entry table of {}, {} Newton-Raphson step(s) at {}",
             dp.latency(),
@@ -1432,6 +1451,7 @@ fn manifest(
             }),
         },
         "config_hash": dp.hash,
+        "design_hash": options.design_hash(dp),
         "config": dp.config,
         "latency_cycles": dp.latency(),
         "formats": {

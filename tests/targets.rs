@@ -288,3 +288,35 @@ fn baseline_cosimulation_catches_a_wrong_output() {
     assert_eq!((r.passed, r.failed), (499, 1), "{}", r.log);
     assert!(r.log.contains("MISMATCH at vector 137"), "{}", r.log);
 }
+
+#[test]
+fn two_designs_of_one_configuration_have_two_design_hashes() {
+    use schlick_rtl::rtl::{self, CoefMode, RtlOptions};
+    let d = dp(10, Form::Integral);
+    let port = rtl::generate(&d, &RtlOptions::default());
+    let constant = rtl::generate(
+        &d,
+        &RtlOptions {
+            coef: CoefMode::Constant(1000),
+            ..RtlOptions::default()
+        },
+    );
+    let hash = |o: &RtlOptions| o.design_hash(&d);
+    let (a, b) = (
+        hash(&RtlOptions::default()),
+        hash(&RtlOptions {
+            coef: CoefMode::Constant(1000),
+            ..RtlOptions::default()
+        }),
+    );
+    assert_ne!(a, b);
+    let text = |r: &rtl::RtlDesign| {
+        let top = format!("{}.v", r.top);
+        r.files.iter().find(|f| f.0 == top).unwrap().1.clone()
+    };
+    assert!(text(&port).contains(&format!("design hash: {a}")));
+    assert!(text(&constant).contains(&format!("design hash: {b}")));
+    // The configuration hash (the vectors' and the model's) is the same for both.
+    assert!(text(&port).contains(&format!("configuration hash: {}", d.hash)));
+    assert!(text(&constant).contains(&format!("configuration hash: {}", d.hash)));
+}

@@ -13,7 +13,7 @@ pub struct Args {
     /// Every c code × every integer n, each n with the unit's coefficient (W ≤ 16).
     #[arg(long, conflicts_with = "random")]
     exhaustive: bool,
-    /// K random inputs plus all the hard cases.
+    /// K random inputs plus all the hard cases (without a mode: --random 10000000).
     #[arg(long, value_name = "K")]
     random: Option<u64>,
     /// Seed of the random inputs.
@@ -23,6 +23,9 @@ pub struct Args {
     #[arg(long)]
     json: bool,
 }
+
+/// Random inputs when no mode is given.
+const DEFAULT_RANDOM: u64 = 10_000_000;
 
 /// Widest W checked exhaustively.
 const EXHAUSTIVE_MAX_BITS: u32 = 16;
@@ -41,7 +44,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         }
         contract::check_exhaustive(&dp, &contract::model_eval)
     } else {
-        let k = args.random.unwrap_or(10_000_000);
+        let k = args.random.unwrap_or_else(|| {
+            if !args.json {
+                eprintln!(
+                    "check: no mode given, running --random {DEFAULT_RANDOM} (the hard cases plus {DEFAULT_RANDOM} random inputs); --exhaustive checks every input"
+                );
+            }
+            DEFAULT_RANDOM
+        });
         contract::check_random(&dp, k, args.seed, &contract::model_eval)
     };
     if args.json {
