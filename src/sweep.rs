@@ -976,7 +976,7 @@ struct CostTask {
 /// A finished tool job.
 #[derive(Clone, Debug)]
 enum Done {
-    Synth(Cost),
+    Synth(Box<Cost>),
     Sim(SimCost),
 }
 
@@ -1221,7 +1221,7 @@ impl State {
                                         .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
                                     usable(&c.synth_error, pnr_timeout, c.tool_limit_s, limit)
                                 })
-                                .map(Done::Synth),
+                                .map(|c| Done::Synth(Box::new(c))),
                             Job::Sim => load_cached::<SimCost>(&path)
                                 .filter(|c| usable(&c.sim_error, false, c.tool_limit_s, limit))
                                 .map(Done::Sim),
@@ -1315,7 +1315,7 @@ impl State {
                     let cost = self.done.get(&(w, design.to_string(), Job::Synth(*flow)));
                     let sim = self.done.get(&(w, design.to_string(), Job::Sim));
                     let cost_ref = cost.and_then(|(d, _)| match d {
-                        Done::Synth(c) => Some(c),
+                        Done::Synth(c) => Some(&**c),
                         Done::Sim(_) => None,
                     });
                     let sim_ref = sim.and_then(|(d, _)| match d {
@@ -1495,12 +1495,7 @@ pub fn run_job(options: &SweepOptions, job: &str, key: Option<&str>) -> Result<P
     let mut want = state
         .missing()
         .into_iter()
-        .filter(|j| match (job, j.job) {
-            ("accuracy", None) => true,
-            ("synth", Some(Job::Synth(_))) => true,
-            ("sim", Some(Job::Sim)) => true,
-            _ => false,
-        })
+        .filter(|j| job_is(job, j.job))
         .collect::<Vec<_>>();
     if want.is_empty() {
         // Already computed (by another machine, or an earlier run): nothing to do.
@@ -1513,12 +1508,7 @@ pub fn run_job(options: &SweepOptions, job: &str, key: Option<&str>) -> Result<P
             .iter()
             .find(|j| {
                 key.is_none_or(|k| j.file == k)
-                    && match (job, j.job) {
-                        ("accuracy", None) => true,
-                        ("synth", Some(Job::Synth(_))) => true,
-                        ("sim", Some(Job::Sim)) => true,
-                        _ => false,
-                    }
+                    && job_is(job, j.job)
             })
             .map(|j| j.file.clone())
             .ok_or_else(|| format!("the job does not match key {}", key.unwrap_or("(none)")))?;
@@ -1559,6 +1549,14 @@ pub fn run_job(options: &SweepOptions, job: &str, key: Option<&str>) -> Result<P
     Ok(path)
 }
 
+/// Whether a planned job is of the kind `job` names (`accuracy`, `synth` or `sim`).
+fn job_is(job: &str, planned: Option<Job>) -> bool {
+    matches!(
+        (job, planned),
+        ("accuracy", None) | ("synth", Some(Job::Synth(_))) | ("sim", Some(Job::Sim))
+    )
+}
+
 /// The host name, recorded in every computed result.
 fn host_name() -> String {
     std::fs::read_to_string("/proc/sys/kernel/hostname")
@@ -1569,7 +1567,7 @@ fn host_name() -> String {
 /// Runs one tool job and writes its cache entry atomically.
 fn execute(task: &CostTask, options: &SweepOptions) -> Done {
     let result = match task.job {
-        Job::Synth(flow) => Done::Synth(Cost {
+        Job::Synth(flow) => Done::Synth(Box::new(Cost {
             host: host_name(),
             ..measure_cost(
                 &task.source,
@@ -1578,7 +1576,7 @@ fn execute(task: &CostTask, options: &SweepOptions) -> Done {
                 options.place_and_route,
                 options.tool_limit,
             )
-        }),
+        })),
         Job::Sim => Done::Sim(SimCost {
             host: host_name(),
             ..measure_sim(
