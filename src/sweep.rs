@@ -1506,10 +1506,7 @@ pub fn run_job(options: &SweepOptions, job: &str, key: Option<&str>) -> Result<P
         .missing();
         let file = all
             .iter()
-            .find(|j| {
-                key.is_none_or(|k| j.file == k)
-                    && job_is(job, j.job)
-            })
+            .find(|j| key.is_none_or(|k| j.file == k) && job_is(job, j.job))
             .map(|j| j.file.clone())
             .ok_or_else(|| format!("the job does not match key {}", key.unwrap_or("(none)")))?;
         return Ok(cache.join(file));
