@@ -589,7 +589,10 @@ pub fn parse_critical_path(log: &str) -> Option<String> {
         .rposition(|l| l.contains("Critical path report for clock"))?;
     let mut source = None;
     let mut sink = None;
+    // nextpnr ≥ 0.5 names each step (`clk-to-q`, `logic`, `routing`, `setup`); 0.4 gives
+    // only the delays, one `Source` per cell on the path, the first a flip-flop.
     let mut logic = 0u32;
+    let mut untyped_sources = 0u32;
     let mut total = None;
     for l in &lines[start + 1..] {
         if l.contains("Critical path report") || l.contains("Max frequency") {
@@ -601,8 +604,10 @@ pub fn parse_critical_path(log: &str) -> Option<String> {
             if source.is_none() {
                 source = words.get(at + 1).map(|s| s.to_string());
             }
-            if words.first() == Some(&"logic") {
-                logic += 1;
+            match words.first() {
+                Some(&"logic") => logic += 1,
+                Some(w) if w.parse::<f64>().is_ok() => untyped_sources += 1,
+                _ => {}
             }
             if let Some(t) = words.get(at - 1).and_then(|w| w.parse::<f64>().ok()) {
                 total = Some(t);
@@ -613,6 +618,7 @@ pub fn parse_critical_path(log: &str) -> Option<String> {
         }
     }
     let (source, sink) = (source?, sink?);
+    logic += untyped_sources.saturating_sub(1);
     Some(format!(
         "{source} -> {sink} ({logic} logic steps{})",
         total.map_or(String::new(), |t| format!(", {t:.1} ns"))
@@ -1150,6 +1156,23 @@ Info: Max frequency for clock 'clk': 70.25 MHz (FAIL at 100.00 MHz)\n";
             "table_y0_DP16KD.DOA8 -> q1_TRELLIS_FF_Q.DI (1 logic steps, 14.2 ns)"
         );
         assert_eq!(parse_critical_path("no report"), None);
+        // nextpnr 0.4 (iCE40): delays only, one Source per cell.
+        let old = "Info: Critical path report for clock 'clk' (posedge -> posedge):\n\
+Info: curr total\n\
+Info:  0.5  0.5  Source b_q_DFFLC.O\n\
+Info:  1.3  1.8    Net b_q[0] budget 1.165000 ns (5,3) -> (3,2)\n\
+Info:                Sink lut1_LC.I0\n\
+Info:  0.4  2.3  Source lut1_LC.O\n\
+Info:  0.6  2.8    Net x[3] budget 1.165000 ns (3,2) -> (3,2)\n\
+Info:                Sink lut2_LC.I3\n\
+Info:  0.3  3.2  Source lut2_LC.O\n\
+Info:  0.6  3.8    Net y budget 1.165000 ns (3,2) -> (2,1)\n\
+Info:                Sink p_DFFLC.I1\n\
+Info: Max frequency for clock 'clk': 70.25 MHz (FAIL at 100.00 MHz)\n";
+        assert_eq!(
+            parse_critical_path(old).unwrap(),
+            "b_q_DFFLC.O -> p_DFFLC.I1 (2 logic steps, 3.2 ns)"
+        );
     }
 
     #[test]
