@@ -21,3 +21,10 @@ echo
 echo "== RTL: generated Verilog, bit-exact cycle-accurate co-simulation on Verilator (every c code, W=16)"
 $BIN gen --bits 16 --out out/rtl16
 $BIN cosim --bits 16 --exhaustive --n 1,2,1000,1023
+echo
+echo "== where it would be built: W=16 on an ECP5-85F (hard multipliers) beside the pipelined divide"
+$BIN synth --design unit --target ecp5 --bits 16
+$BIN synth --design pipelined_divide --target ecp5 --bits 16 --no-pnr
+echo
+echo "== the lobe beside Phong, Schlick and Gauss"
+$BIN compare --n 10,100,1000 --out out/compare
