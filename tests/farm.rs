@@ -252,3 +252,52 @@ fn a_killed_job_leaves_no_entry_and_its_rerun_completes() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }
+
+#[test]
+fn sweep_and_sweep_job_print_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = bin()
+        .args(["sweep", "--bits", "6", "--json", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        v["rows"].as_array().unwrap().len(),
+        5,
+        "five designs at one width"
+    );
+    assert_eq!(v["computed"], 1);
+    assert!(v["report"].as_str().unwrap().ends_with("report.md"));
+    // The plan of a changed configuration has one accuracy job; run it with --json.
+    let plan = dir.path().join("plan.txt");
+    let out = bin()
+        .args(["sweep", "--bits", "7", "--out"])
+        .arg(dir.path())
+        .arg("--plan")
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let line = std::fs::read_to_string(&plan).unwrap();
+    assert_eq!(line.lines().count(), 1, "{line}");
+    let out = Command::new("sh")
+        .args(["-c", &format!("{} --json", line.trim())])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(Path::new(v["entry"].as_str().unwrap()).exists());
+    // `check` without a mode says which one it runs.
+    let out = bin().args(["check", "--bits", "6"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no mode given, running --random"));
+}

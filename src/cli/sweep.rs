@@ -321,6 +321,9 @@ pub struct JobArgs {
     /// or the tools here give another.
     #[arg(long, value_name = "KEY")]
     key: Option<String>,
+    /// Print the result (the cache entry's path) as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Runs `sweep-job`.
@@ -354,6 +357,10 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
     }
     crate::interrupt::install("no cache entry was written; rerun the job");
     let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
-    println!("sweep-job: {}", path.display());
+    if args.json {
+        print_json(&serde_json::json!({ "entry": path }));
+    } else {
+        println!("sweep-job: {}", path.display());
+    }
     Ok(0)
 }
