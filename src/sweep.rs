@@ -1302,11 +1302,18 @@ impl State {
     }
 
     /// The rows, the summary and the output files from what is in hand.
-    fn assemble(self, options: &SweepOptions, computed: usize) -> Result<SweepSummary, String> {
+    /// `fresh[i]`: width i's accuracy was computed in this run (its rows are not from the cache).
+    fn assemble(
+        self,
+        options: &SweepOptions,
+        computed: usize,
+        fresh: &[bool],
+    ) -> Result<SweepSummary, String> {
         let mut rows = Vec::new();
         let mut from_cache = Vec::new();
         let mut longest: Vec<(f64, String)> = Vec::new();
-        let mut cached = self.accuracy.iter().filter(|a| a.is_ok()).count();
+        let mut cached = self.accuracy.iter().filter(|a| a.is_ok()).count()
+            - fresh.iter().filter(|&&f| f).count();
         for (i, dp) in self.datapaths.iter().enumerate() {
             let w = dp.config.bits;
             let acc = self.accuracy[i].as_ref().ok();
@@ -1331,7 +1338,11 @@ impl State {
                     if cost.is_some_and(|c| c.1) {
                         cached += 1;
                     }
-                    from_cache.push(cost.is_none_or(|c| c.1) && sim.is_none_or(|s| s.1));
+                    from_cache.push(
+                        !fresh.get(i).copied().unwrap_or(false)
+                            && cost.is_none_or(|c| c.1)
+                            && sim.is_none_or(|s| s.1),
+                    );
                     rows.push(row);
                 }
             }
@@ -1481,7 +1492,7 @@ pub fn plan(options: &SweepOptions) -> Result<Vec<JobSpec>, String> {
 pub fn collect(options: &SweepOptions) -> Result<(SweepSummary, Vec<JobSpec>), String> {
     let state = State::load(options)?;
     let missing = state.missing();
-    Ok((state.assemble(options, 0)?, missing))
+    Ok((state.assemble(options, 0, &[])?, missing))
 }
 
 /// Computes exactly one job of `options` (one width; for tool jobs one design and one
@@ -1691,18 +1702,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
         state.done.insert((bits, design, job), (result, false));
     }
     bar.finish_and_clear();
-    let mut summary = state.assemble(options, computed)?;
-    // Rows of freshly computed accuracy are not from the cache.
-    let per_width = summary.rows.len() / fresh_accuracy.len().max(1);
-    for (i, fresh) in fresh_accuracy.iter().enumerate() {
-        if *fresh {
-            for c in &mut summary.from_cache[i * per_width..(i + 1) * per_width] {
-                *c = false;
-            }
-            summary.cached -= 1;
-        }
-    }
-    Ok(summary)
+    state.assemble(options, computed, &fresh_accuracy)
 }
 
 fn make_row(

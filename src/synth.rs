@@ -796,7 +796,7 @@ pub fn synthesize(
     let tail = if gates {
         "tee -q -o stat.txt stat; tee -q -o ltp.txt ltp -noff".to_string()
     } else {
-        "tee -q -o stat.txt stat; flatten; write_json wrap.json".to_string()
+        "tee -q -o stat.txt stat; flatten; delete t:$scopeinfo; write_json wrap.json".to_string()
     };
     let script = format!(
         "read_verilog -sv {src}; hierarchy -top {top}; {keep}{booth}{synth}; {tail}",
