@@ -7,54 +7,8 @@ use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_schlick-rtl"))
-}
-
-fn have(tool: &str) -> bool {
-    Command::new(tool)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
-const SWEEP: [&str; 10] = [
-    "--bits",
-    "6",
-    "--designs",
-    "unit,multiplier",
-    "--target",
-    "hx8k,gates",
-    "--synth",
-    "--sim-cycles",
-    "5000",
-    "--tool-limit=600",
-];
-
-/// The rows of `sweep.json` without what is measured in seconds (it differs between runs).
-fn rows(out: &Path) -> Vec<serde_json::Value> {
-    let text = std::fs::read_to_string(out.join("sweep.json")).unwrap();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["rows"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            let mut r = r.clone();
-            for k in [
-                "yosys_s",
-                "pnr_s",
-                "verilator_build_s",
-                "vectors_per_s",
-                "model_evals_per_s",
-                "from_cache",
-            ] {
-                r[k] = serde_json::Value::Null;
-            }
-            r
-        })
-        .collect()
-}
+mod common;
+use common::{SWEEP, bin, have, rows};
 
 #[test]
 fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {

@@ -9,16 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::Instant;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_schlick-rtl"))
-}
-
-fn have(tool: &str) -> bool {
-    Command::new(tool)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
+mod common;
+use common::{SWEEP, bin, have, rows};
 
 fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-local.sh")
@@ -54,44 +46,6 @@ impl Drop for Cluster {
             eprintln!("{}", text(&out).trim_end());
         }
     }
-}
-
-const SWEEP: [&str; 10] = [
-    "--bits",
-    "6",
-    "--designs",
-    "unit,multiplier",
-    "--target",
-    "hx8k,gates",
-    "--synth",
-    "--sim-cycles",
-    "5000",
-    "--tool-limit=600",
-];
-
-/// The rows of `sweep.json` without what is measured in seconds (it differs between runs).
-fn rows(out: &Path) -> Vec<serde_json::Value> {
-    let text = std::fs::read_to_string(out.join("sweep.json")).unwrap();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["rows"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| {
-            let mut r = r.clone();
-            for k in [
-                "yosys_s",
-                "pnr_s",
-                "verilator_build_s",
-                "vectors_per_s",
-                "model_evals_per_s",
-                "from_cache",
-            ] {
-                r[k] = serde_json::Value::Null;
-            }
-            r
-        })
-        .collect()
 }
 
 #[test]
