@@ -481,7 +481,7 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
                 format!("pareto-{flow}"),
                 format!("Accuracy–cost Pareto front on {flow}"),
                 vec![Panel {
-                    title: "Accuracy vs area: up and left is better (one point per W)".into(),
+                    title: format!("Accuracy vs area on {device}: up and left is better"),
                     x_label: if gates {
                         "NAND2 equivalents (log scale)".into()
                     } else {
