@@ -161,7 +161,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         report.bits,
         report.form,
         target.device(),
-        if report.fits { "fits" } else { "does not fit" }
+        match (report.fits, fpga && r.timing.is_none()) {
+            (true, true) => "fits by resource count (not placed: --no-pnr)",
+            (true, false) => "fits",
+            (false, _) => "does not fit",
+        }
     );
     if fpga {
         println!(
