@@ -2194,3 +2194,55 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
     md += "\n";
     md
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shell_words_are_quoted_only_when_needed() {
+        assert_eq!(shell_quote("--bits"), "--bits");
+        assert_eq!(shell_quote("/a/b-c_d.json"), "/a/b-c_d.json");
+        assert_eq!(shell_quote("a b"), "'a b'");
+        assert_eq!(shell_quote("it's"), "'it'\\''s'");
+        assert_eq!(shell_quote(""), "''");
+    }
+
+    #[test]
+    fn wall_time_is_the_total_spread_but_never_below_the_longest_job() {
+        let e = PlanEstimate {
+            synth_jobs: 10,
+            estimated_jobs: 10,
+            total_seconds: 10_000.0,
+            longest_seconds: 900.0,
+            longest_job: "x".into(),
+        };
+        assert_eq!(e.wall_seconds(1), 10_000.0);
+        assert_eq!(e.wall_seconds(4), 2_500.0);
+        assert_eq!(e.wall_seconds(100), 900.0);
+        assert_eq!(e.wall_seconds(0), 10_000.0);
+    }
+
+    #[test]
+    fn plan_lines_carry_the_configuration_and_the_key() {
+        let mut o = SweepOptions::new(vec![8], "/tmp/out");
+        o.overrides.set("table_bits=6").unwrap();
+        let spec = JobSpec {
+            bits: 8,
+            design: Some("unit".into()),
+            job: Some(Job::Synth(Flow::new(Target::Ecp5))),
+            file: "cost-unit-w8-ecp5-0123.json".into(),
+        };
+        let a = spec.command_args(&o).join(" ");
+        for part in [
+            "sweep-job --bits 8",
+            "--override table_bits=6",
+            "--design unit --job synth --target ecp5 --yosys system",
+            "--tool-limit 900",
+            "--cache-dir /tmp/out/cache --key cost-unit-w8-ecp5-0123.json",
+        ] {
+            assert!(a.contains(part), "{part}: {a}");
+        }
+        assert_eq!(spec.describe(), "synth unit W=8 ecp5");
+    }
+}
