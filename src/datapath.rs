@@ -206,6 +206,12 @@ impl Config {
     }
 }
 
+/// The project's short hashes (configuration, design, cache keys): the first 8 bytes of a
+/// digest as 16 hex digits.
+pub fn short_hex(digest: &[u8]) -> String {
+    digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
+}
+
 /// An unsigned fixed-point format UQ`int_bits`.`frac_bits`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Format {
@@ -888,7 +894,7 @@ impl Datapath {
         copy.hash = String::new();
         let text = serde_json::to_string(&copy).expect("datapath serializes");
         let digest = Sha256::digest(format!("schlick-rtl datapath v1\n{text}").as_bytes());
-        digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
+        short_hex(&digest)
     }
 
     /// The last Newton estimate (or the table entry when there are no steps).

@@ -144,11 +144,7 @@ impl RtlOptions {
         h.update(dp.hash.as_bytes());
         h.update([0u8]);
         h.update(self.describe().as_bytes());
-        h.finalize()
-            .iter()
-            .take(8)
-            .map(|b| format!("{b:02x}"))
-            .collect()
+        crate::datapath::short_hex(&h.finalize())
     }
 
     /// A short stable description, used in headers, manifests and build keys.

@@ -927,11 +927,7 @@ fn hash_key(parts: &[&str]) -> String {
         h.update(p.as_bytes());
         h.update([0u8]);
     }
-    h.finalize()
-        .iter()
-        .take(8)
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    crate::datapath::short_hex(&h.finalize())
 }
 
 fn load_cached<T: for<'de> Deserialize<'de>>(path: &Path) -> Option<T> {

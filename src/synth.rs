@@ -49,11 +49,7 @@ impl Design {
             h.update([0u8]);
             h.update(text.as_bytes());
         }
-        h.finalize()
-            .iter()
-            .take(8)
-            .map(|b| format!("{b:02x}"))
-            .collect()
+        crate::datapath::short_hex(&h.finalize())
     }
 
     /// Writes every file into `dir` and returns the paths of the Verilog sources.

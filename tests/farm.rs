@@ -8,7 +8,7 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{SWEEP, bin, have, rows};
+use common::{bin, have, rows, small_sweep};
 
 #[test]
 fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
@@ -19,14 +19,7 @@ fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
     let dir = tempfile::tempdir().unwrap();
     let plain = dir.path().join("plain");
     let farm = dir.path().join("farm");
-    let out = bin()
-        .arg("sweep")
-        .args(SWEEP)
-        .arg("--jobs=2")
-        .arg("--out")
-        .arg(&plain)
-        .output()
-        .unwrap();
+    let out = small_sweep(&plain, ["--jobs=2"]);
     assert!(
         out.status.success(),
         "{}",
@@ -35,15 +28,7 @@ fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
 
     let plan = dir.path().join("plan.txt");
     let run_plan = |plan: &Path| {
-        let out = bin()
-            .arg("sweep")
-            .args(SWEEP)
-            .arg("--out")
-            .arg(&farm)
-            .arg("--plan")
-            .arg(plan)
-            .output()
-            .unwrap();
+        let out = small_sweep(&farm, [std::ffi::OsStr::new("--plan"), plan.as_os_str()]);
         assert!(
             out.status.success(),
             "{}",
@@ -56,14 +41,7 @@ fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
     assert_eq!(lines.lines().count(), 7, "{lines}");
     assert!(lines.lines().all(|l| l.contains(" sweep-job ")));
     // Nothing computed yet: --collect lists every job as missing.
-    let collect = bin()
-        .arg("sweep")
-        .args(SWEEP)
-        .arg("--out")
-        .arg(&farm)
-        .arg("--collect")
-        .output()
-        .unwrap();
+    let collect = small_sweep(&farm, ["--collect"]);
     let text = String::from_utf8_lossy(&collect.stdout);
     assert_eq!(
         text.lines().filter(|l| l.starts_with("missing: ")).count(),
@@ -85,14 +63,7 @@ fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
         run_plan(&dir.path().join("plan2.txt")).is_empty(),
         "a second plan lists nothing"
     );
-    let collect = bin()
-        .arg("sweep")
-        .args(SWEEP)
-        .arg("--out")
-        .arg(&farm)
-        .arg("--collect")
-        .output()
-        .unwrap();
+    let collect = small_sweep(&farm, ["--collect"]);
     assert!(collect.status.success());
     assert!(String::from_utf8_lossy(&collect.stdout).contains(", 0 jobs missing"));
     let (a, b) = (rows(&plain), rows(&farm));

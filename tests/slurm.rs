@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 use std::time::Instant;
 
 mod common;
-use common::{SWEEP, bin, have, rows};
+use common::{have, rows, small_sweep};
 
 fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-local.sh")
@@ -86,42 +86,18 @@ fn a_plan_as_a_slurm_job_array_gives_the_plain_sweeps_rows() {
     let dir = tempfile::tempdir().unwrap();
     let plain = dir.path().join("plain");
     let farm = dir.path().join("farm");
-    let out = bin()
-        .arg("sweep")
-        .args(SWEEP)
-        .arg("--jobs=2")
-        .arg("--out")
-        .arg(&plain)
-        .output()
-        .unwrap();
+    let out = small_sweep(&plain, ["--jobs=2"]);
     assert!(out.status.success(), "{}", text(&out));
 
     let plan = dir.path().join("plan.txt");
-    let out = bin()
-        .arg("sweep")
-        .args(SWEEP)
-        .arg("--out")
-        .arg(&farm)
-        .arg("--plan")
-        .arg(&plan)
-        .output()
-        .unwrap();
+    let out = small_sweep(&farm, [std::ffi::OsStr::new("--plan"), plan.as_os_str()]);
     assert!(out.status.success(), "{}", text(&out));
     let lines = std::fs::read_to_string(&plan).unwrap();
     // 1 accuracy + 2 designs × (2 targets + 1 Verilator run).
     assert_eq!(lines.lines().count(), 7, "{lines}");
     assert!(lines.lines().all(|l| l.contains(" sweep-job ")));
 
-    let collect = || {
-        bin()
-            .arg("sweep")
-            .args(SWEEP)
-            .arg("--out")
-            .arg(&farm)
-            .arg("--collect")
-            .output()
-            .unwrap()
-    };
+    let collect = || small_sweep(&farm, ["--collect"]);
     let before = collect();
     let before = String::from_utf8_lossy(&before.stdout).into_owned();
     assert!(before.contains(", 7 jobs missing"), "{before}");

@@ -58,3 +58,19 @@ pub fn rows(out: &Path) -> Vec<serde_json::Value> {
         })
         .collect()
 }
+
+/// Runs the small sweep [`SWEEP`] into `out` with `extra` arguments (`--plan FILE`,
+/// `--collect`, `--jobs=2`, …).
+pub fn small_sweep<S: AsRef<std::ffi::OsStr>>(
+    out: &Path,
+    extra: impl IntoIterator<Item = S>,
+) -> std::process::Output {
+    bin()
+        .arg("sweep")
+        .args(SWEEP)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
