@@ -18,35 +18,21 @@ module {{ top }} (
 {%- endfor %}
 {% for st in stages %}
     // ---------------------------------------------------------------------------------
-    // stage {{ st.index }}: {{ st.name }} -- {{ st.computes }}  ({{ st.formats }})
+    // stage {{ st.index }}: {{ st.computes }}{% if !st.formats.is_empty() %}  ({{ st.formats }}){% endif %}
     // ---------------------------------------------------------------------------------
 {%- for line in st.ops %}
-{%- match line.op %}
-{%- when Op::Mul { dst, a, b } %}
-    wire {{ dst.range() }}{{ dst.name }} = {{ a }} * {{ b }}; // {{ line.comment }}
-{%- when Op::Add { dst, a, b } %}
-    wire {{ dst.range() }}{{ dst.name }} = {{ a }} + {{ b }}; // {{ line.comment }}
-{%- when Op::Sub { dst, a, b } %}
-    wire {{ dst.range() }}{{ dst.name }} = {{ a }} - {{ b }}; // {{ line.comment }}
-{%- when Op::Shl { dst, a, amount } %}
-    wire {{ dst.range() }}{{ dst.name }} = {{ a }} << {{ amount }}; // {{ line.comment }}
-{%- when Op::Wire { dst, expr } %}
+{%- match line.line %}
+{%- when Line::Assign { dst, expr } %}
     wire {{ dst.range() }}{{ dst.name }} = {{ expr }}; // {{ line.comment }}
-{%- when Op::Split { pieces, src } %}
+{%- when Line::Split { pieces, src } %}
     // {{ line.comment }}
 {%- for piece in pieces %}
     wire {{ piece.range() }}{{ piece.name }};
 {%- endfor %}
     assign { {%- for piece in pieces %}{{ piece.name }}{% if !loop.last %}, {% endif %}{% endfor -%} } = {{ src }};
-{%- when Op::Saturate { dst, overflow, value, ones } %}
-    // {{ line.comment }}
-    wire {{ dst.range() }}{{ dst.name }} = (|{{ overflow }}) ? {{ ones }} : {{ value }};
-{%- when Op::Lzc { module, input, output } %}
+{%- when Line::Instance { module, instance, in_port, input, out_port, output } %}
     wire {{ output.range() }}{{ output.name }};
-    {{ module }} {{ st.name }}_lzc (.x({{ input }}), .count({{ output.name }})); // {{ line.comment }}
-{%- when Op::Rom { module, index, output } %}
-    wire {{ output.range() }}{{ output.name }};
-    {{ module }} {{ st.name }}_rom (.index({{ index }}), .y0({{ output.name }})); // {{ line.comment }}
+    {{ module }} {{ instance }} (.{{ in_port }}({{ input }}), .{{ out_port }}({{ output.name }})); // {{ line.comment }}
 {%- endmatch %}
 {%- endfor %}
 

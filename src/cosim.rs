@@ -362,6 +362,7 @@ struct IcarusTemplate<'a> {
 
 /// The generated testbench files for Verilator: (name, text).
 fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, String)> {
+    let dp = &options.datapath(dp);
     let cols = vectors::columns(dp);
     let mut offset = 0;
     let tb_cols: Vec<TbColumn> = cols
@@ -380,12 +381,9 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
         })
         .collect();
     let total_words = offset;
-    let stages: Vec<TbStage> = dp
-        .stages
-        .iter()
-        .enumerate()
-        .map(|(i, st)| TbStage {
-            name: st.name.clone(),
+    let stages: Vec<TbStage> = (0..dp.latency() as usize)
+        .map(|i| TbStage {
+            name: format!("p{}", i + 1),
             regs: tb_cols
                 .iter()
                 .enumerate()
@@ -426,7 +424,7 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
         .filter(|c| c.stage.is_some())
         .map(|c| c.name.clone())
         .collect();
-    public.extend(dp.stages.iter().map(|s| format!("{}_valid", s.name)));
+    public.extend((1..=dp.latency()).map(|s| format!("p{s}_valid")));
     let vlt = VltTemplate {
         top: &options.top,
         public: &public,
@@ -725,6 +723,22 @@ fn checked_count(dp: &Datapath, path: &Path) -> Result<u64, CosimError> {
             "a vectors file of the design's configuration",
         )));
     }
+    let expected: Vec<String> = vectors::columns(dp)
+        .iter()
+        .map(|c| format!("{}:{}", c.name, c.format.notation()))
+        .collect();
+    if header.columns != expected {
+        return Err(CosimError::Input(InputError::new(
+            format!("--vectors {}", path.display()),
+            "columns of another schedule or design variant",
+            format!(
+                "vectors of this design (target {}, pipeline {}, latency {}): write them with the same --target, --pipeline and design options",
+                dp.config.target.name(),
+                dp.config.pipeline.describe(),
+                dp.latency()
+            ),
+        )));
+    }
     Ok(header.count as u64)
 }
 
@@ -757,7 +771,7 @@ fn cosim_file_with_outputs(
     if !(0.0..1.0).contains(&options.stalls) {
         return Err(InputError::new("--stalls", options.stalls, "a probability in [0, 1)").into());
     }
-    let count = checked_count(dp, path)?;
+    let count = checked_count(&rtl_options.datapath(dp), path)?;
     let abs = std::fs::canonicalize(path)?;
     match options.simulator {
         Simulator::Verilator => {
@@ -861,6 +875,7 @@ fn icarus_tb(
     options: &CosimOptions,
     outputs: Option<&Path>,
 ) -> String {
+    let dp = &rtl_options.datapath(dp);
     let cols: Vec<Column> = vectors::columns(dp);
     let columns: Vec<IcarusColumn> = cols
         .iter()
@@ -869,13 +884,10 @@ fn icarus_tb(
             width: c.format.width(),
         })
         .collect();
-    let stages: Vec<IcarusStage> = dp
-        .stages
-        .iter()
-        .enumerate()
-        .map(|(i, st)| IcarusStage {
+    let stages: Vec<IcarusStage> = (0..dp.latency() as usize)
+        .map(|i| IcarusStage {
             index: i + 1,
-            name: st.name.clone(),
+            name: format!("p{}", i + 1),
             regs: cols
                 .iter()
                 .filter(|c| c.stage == Some(i))
@@ -943,7 +955,7 @@ pub fn cosim_inputs(
         .prefix(".vectors-")
         .tempdir_in(&options.build_dir)?;
     let path = tmp.path().join("vectors.txt");
-    vectors::write_file(dp, &inputs, &path)?;
+    vectors::write_file(&rtl_options.datapath(dp), &inputs, &path)?;
     cosim_file(dp, rtl_options, &path, options, echo)
 }
 
@@ -973,7 +985,7 @@ pub fn simulate_outputs(
         .prefix(".outputs-")
         .tempdir_in(&cosim.build_dir)?;
     let path = tmp.path().join("vectors.txt");
-    vectors::write_file(dp, &inputs, &path)?;
+    vectors::write_file(&options.datapath(dp), &inputs, &path)?;
     let out_path = tmp.path().join("outputs.txt");
     let report = cosim_file_with_outputs(dp, options, &path, &cosim, false, Some(&out_path))?;
     let text = std::fs::read_to_string(&out_path)?;

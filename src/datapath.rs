@@ -12,6 +12,9 @@
 //! with the final round-to-nearest (1/2 ulp) the output is within 7/8 ulp of exact: faithful.
 
 use crate::error::InputError;
+use crate::graph::{self, DelayModel, Graph, Pipeline, Variant};
+use crate::model::Plan;
+use crate::target::Target;
 use crate::reference::{self, Form};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -146,9 +149,22 @@ pub struct Config {
     pub n_frac: u32,
     /// Per-stage overrides.
     pub overrides: Overrides,
+    /// The device whose delays the pipeline is cut for.
+    #[serde(default)]
+    pub target: Target,
+    /// How the pipeline is cut.
+    #[serde(default)]
+    pub pipeline: Pipeline,
 }
 
 impl Config {
+    /// The same configuration with its pipeline cut for `target` under `pipeline`.
+    pub fn scheduled(mut self, target: Target, pipeline: Pipeline) -> Self {
+        self.target = target;
+        self.pipeline = pipeline;
+        self
+    }
+
     /// The default configuration at width `bits` and form `form`, validated.
     pub fn new(bits: u32, form: Form) -> Result<Self, InputError> {
         Config::build(bits, form, 1023, 0, Overrides::default())
@@ -171,6 +187,8 @@ impl Config {
             n_max,
             n_frac,
             overrides,
+            target: Target::default(),
+            pipeline: Pipeline::default(),
         };
         config.validate()?;
         Ok(config)
@@ -266,23 +284,7 @@ impl Format {
     }
 }
 
-/// How a signal is formed from its operands.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Rounding {
-    /// No bit is lost.
-    Exact,
-    /// Round to nearest, ties up (add half, truncate).
-    Nearest,
-    /// Truncate (toward zero).
-    Truncate,
-    /// Round to nearest, then clamp to the format's maximum.
-    NearestSaturate,
-    /// Read from the table.
-    Table,
-}
-
-/// One registered signal of the pipeline.
+/// A named quantity of the datapath (a node of its graph carries it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Signal {
@@ -335,30 +337,6 @@ impl Signal {
     }
 }
 
-/// A signal with its format and how it is formed.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct SignalSpec {
-    /// Which signal.
-    pub signal: Signal,
-    /// Its name (as in the Verilog).
-    pub name: String,
-    /// Its format.
-    pub format: Format,
-    /// How it is rounded.
-    pub rounding: Rounding,
-}
-
-/// One pipeline stage: the signals its register holds.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct Stage {
-    /// The stage name (the Verilog register prefix).
-    pub name: String,
-    /// What the stage computes, for people.
-    pub computes: String,
-    /// Signals first registered at this stage.
-    pub signals: Vec<SignalSpec>,
-}
-
 /// Bounds from the range analysis (exact values over all legal inputs, before headroom).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Ranges {
@@ -397,26 +375,8 @@ pub struct ErrorBudget {
     pub total_ulps: f64,
 }
 
-/// Which of the datapath's products fit in 63 bits, so the model can form them in 64-bit
-/// arithmetic (the value is the same; only the speed differs).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct NarrowProducts {
-    /// c·c.
-    pub square: bool,
-    /// n·u.
-    pub scale: bool,
-    /// m·y.
-    pub newton_mul: bool,
-    /// y·(2 − q).
-    pub newton_update: bool,
-    /// s·r.
-    pub product: bool,
-    /// coef·f.
-    pub output: bool,
-}
-
 /// The whole datapath: formats of every signal, the table, the stages, the latency.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Datapath {
     /// The configuration it was derived from.
     pub config: Config,
@@ -468,12 +428,12 @@ pub struct Datapath {
     pub ranges: Ranges,
     /// Error budget.
     pub budget: ErrorBudget,
-    /// Pipeline stages in order; the latency is their count.
-    pub stages: Vec<Stage>,
-    /// Whether every signal fits in 64 bits (see [`Datapath::signals_fit_u64`]).
-    pub word64: bool,
-    /// Which products fit in 63 bits.
-    pub narrow: NarrowProducts,
+    /// Every operation with its stage: the default variant (coefficient and exponent ports),
+    /// scheduled for the configuration's target and pipeline.
+    pub graph: Graph,
+    /// The graph compiled for the model.
+    #[serde(skip)]
+    pub plan: Plan,
     /// Hex SHA-256 prefix of everything above.
     pub hash: String,
 }
@@ -739,44 +699,39 @@ impl Datapath {
                 out_max,
             },
             budget,
-            stages: Vec::new(),
-            word64: false,
-            narrow: NarrowProducts::default(),
+            graph: Graph::default(),
+            plan: Plan::default(),
             hash: String::new(),
         };
-        datapath.stages = datapath.build_stages();
-        datapath.word64 = datapath.compute_word64();
-        let fits = |width: u32| datapath.word64 && width <= 63;
-        let y_width = y.width().max(y0.width());
-        datapath.narrow = NarrowProducts {
-            square: fits(2 * c.width()),
-            scale: fits(n.width() + u.width()),
-            newton_mul: fits(m.width() + y_width),
-            newton_update: fits(y_width + q.width()),
-            product: fits(s.width() + r.width()),
-            output: fits(coef.width() + f.width()),
-        };
+        datapath.graph = datapath.design(Variant::default());
+        datapath.plan = Plan::compile(&datapath.graph);
         datapath.hash = datapath.compute_hash();
         Ok(datapath)
     }
 
-    /// Whether every input and registered signal fits in 64 bits, so the model can hold them
-    /// in `u64` (products are still formed in 128 bits).
-    pub fn signals_fit_u64(&self) -> bool {
-        self.word64
+    /// The graph of one design variant, scheduled for the configuration's target and
+    /// pipeline (the default variant is [`Datapath::graph`]).
+    pub fn design(&self, variant: Variant) -> Graph {
+        let model = DelayModel::of(self.config.target);
+        graph::build(self, variant, &model, self.config.pipeline)
     }
 
-    fn compute_word64(&self) -> bool {
-        let inputs = [self.c, self.n, self.coef];
-        inputs
-            .iter()
-            .chain(self.signals().map(|s| &s.format))
-            .all(|f| f.width() <= 64)
+    /// This datapath with the graph of another design variant (a constant exponent or
+    /// coefficient): the model, the vectors and the co-simulation then follow that design.
+    /// The configuration hash stays; the design hash tells the variants apart.
+    pub fn specialize(&self, variant: Variant) -> Datapath {
+        if variant == self.graph.variant {
+            return self.clone();
+        }
+        let mut dp = self.clone();
+        dp.graph = self.design(variant);
+        dp.plan = Plan::compile(&dp.graph);
+        dp
     }
 
-    /// Pipeline latency in clock cycles: one register per stage.
+    /// Pipeline latency in clock cycles of the default variant.
     pub fn latency(&self) -> u32 {
-        self.stages.len() as u32
+        self.graph.latency()
     }
 
     /// The format of any signal.
@@ -796,97 +751,6 @@ impl Datapath {
             Signal::F => self.f,
             Signal::Out => self.out,
         }
-    }
-
-    /// Every registered signal in pipeline order.
-    pub fn signals(&self) -> impl Iterator<Item = &SignalSpec> {
-        self.stages.iter().flat_map(|stage| stage.signals.iter())
-    }
-
-    /// The stage at which a signal is registered (0-based), if it is registered.
-    pub fn stage_of(&self, signal: Signal) -> Option<usize> {
-        self.stages
-            .iter()
-            .position(|st| st.signals.iter().any(|s| s.signal == signal))
-    }
-
-    fn spec(&self, signal: Signal, rounding: Rounding) -> SignalSpec {
-        SignalSpec {
-            signal,
-            name: signal.name(),
-            format: self.format(signal),
-            rounding,
-        }
-    }
-
-    fn build_stages(&self) -> Vec<Stage> {
-        use Rounding::*;
-        let stage = |name: &str, computes: &str, signals: Vec<SignalSpec>| Stage {
-            name: name.into(),
-            computes: computes.into(),
-            signals,
-        };
-        let second_shift_add = match self.config.form {
-            Form::Integral => "d = b + (b >> 2)",
-            Form::Printed => "d = b + (n >> 2)",
-        };
-        let mut stages = vec![
-            stage(
-                "square",
-                "s = c*c, u = 1 - s",
-                vec![self.spec(Signal::S, Exact), self.spec(Signal::U, Exact)],
-            ),
-            stage("scale", "a = n*u", vec![self.spec(Signal::A, Nearest)]),
-            stage(
-                "shift_add_c",
-                "b = a + c + (c >> 2)",
-                vec![self.spec(Signal::B, Exact)],
-            ),
-            stage(
-                "shift_add_d",
-                second_shift_add,
-                vec![self.spec(Signal::D, Exact)],
-            ),
-            stage(
-                "normalize",
-                "e = floor(log2 d), m = d >> e",
-                vec![self.spec(Signal::E, Exact), self.spec(Signal::M, Truncate)],
-            ),
-            stage("table", "y0 = table[m]", vec![self.spec(Signal::Y0, Table)]),
-        ];
-        for k in 1..=self.newton_steps as u8 {
-            let prev = if k == 1 {
-                "y0".to_string()
-            } else {
-                format!("y{}", k - 1)
-            };
-            stages.push(stage(
-                &format!("newton{k}_mul"),
-                &format!("q{k} = m*{prev}"),
-                vec![self.spec(Signal::Q(k), Truncate)],
-            ));
-            stages.push(stage(
-                &format!("newton{k}_update"),
-                &format!("y{k} = {prev}*(2 - q{k})"),
-                vec![self.spec(Signal::Y(k), Truncate)],
-            ));
-        }
-        stages.push(stage(
-            "denormalize",
-            "r = y >> e",
-            vec![self.spec(Signal::R, Exact)],
-        ));
-        stages.push(stage(
-            "product",
-            "f = s*r",
-            vec![self.spec(Signal::F, Nearest)],
-        ));
-        stages.push(stage(
-            "output",
-            "out = sat(coef*f)",
-            vec![self.spec(Signal::Out, NearestSaturate)],
-        ));
-        stages
     }
 
     fn compute_hash(&self) -> String {
@@ -998,7 +862,6 @@ mod tests {
                 assert_eq!(dp.c, Format::new(1, w));
                 assert_eq!(dp.out.frac_bits, w);
                 assert!(dp.a.frac_bits >= w + 2);
-                assert_eq!(dp.latency() as usize, 9 + 2 * dp.newton_steps as usize);
                 // Each approximation keeps to its eighth of an ulp.
                 for share in [
                     dp.budget.scale_ulps,
@@ -1018,7 +881,6 @@ mod tests {
         let dp = Datapath::new(&Config::new(16, Form::Integral).unwrap()).unwrap();
         assert_eq!((dp.newton_steps, dp.table_bits), (1, 12));
         assert_eq!(dp.m.frac_bits, 30);
-        assert_eq!(dp.latency(), 11);
         // Above W = 16 one step would need 2^13 entries: two steps from a small table.
         let dp = Datapath::new(&Config::new(17, Form::Integral).unwrap()).unwrap();
         assert_eq!(dp.newton_steps, 2);

@@ -21,6 +21,7 @@ pub mod datapath;
 pub mod energy;
 pub mod error;
 pub mod fsutil;
+pub mod graph;
 pub mod interrupt;
 pub mod kit;
 pub mod model;

@@ -1,10 +1,13 @@
-//! The bit-accurate model: evaluates a [`Datapath`] stage by stage on raw integer codes, exactly
-//! as the generated Verilog does. Every stage value is kept in a [`Trace`].
+//! The bit-accurate model: the datapath's [`Graph`] compiled once into a [`Plan`] (resolved
+//! shifts, masks and table references) and interpreted on raw integer codes, exactly as the
+//! generated Verilog computes them: every result is formed at its natural width and held in
+//! its node's width, so even bits the range analysis proves zero are dropped as the hardware
+//! drops them.
 
 use crate::datapath::{Datapath, Signal};
-use crate::reference::Form;
+use crate::graph::{Graph, NodeId, Op, Port, RoundMode};
 
-/// Every signal of one evaluation, as raw codes in the formats the datapath gives.
+/// The named signals of one evaluation, as raw codes in the formats the datapath gives.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Trace {
     /// s = c².
@@ -56,6 +59,24 @@ impl Trace {
             Signal::Out => self.out,
         }
     }
+
+    fn set(&mut self, signal: Signal, value: u128) {
+        match signal {
+            Signal::S => self.s = value,
+            Signal::U => self.u = value,
+            Signal::A => self.a = value,
+            Signal::B => self.b = value,
+            Signal::D => self.d = value,
+            Signal::E => self.e = value as u32,
+            Signal::M => self.m = value,
+            Signal::Y0 => self.y0 = value,
+            Signal::Q(k) => self.q[k as usize - 1] = value,
+            Signal::Y(k) => self.y[k as usize - 1] = value,
+            Signal::R => self.r = value,
+            Signal::F => self.f = value,
+            Signal::Out => self.out = value,
+        }
+    }
 }
 
 /// Moves `x` from `from` to `to` fraction bits, rounding to nearest (ties up) when bits drop.
@@ -79,189 +100,230 @@ pub fn truncate(x: u128, from: u32, to: u32) -> u128 {
     }
 }
 
-/// A register value as the evaluation holds it: `u64` when every signal of the datapath fits
-/// in 64 bits (W ≤ 31), `u128` otherwise. Products are always formed in `u128`; with `u64`
-/// operands that is one widening multiply.
-trait Word: Copy {
-    fn wide(self) -> u128;
-    fn narrow(x: u128) -> Self;
-    /// Position of the leading one (the value is non-zero).
-    fn leading_one(self) -> u32;
-}
-
-impl Word for u64 {
-    #[inline(always)]
-    fn wide(self) -> u128 {
-        self as u128
-    }
-    #[inline(always)]
-    fn leading_one(self) -> u32 {
-        63 - self.leading_zeros()
-    }
-    #[inline(always)]
-    fn narrow(x: u128) -> Self {
-        x as u64
-    }
-}
-
-impl Word for u128 {
-    #[inline(always)]
-    fn wide(self) -> u128 {
-        self
-    }
-    #[inline(always)]
-    fn narrow(x: u128) -> Self {
-        x
-    }
-    #[inline(always)]
-    fn leading_one(self) -> u32 {
-        127 - self.leading_zeros()
-    }
-}
-
-/// x·y moved from `from` to `to` fraction bits, rounding to nearest or truncating. When the
-/// datapath says the product fits in 63 bits it is formed in 64-bit arithmetic: same value,
-/// fewer instructions.
-#[inline(always)]
-fn product<T: Word>(x: T, y: T, from: u32, to: u32, narrow: bool, nearest: bool) -> u128 {
-    if narrow {
-        let p = (x.wide() as u64) * (y.wide() as u64);
-        let v = if to >= from {
-            p << (to - from)
-        } else {
-            let shift = from - to;
-            if nearest {
-                (p + (1u64 << (shift - 1))) >> shift
-            } else {
-                p >> shift
-            }
-        };
-        v as u128
+fn mask(width: u32) -> u128 {
+    if width >= 128 {
+        u128::MAX
     } else {
-        let p = x.wide() * y.wide();
-        if nearest {
-            round_nearest(p, from, to)
-        } else {
-            truncate(p, from, to)
+        (1u128 << width) - 1
+    }
+}
+
+/// One resolved step of the plan: operands are slots (node ids), shifts and masks are
+/// constants, so the interpreter does no format arithmetic.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Step {
+    Const(u128),
+    Mul(usize, usize, u128),
+    /// Both operands and the product fit in 64 bits.
+    Mul64(usize, usize, u128),
+    Add(usize, usize, u128),
+    Sub(usize, usize, u128),
+    Shl(usize, u32, u128),
+    Xor(usize, u128, u128),
+    Shr(usize, u32, u128),
+    /// (x + half) >> k.
+    RoundNearest(usize, u32, u128),
+    Saturate(usize, u128),
+    /// Leading zeros of x >> frac within `int_bits`, at most int_bits − 1.
+    LeadingZeros(usize, u32, u32),
+    ShlBy(usize, usize, u128),
+    Table(usize, usize),
+}
+
+/// A graph compiled for interpretation.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Plan {
+    /// (slot, step) in order; input slots are loaded before the first step.
+    steps: Vec<(usize, Step)>,
+    slots: usize,
+    inputs: Vec<(usize, Port)>,
+    tables: Vec<Vec<u64>>,
+    tags: Vec<(Signal, usize)>,
+    output: usize,
+    /// The saturation's input and the output's largest code, when the output saturates.
+    saturate: Option<(usize, u128)>,
+    /// The leading-zero count and the largest exponent: e = max − lz.
+    exponent: Option<(usize, u32)>,
+}
+
+impl Plan {
+    /// Compiles a graph.
+    pub fn compile(graph: &Graph) -> Plan {
+        let mut plan = Plan {
+            slots: graph.nodes.len(),
+            output: graph.output,
+            ..Plan::default()
+        };
+        for (id, node) in graph.nodes.iter().enumerate() {
+            let width = node.format.width();
+            let natural = graph.natural_width(id);
+            let m = mask(width.min(natural));
+            let f = |i: NodeId| graph.nodes[i].format;
+            let step = match &node.op {
+                Op::Input(port) => {
+                    plan.inputs.push((id, *port));
+                    None
+                }
+                Op::Const(v) => Some(Step::Const(*v & mask(width))),
+                &Op::Mul(a, b) => Some(if natural <= 64 {
+                    Step::Mul64(a, b, m)
+                } else {
+                    Step::Mul(a, b, m)
+                }),
+                &Op::Add(a, b) => Some(Step::Add(a, b, m)),
+                &Op::Sub(a, b) => Some(Step::Sub(a, b, mask(natural) & m)),
+                &Op::Shl(x, k) => Some(Step::Shl(x, k, m)),
+                &Op::Xor(x, v) => Some(Step::Xor(x, v, mask(f(x).width()) & m)),
+                &Op::Slice(x, lo) => Some(Step::Shr(x, lo, m)),
+                &Op::Round(x, mode) => {
+                    let (from, to) = (f(x).frac_bits, node.format.frac_bits);
+                    Some(if to >= from {
+                        Step::Shl(x, to - from, m)
+                    } else if mode == RoundMode::Nearest {
+                        Step::RoundNearest(x, from - to, m)
+                    } else {
+                        Step::Shr(x, from - to, m)
+                    })
+                }
+                &Op::Saturate(x) => {
+                    plan.saturate = Some((x, node.format.max_raw()));
+                    Some(Step::Saturate(x, node.format.max_raw()))
+                }
+                &Op::LeadingZeros(x) => {
+                    plan.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
+                    Some(Step::LeadingZeros(
+                    x,
+                    f(x).frac_bits,
+                    f(x).int_bits,
+                    ))
+                }
+                &Op::ShlBy { x, amount, .. } => Some(Step::ShlBy(x, amount, m)),
+                Op::Table { index, entries } => {
+                    plan.tables.push(entries.clone());
+                    Some(Step::Table(*index, plan.tables.len() - 1))
+                }
+            };
+            if let Some(step) = step {
+                plan.steps.push((id, step));
+            }
+            if let Some(signal) = node.signal {
+                plan.tags.push((signal, id));
+            }
+        }
+        plan
+    }
+
+    /// Slots needed by [`Plan::run`].
+    pub fn slots(&self) -> usize {
+        self.slots
+    }
+
+    /// Evaluates every node into `values` (one slot per node) from raw inputs.
+    #[inline]
+    pub fn run(&self, values: &mut [u128], c: u64, n: u64, coef: u64) {
+        for &(slot, port) in &self.inputs {
+            values[slot] = match port {
+                Port::C => c,
+                Port::N => n,
+                Port::Coef => coef,
+            } as u128;
+        }
+        for (dst, step) in &self.steps {
+            let v = match *step {
+                Step::Const(v) => v,
+                Step::Mul64(a, b, m) => ((values[a] as u64).wrapping_mul(values[b] as u64)) as u128 & m,
+                Step::Mul(a, b, m) => values[a].wrapping_mul(values[b]) & m,
+                Step::Add(a, b, m) => (values[a] + values[b]) & m,
+                Step::Sub(a, b, m) => values[a].wrapping_sub(values[b]) & m,
+                Step::Shl(x, k, m) => (values[x] << k) & m,
+                Step::Xor(x, v, m) => (values[x] ^ v) & m,
+                Step::Shr(x, k, m) => (values[x] >> k) & m,
+                Step::RoundNearest(x, k, m) => ((values[x] + (1u128 << (k - 1))) >> k) & m,
+                Step::Saturate(x, max) => values[x].min(max),
+                Step::LeadingZeros(x, frac, int_bits) => {
+                    let int = values[x] >> frac;
+                    let lz = if int == 0 {
+                        int_bits
+                    } else {
+                        int_bits - (128 - int.leading_zeros())
+                    };
+                    lz.min(int_bits.saturating_sub(1)) as u128
+                }
+                Step::ShlBy(x, amount, m) => (values[x] << values[amount]) & m,
+                Step::Table(index, table) => self.tables[table][values[index] as usize] as u128,
+            };
+            values[*dst] = v;
         }
     }
+
+    /// The named signals of an evaluated slot vector.
+    pub fn trace(&self, values: &[u128]) -> Trace {
+        let mut trace = Trace::default();
+        for &(signal, slot) in &self.tags {
+            trace.set(signal, values[slot]);
+        }
+        if let Some((lz, max)) = self.exponent {
+            trace.e = max - values[lz] as u32;
+        }
+        trace.saturated = self.saturate.is_some_and(|(x, max)| values[x] > max);
+        trace
+    }
+
+    /// The output code of an evaluated slot vector.
+    pub fn output(&self, values: &[u128]) -> u128 {
+        values[self.output]
+    }
+
+    /// The output codes of many inputs (c, n, coef), with one scratch vector.
+    pub fn outputs(&self, inputs: &[(u64, u64, u64)]) -> Vec<u128> {
+        let mut values = vec![0u128; self.slots];
+        inputs
+            .iter()
+            .map(|&(c, n, coef)| {
+                self.run(&mut values, c, n, coef);
+                values[self.output]
+            })
+            .collect()
+    }
 }
 
-/// Evaluates the pipeline on raw inputs: `c` in UQ1.W, `n` and `coef` in their datapath formats.
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Vec<u128>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Evaluates a compiled plan on raw inputs with a per-thread scratch vector.
+#[inline]
+pub fn evaluate_plan(plan: &Plan, c: u64, n: u64, coef: u64) -> Trace {
+    SCRATCH.with(|cell| {
+        let mut values = cell.borrow_mut();
+        if values.len() < plan.slots {
+            values.resize(plan.slots, 0);
+        }
+        plan.run(&mut values, c, n, coef);
+        plan.trace(&values)
+    })
+}
+
+/// Every node's value on raw inputs (for the per-register checks of the co-simulation).
+pub fn evaluate_nodes(plan: &Plan, c: u64, n: u64, coef: u64) -> Vec<u128> {
+    let mut values = vec![0u128; plan.slots];
+    plan.run(&mut values, c, n, coef);
+    values
+}
+
+/// Evaluates the datapath on raw inputs: `c` in UQ1.W, `n` and `coef` in their datapath formats.
 /// Inputs must be legal (c ≤ 1, n in range, coef within its format); the CLI and the vector
 /// generator check that before calling.
 #[inline]
 pub fn evaluate(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
-    if dp.signals_fit_u64() {
-        evaluate_in::<u64>(dp, c, n, coef)
-    } else {
-        evaluate_in::<u128>(dp, c, n, coef)
-    }
-}
-
-#[inline(always)]
-fn evaluate_in<T: Word>(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
-    let w = dp.config.bits;
-    let c = T::narrow(c as u128);
-    let n = T::narrow(n as u128);
-    let np = dp.narrow;
-
-    // square: exact.
-    let s = T::narrow(product(c, c, 0, 0, np.square, false));
-    let u = T::narrow((1u128 << (2 * w)) - s.wide());
-
-    // scale: one multiplier, rounded to G fraction bits.
-    let a = T::narrow(product(
-        n,
-        u,
-        dp.u.frac_bits + dp.n.frac_bits,
-        dp.a.frac_bits,
-        np.scale,
-        true,
-    ));
-
-    // shift_add_c: b = a + (c + c/4); c + c/4 = 5c at W+2 fraction bits, exact.
-    let bf = dp.b.frac_bits;
-    let b = T::narrow((a.wide() << (bf - dp.a.frac_bits)) + ((5 * c.wide()) << (bf - (w + 2))));
-
-    // shift_add_d.
-    let df = dp.d.frac_bits;
-    let d = T::narrow(match dp.config.form {
-        // b + b/4 = 5b at two more fraction bits.
-        Form::Integral => 5 * b.wide(),
-        // b + n/4, with n/4 = n at two more fraction bits.
-        Form::Printed => (b.wide() << (df - bf)) + (n.wide() << (df - (dp.n.frac_bits + 2))),
-    });
-
-    // normalize: d ≥ 1, so its leading one is at or above the binary point.
-    let lead = d.leading_one();
-    let e = lead - df;
-    let m = T::narrow(truncate(d.wide(), df + e, dp.m.frac_bits));
-
-    // table: indexed by the top fraction bits of m.
-    let index = (m.wide() >> (dp.m.frac_bits - dp.table_bits)) as usize & (dp.table.len() - 1);
-    let y0 = T::narrow(dp.table[index] as u128);
-
-    // Newton–Raphson: y ← y·(2 − m·y), both products truncated to the working precision.
-    let p = dp.q.frac_bits;
-    let mut q_trace = [0u128; 4];
-    let mut y_trace = [0u128; 4];
-    let mut y = y0;
-    let mut y_frac = dp.y0.frac_bits;
-    for k in 0..dp.newton_steps as usize {
-        let q = T::narrow(product(m, y, y_frac, 0, np.newton_mul, false));
-        let two_minus_q = T::narrow((2u128 << p) - q.wide());
-        y = T::narrow(product(y, two_minus_q, y_frac, 0, np.newton_update, false));
-        y_frac = p;
-        q_trace[k] = q.wide();
-        y_trace[k] = y.wide();
-    }
-
-    // denormalize: r = y·2^−e, an exact shift into r's wider fraction.
-    let r = T::narrow(y.wide() << (dp.max_exponent - e));
-
-    // product: f = s·r, rounded to nearest.
-    let f = T::narrow(product(
-        s,
-        r,
-        dp.s.frac_bits + dp.r.frac_bits,
-        dp.f.frac_bits,
-        np.product,
-        true,
-    ));
-
-    // output: coef·f rounded to nearest, clamped at the format's maximum.
-    let full = product(
-        T::narrow(coef as u128),
-        f,
-        dp.coef.frac_bits + dp.f.frac_bits,
-        dp.out.frac_bits,
-        np.output,
-        true,
-    );
-    let max = dp.out.max_raw();
-    Trace {
-        s: s.wide(),
-        u: u.wide(),
-        a: a.wide(),
-        b: b.wide(),
-        d: d.wide(),
-        e,
-        m: m.wide(),
-        y0: y0.wide(),
-        q: q_trace,
-        y: y_trace,
-        r: r.wide(),
-        f: f.wide(),
-        out: full.min(max),
-        saturated: full > max,
-    }
+    evaluate_plan(&dp.plan, c, n, coef)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::datapath::Config;
+    use crate::reference::Form;
 
     #[test]
     fn rounding_helpers() {

@@ -13,10 +13,13 @@ use crate::error::InputError;
 use serde::{Deserialize, Serialize};
 
 /// A device (or the gate-level proxy) that designs are synthesized for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Target {
-    /// iCE40 HX8K, package ct256.
+    /// iCE40 HX8K, package ct256 (the default).
+    #[default]
     Hx8k,
     /// iCE40 UltraPlus 5K, package sg48, with its SB_MAC16 DSP blocks.
     Up5k,

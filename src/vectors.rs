@@ -8,7 +8,7 @@
 //! selection give a byte-identical file.
 
 use crate::contract::{self, Input};
-use crate::datapath::{Config, Datapath, Format, Signal};
+use crate::datapath::{Config, Datapath, Format};
 use crate::energy;
 use crate::error::InputError;
 use crate::rtl::RtlOptions;
@@ -27,8 +27,8 @@ const EXHAUSTIVE_DEFAULT_LIMIT: u64 = 1 << 20;
 pub struct Column {
     /// `c`, `n`, `coef`, or the register name `<stage>_<signal>`.
     pub name: String,
-    /// The model signal, for stage columns.
-    pub signal: Option<Signal>,
+    /// The graph node it holds, for register columns.
+    pub node: Option<crate::graph::NodeId>,
     /// The 0-based stage that registers it, for stage columns.
     pub stage: Option<usize>,
     /// Its format.
@@ -41,28 +41,28 @@ pub fn columns(dp: &Datapath) -> Vec<Column> {
     let mut cols = vec![
         Column {
             name: "c".into(),
-            signal: None,
+            node: None,
             stage: None,
             format: dp.c,
         },
         Column {
             name: "n".into(),
-            signal: None,
+            node: None,
             stage: None,
             format: dp.n,
         },
         Column {
             name: "coef".into(),
-            signal: None,
+            node: None,
             stage: None,
             format: dp.coef,
         },
     ];
-    for (name, signal, format, stage) in crate::rtl::registers(dp) {
+    for (name, node, format, level) in crate::rtl::registers(&dp.graph) {
         cols.push(Column {
             name,
-            signal: Some(signal),
-            stage: Some(stage),
+            node: Some(node),
+            stage: Some(level as usize - 1),
             format,
         });
     }
@@ -155,7 +155,7 @@ pub fn header(dp: &Datapath, count: usize) -> String {
         .map(|c| format!("{}:{}", c.name, c.format.notation()))
         .collect();
     format!(
-        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} latency={} count={} columns={}",
+        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} target={} pipeline={} latency={} count={} columns={}",
         dp.hash,
         cfg.bits,
         cfg.form.name(),
@@ -163,6 +163,8 @@ pub fn header(dp: &Datapath, count: usize) -> String {
         cfg.n_max,
         cfg.n_frac,
         ov,
+        cfg.target.name(),
+        cfg.pipeline.token(),
         dp.latency(),
         count,
         cols.join(",")
@@ -192,9 +194,13 @@ impl std::fmt::Display for RangeViolation {
 
 /// The values of one vector, column by column.
 pub fn row(dp: &Datapath, input: Input) -> Vec<u128> {
-    let trace = crate::model::evaluate(dp, input.c, input.n, input.coef);
+    let values = crate::model::evaluate_nodes(&dp.plan, input.c, input.n, input.coef);
     let mut out = vec![input.c as u128, input.n as u128, input.coef as u128];
-    out.extend(dp.signals().map(|s| trace.get(s.signal)));
+    out.extend(
+        crate::rtl::registers(&dp.graph)
+            .into_iter()
+            .map(|(_, node, _, _)| values[node]),
+    );
     out
 }
 
@@ -357,6 +363,15 @@ impl Header {
                 n_max: small("n_max")?,
                 n_frac: small("n_frac_bits")?,
                 overrides,
+                target: match get("target") {
+                    Ok(t) => crate::target::Target::parse(t).map_err(|e| e.to_string())?,
+                    Err(_) => Default::default(),
+                },
+                pipeline: match get("pipeline") {
+                    Ok(p) => crate::graph::Pipeline::from_token(p)
+                        .ok_or_else(|| format!("header pipeline={p} is not auto, min or <F>MHz"))?,
+                    Err(_) => Default::default(),
+                },
             },
             latency: small("latency")?,
             count: usize::try_from(num("count")?).map_err(|_| "header count= is too large")?,

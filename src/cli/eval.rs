@@ -91,24 +91,21 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     };
     let input = Input { c, n, coef };
     let trace = evaluate(&dp, c, n, coef);
-    let stages = dp
-        .stages
-        .iter()
-        .flat_map(|stage| {
-            stage.signals.iter().map(|spec| {
-                let raw = trace.get(spec.signal);
-                StageValue {
-                    stage: stage.name.clone(),
-                    signal: spec.name.clone(),
-                    format: spec.format.notation(),
-                    raw_hex: format!("{raw:x}"),
-                    value: spec
-                        .format
-                        .to_fixed(raw)
-                        .map(|v| v.to_num::<f64>())
-                        .unwrap_or_else(|| spec.format.value(raw)),
-                }
-            })
+    let values = crate::model::evaluate_nodes(&dp.plan, c, n, coef);
+    let stages = crate::rtl::registers(&dp.graph)
+        .into_iter()
+        .map(|(register, node, format, level)| {
+            let raw = values[node];
+            StageValue {
+                stage: format!("stage{level}"),
+                signal: register,
+                format: format.notation(),
+                raw_hex: format!("{raw:x}"),
+                value: format
+                    .to_fixed(raw)
+                    .map(|v| v.to_num::<f64>())
+                    .unwrap_or_else(|| format.value(raw)),
+            }
         })
         .collect();
     let c_value = dp.c.value(c as u128);

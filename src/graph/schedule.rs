@@ -1,0 +1,388 @@
+//! Where the registers go: a delay estimate per operation and target ([`DelayModel`]) and an
+//! as-soon-as-possible scheduler that packs operations into stages so that no stage is slower
+//! than the clock budget ([`Pipeline`]), in the manner of FloPoCo's target-frequency
+//! pipelining.
+//!
+//! The delay model is small and calibrated on this project's own tools (docs/architecture.md
+//! lists the measurements): on iCE40 a product is a LUT array whose delay grows with its
+//! operands, an adder is a carry chain; on ECP5 and UP5K a product up to the DSP tile is one
+//! hard multiplier; on `gates` delays are gate levels. The budget of `--pipeline auto` is the
+//! model's delay of the lone W×W multiplier on the same target, the design the unit's clock is
+//! measured against.
+
+use super::{Graph, NodeId, Op, RoundMode};
+use crate::error::InputError;
+use crate::target::Target;
+use serde::{Deserialize, Serialize};
+
+/// How the scheduler cuts stages.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pipeline {
+    /// No stage slower than the target's lone W×W multiplier (the default).
+    #[default]
+    Auto,
+    /// The fewest stages: everything between the input and output registers.
+    Min,
+    /// Stages for a clock of this many kHz (`--target-mhz`).
+    Clock {
+        /// The clock in kHz.
+        khz: u32,
+    },
+}
+
+impl Pipeline {
+    /// From `--pipeline auto|min` and `--target-mhz F` (the clock wins when given).
+    pub fn parse(mode: &str, target_mhz: Option<f64>) -> Result<Pipeline, InputError> {
+        if let Some(mhz) = target_mhz {
+            if !(1.0..=2000.0).contains(&mhz) || !mhz.is_finite() {
+                return Err(InputError::new("--target-mhz", mhz, "1..=2000 (MHz)"));
+            }
+            return Ok(Pipeline::Clock {
+                khz: (mhz * 1000.0).round() as u32,
+            });
+        }
+        match mode {
+            "auto" => Ok(Pipeline::Auto),
+            "min" => Ok(Pipeline::Min),
+            other => Err(InputError::new("--pipeline", other, "auto or min")),
+        }
+    }
+
+    /// A token without spaces, as in the vectors header: `auto`, `min` or `62.5MHz`.
+    pub fn token(self) -> String {
+        self.describe().replace(' ', "")
+    }
+
+    /// Reads [`Pipeline::token`] back.
+    pub fn from_token(text: &str) -> Option<Pipeline> {
+        match text {
+            "auto" => Some(Pipeline::Auto),
+            "min" => Some(Pipeline::Min),
+            _ => {
+                let mhz: f64 = text.strip_suffix("MHz")?.parse().ok()?;
+                Pipeline::parse("auto", Some(mhz)).ok()
+            }
+        }
+    }
+
+    /// For people: `auto`, `min` or `62.5 MHz`.
+    pub fn describe(self) -> String {
+        match self {
+            Pipeline::Auto => "auto".into(),
+            Pipeline::Min => "min".into(),
+            Pipeline::Clock { khz } => format!("{} MHz", khz as f64 / 1000.0),
+        }
+    }
+}
+
+/// Per-target delay estimates in nanoseconds (gate levels on `gates`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct DelayModel {
+    /// The target.
+    pub target: Target,
+    /// One LUT level with its local routing.
+    pub lut: f64,
+    /// Fixed part of a carry-chain adder.
+    pub add_base: f64,
+    /// Per bit of a carry-chain adder.
+    pub add_per_bit: f64,
+    /// Fixed part of a LUT-array product.
+    pub mul_base: f64,
+    /// Per bit of the narrower operand of a LUT-array product (one more row).
+    pub mul_per_row: f64,
+    /// Per bit of the wider operand (the row's carry chain).
+    pub mul_per_col: f64,
+    /// A hard multiplier tile's side (unsigned operands), when the target has DSP blocks.
+    pub dsp_tile: Option<u32>,
+    /// Delay through one hard multiplier.
+    pub dsp: f64,
+    /// A table read from block RAM: its data arrive this late after the clock (the read
+    /// register sits inside the RAM).
+    pub bram_clock_to_out: f64,
+    /// Tables of at least this many bits go into block RAM.
+    pub bram_min_bits: u64,
+    /// Register clock-to-out plus setup (subtracted from a `--target-mhz` period).
+    pub register: f64,
+}
+
+impl DelayModel {
+    /// The model of a target.
+    pub fn of(target: Target) -> DelayModel {
+        match target {
+            // iCE40 HX8K (-1 speed grade numbers of nextpnr's timing model).
+            Target::Hx8k => DelayModel {
+                target,
+                lut: 1.2,
+                add_base: 1.6,
+                add_per_bit: 0.13,
+                mul_base: 1.6,
+                mul_per_row: 0.55,
+                mul_per_col: 0.2,
+                dsp_tile: None,
+                dsp: 0.0,
+                bram_clock_to_out: 3.0,
+                bram_min_bits: 2048,
+                register: 1.4,
+            },
+            Target::Up5k => DelayModel {
+                target,
+                lut: 1.8,
+                add_base: 2.4,
+                add_per_bit: 0.2,
+                mul_base: 2.4,
+                mul_per_row: 0.8,
+                mul_per_col: 0.3,
+                dsp_tile: Some(16),
+                dsp: 9.0,
+                bram_clock_to_out: 4.5,
+                bram_min_bits: 2048,
+                register: 2.0,
+            },
+            Target::Ecp5 => DelayModel {
+                target,
+                lut: 0.7,
+                add_base: 1.2,
+                add_per_bit: 0.05,
+                mul_base: 1.0,
+                mul_per_row: 0.35,
+                mul_per_col: 0.1,
+                dsp_tile: Some(18),
+                dsp: 6.0,
+                bram_clock_to_out: 4.5,
+                bram_min_bits: 4096,
+                register: 1.0,
+            },
+            // Gate levels of ABC's mapping: ripple-carry adders, array products.
+            Target::Gates => DelayModel {
+                target,
+                lut: 2.0,
+                add_base: 2.0,
+                add_per_bit: 2.0,
+                mul_base: 2.0,
+                mul_per_row: 3.0,
+                mul_per_col: 2.0,
+                dsp_tile: None,
+                dsp: 0.0,
+                bram_clock_to_out: 0.0,
+                bram_min_bits: u64::MAX,
+                register: 0.0,
+            },
+        }
+    }
+
+    /// An adder of `width` bits.
+    pub fn add(&self, width: u32) -> f64 {
+        self.add_base + self.add_per_bit * width as f64
+    }
+
+    /// A product of `a` × `b` bits in one piece.
+    pub fn mul(&self, a: u32, b: u32) -> f64 {
+        let (lo, hi) = (a.min(b), a.max(b));
+        if lo <= 1 {
+            return self.lut;
+        }
+        match self.dsp_tile {
+            Some(t) if hi <= t => self.dsp,
+            // Bigger than one tile: Yosys splits it and adds the pieces.
+            Some(_) => self.dsp + 2.0 * self.add(a + b),
+            None => self.mul_base + self.mul_per_row * lo as f64 + self.mul_per_col * hi as f64,
+        }
+    }
+
+    /// The pipeline budget: the longest combinational delay a stage may have.
+    pub fn budget(&self, bits: u32, pipeline: Pipeline) -> f64 {
+        match pipeline {
+            Pipeline::Auto => self.mul(bits, bits),
+            Pipeline::Min => f64::INFINITY,
+            Pipeline::Clock { khz } => (1.0e6 / khz as f64 - self.register).max(self.lut),
+        }
+    }
+
+    /// The tile shape a product of `a` × `b` bits is split into under `budget`: on a DSP
+    /// target the hard multiplier's side; otherwise the operands themselves when one LUT
+    /// array is fast enough, else the fewest equal pieces that are.
+    pub fn tile(&self, a: u32, b: u32, budget: f64) -> (u32, u32) {
+        if let Some(t) = self.dsp_tile {
+            return (t, t);
+        }
+        if self.mul(a, b) <= budget {
+            return (a, b);
+        }
+        let mut best: Option<(u32, u32, u32)> = None;
+        for ka in 1..=a {
+            for kb in 1..=b {
+                let (ta, tb) = (a.div_ceil(ka), b.div_ceil(kb));
+                if self.mul(ta, tb) <= budget && best.is_none_or(|(n, _, _)| ka * kb < n) {
+                    best = Some((ka * kb, ta, tb));
+                }
+            }
+            if best.is_some_and(|(n, _, _)| n <= ka) {
+                break;
+            }
+        }
+        best.map_or((a.min(2), b.min(2)), |(_, ta, tb)| (ta, tb))
+    }
+
+    /// A node's combinational delay.
+    pub fn delay(&self, graph: &Graph, id: NodeId) -> f64 {
+        let node = &graph.nodes[id];
+        let w = |i: NodeId| graph.nodes[i].format.width();
+        match &node.op {
+            Op::Input(_) | Op::Const(_) | Op::Shl(..) | Op::Slice(..) => 0.0,
+            Op::Mul(a, b) => {
+                // A product by a constant folds into its operand's logic.
+                if is_const(graph, *a) || is_const(graph, *b) {
+                    self.lut
+                } else {
+                    self.mul(w(*a), w(*b))
+                }
+            }
+            Op::Add(..) | Op::Sub(..) => self.add(graph.natural_width(id)),
+            Op::Xor(..) => self.lut,
+            Op::Round(x, RoundMode::Nearest) => {
+                let from = graph.nodes[*x].format.frac_bits;
+                if node.format.frac_bits >= from {
+                    0.0
+                } else {
+                    self.add(w(*x))
+                }
+            }
+            Op::Round(_, RoundMode::Truncate) => 0.0,
+            // A wide OR of the overflow bits and a multiplexer.
+            Op::Saturate(x) => {
+                let over = w(*x).saturating_sub(node.format.width()).max(1);
+                self.lut * (1.0 + (over as f64).log(4.0).ceil().max(1.0))
+            }
+            Op::LeadingZeros(x) => {
+                let bits = graph.nodes[*x].format.int_bits.max(2);
+                self.lut * (bits as f64).log(4.0).ceil().max(1.0) * 1.5
+            }
+            Op::ShlBy { max, .. } => self.lut * ((*max + 1) as f64).log2().ceil().max(1.0),
+            Op::Table { entries, .. } => {
+                if self.in_bram(graph, id) {
+                    self.lut // address routing into the RAM
+                } else {
+                    self.lut * (entries.len() as f64).log(4.0).ceil().max(1.0)
+                }
+            }
+        }
+    }
+
+    /// Whether a table node is held in block RAM (then its output register is the RAM's).
+    pub fn in_bram(&self, graph: &Graph, id: NodeId) -> bool {
+        match &graph.nodes[id].op {
+            Op::Table { entries, .. } => {
+                entries.len() as u64 * graph.nodes[id].format.width() as u64 >= self.bram_min_bits
+            }
+            _ => false,
+        }
+    }
+}
+
+fn is_const(graph: &Graph, id: NodeId) -> bool {
+    matches!(graph.nodes[id].op, Op::Const(_))
+}
+
+/// The stage of every node and the resulting latency.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize)]
+pub struct Schedule {
+    /// Stage of each node (1-based: computed between register levels s − 1 and s; inputs and
+    /// constants 0).
+    pub stage: Vec<u32>,
+    /// Estimated arrival time of each node in its stage, in picoseconds (gate levels × 1000 on
+    /// `gates`).
+    pub arrival_ps: Vec<u32>,
+    /// The clock budget in picoseconds (`u32::MAX` for `min`).
+    pub budget_ps: u32,
+    /// Register levels from input to output: the latency in cycles.
+    pub latency: u32,
+    /// The target the delays are estimated for.
+    pub target: Option<Target>,
+    /// The pipelining rule.
+    pub pipeline: Pipeline,
+}
+
+impl Schedule {
+    /// The estimated slowest stage, in ns (levels on `gates`).
+    pub fn critical(&self) -> f64 {
+        self.arrival_ps.iter().copied().max().unwrap_or(0) as f64 / 1000.0
+    }
+
+    /// The clock budget in ns, `None` for `min`.
+    pub fn budget(&self) -> Option<f64> {
+        (self.budget_ps != u32::MAX).then(|| self.budget_ps as f64 / 1000.0)
+    }
+}
+
+/// Places every node as early as its operands allow without a stage exceeding the budget;
+/// an operation slower than the budget by itself gets a stage of its own. The output is
+/// registered at the last level; a table in block RAM ends its stage.
+pub fn schedule(graph: &Graph, model: &DelayModel, pipeline: Pipeline) -> Schedule {
+    let budget = model.budget(graph_bits(graph), pipeline);
+    let min = pipeline == Pipeline::Min;
+    let n = graph.nodes.len();
+    let mut stage = vec![0u32; n];
+    let mut arrival = vec![0.0f64; n];
+    // When a node's value is read in a later stage: the time it arrives there.
+    let mut late = vec![0.0f64; n];
+    // Whether a node must be registered before it is read (a table in block RAM).
+    let mut ends_stage = vec![false; n];
+    for id in 0..n {
+        let node = &graph.nodes[id];
+        let operands = node.op.operands();
+        if operands.is_empty() {
+            continue; // inputs (level 0) and constants (anywhere)
+        }
+        let delay = model.delay(graph, id);
+        let data: Vec<NodeId> = operands
+            .into_iter()
+            .filter(|&o| !is_const(graph, o))
+            .collect();
+        // Earliest stage: after every operand's, and past a stage an operand must end.
+        let earliest = data
+            .iter()
+            .map(|&o| stage[o] + u32::from(ends_stage[o] || stage[o] == 0))
+            .max()
+            .unwrap_or(1)
+            .max(1);
+        let start_in = |s: u32, stage: &[u32], arrival: &[f64], late: &[f64]| {
+            data.iter()
+                .map(|&o| if stage[o] == s { arrival[o] } else { late[o] })
+                .fold(0.0, f64::max)
+        };
+        let start = start_in(earliest, &stage, &arrival, &late);
+        let (s, t) = if min || start + delay <= budget || start == 0.0 {
+            (earliest, start + delay)
+        } else {
+            let s = earliest + 1;
+            (s, start_in(s, &stage, &arrival, &late) + delay)
+        };
+        stage[id] = s;
+        arrival[id] = t;
+        if !min && model.in_bram(graph, id) {
+            ends_stage[id] = true;
+            late[id] = model.bram_clock_to_out;
+        }
+    }
+    // Constants sit with their first user (they are literals in the Verilog).
+    let latency = stage[graph.output].max(1);
+    let ps = |t: f64| (t * 1000.0).round().min(u32::MAX as f64 - 1.0) as u32;
+    Schedule {
+        stage,
+        arrival_ps: arrival.iter().map(|&t| ps(t)).collect(),
+        budget_ps: if budget.is_finite() { ps(budget) } else { u32::MAX },
+        latency,
+        target: Some(model.target),
+        pipeline,
+    }
+}
+
+/// W, read off the graph's input c (UQ1.W).
+fn graph_bits(graph: &Graph) -> u32 {
+    graph
+        .nodes
+        .iter()
+        .find(|n| n.op == Op::Input(super::Port::C))
+        .map_or(16, |n| n.format.frac_bits)
+}

@@ -1,0 +1,698 @@
+//! Verilog generation (docs/math.md §2, issue 3): the pipeline of a [`Datapath`] rendered from the askama
+//! templates in `rtl_templates/`.
+//!
+//! Every width, shift and constant comes from the datapath; this module only turns them into
+//! the operands of the templates (zero extensions, part selects, literals) and the templates
+//! hold the Verilog. The generated code is synthesizable Verilog-2005: no `/`, `%`, `real`,
+//! system functions or `initial` blocks. Every bit that rounding drops is routed into a wire
+//! whose name contains `unused` (Verilator's documented `--unused-regexp` idiom), so
+//! `verilator --lint-only -Wall` is clean without any waiver pragma.
+//!
+//! The Verilog is emitted from the datapath's graph ([`emit`]): one snippet per operation, in
+//! the stage the schedule gives it. A value read in a later stage travels through registers
+//! named `p<level>_<name>` (e.g. `p3_a`, `p5_c`), a `p<level>_valid` beside each level. Reset is synchronous, active high, and
+//! clears only the valids; `ce` low freezes every register; a data register loads only when
+//! the valid it travels with is high, so bubbles do not toggle the datapath.
+
+pub mod emit;
+
+use crate::datapath::{Datapath, Format};
+use crate::graph::{CoefSource, Graph, NodeId, Variant};
+use emit::{Line, Net, StageView, lit, range};
+use askama::Template;
+use serde_json::json;
+
+/// How the per-material coefficient enters the unit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CoefMode {
+    /// A `coef_in` port, one value per input (the default).
+    Input,
+    /// A constant parameter: the raw code in the datapath's coefficient format.
+    Constant(u64),
+}
+
+/// Options of the generated design beyond the datapath itself.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct RtlOptions {
+    /// Coefficient as a port or as a constant.
+    pub coef: CoefMode,
+    /// A fixed exponent (raw n code): its multiplier becomes shift-and-add terms and the `n`
+    /// port disappears.
+    pub constant_n: Option<u64>,
+    /// `false` drops the coefficient multiplier: the unit computes the model with
+    /// coef = 1.0 (raw `1 << coef.frac_bits`).
+    pub normalize: bool,
+    /// Name of the top module; submodules take it as their prefix (`<top>_lzc`, …), so two
+    /// configurations can live in one design under two names.
+    pub top: String,
+    /// The top's interface: the bare pipeline, or an AXI4-Stream wrapper around it.
+    pub interface: Interface,
+}
+
+/// The interface of the generated top module.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Interface {
+    /// `in_valid`/`ce`/`out_valid` around the pipeline (one result per clock, stall by `ce`).
+    #[default]
+    Pipeline,
+    /// AXI4-Stream: `s_axis_*` in, `m_axis_*` out (`tvalid`/`tready`/`tdata`), backpressure
+    /// through a two-entry skid buffer; the pipeline itself is `<top>_core`.
+    Axis,
+}
+
+impl Default for RtlOptions {
+    fn default() -> Self {
+        RtlOptions {
+            coef: CoefMode::Input,
+            constant_n: None,
+            normalize: true,
+            top: TOP.to_string(),
+            interface: Interface::Pipeline,
+        }
+    }
+}
+
+impl RtlOptions {
+    /// The coefficient the unit effectively applies to an input whose own coefficient is
+    /// `given` (constant modes ignore the input's value).
+    pub fn effective_coef(&self, dp: &Datapath, given: u64) -> u64 {
+        if !self.normalize {
+            return 1u64 << dp.coef.frac_bits;
+        }
+        match self.coef {
+            CoefMode::Input => given,
+            CoefMode::Constant(raw) => raw,
+        }
+    }
+
+    /// The exponent the unit effectively uses for an input whose own exponent is `given`.
+    pub fn effective_n(&self, given: u64) -> u64 {
+        self.constant_n.unwrap_or(given)
+    }
+
+    /// Whether the design has a `coef_in` port.
+    pub fn has_coef_port(&self) -> bool {
+        self.normalize && self.coef == CoefMode::Input
+    }
+
+    /// Checks the options against the datapath: constants must fit their formats and lie in
+    /// the legal range.
+    pub fn validate(&self, dp: &Datapath) -> Result<(), crate::error::InputError> {
+        if let CoefMode::Constant(raw) = self.coef
+            && raw as u128 > dp.coef.max_raw()
+        {
+            return Err(crate::error::InputError::new(
+                "--coef-value",
+                raw,
+                format!(
+                    "a raw code in 0..={} ({})",
+                    dp.coef.max_raw(),
+                    dp.coef.notation()
+                ),
+            ));
+        }
+        let ident = |t: &str| {
+            let mut chars = t.chars();
+            chars
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        };
+        if !ident(&self.top) || self.top.len() > 48 {
+            return Err(crate::error::InputError::new(
+                "--top",
+                &self.top,
+                "a Verilog identifier of at most 48 characters: a letter or _, then letters, digits or _",
+            ));
+        }
+        if let Some(n) = self.constant_n {
+            let lo = (dp.config.n_min as u64) << dp.config.n_frac;
+            let hi = (dp.config.n_max as u64) << dp.config.n_frac;
+            if !(lo..=hi).contains(&n) {
+                return Err(crate::error::InputError::new(
+                    "constant n",
+                    n,
+                    format!("a raw exponent code in {lo}..={hi}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The design's hash: the configuration hash and these options together (two designs of
+    /// one configuration, say a coefficient port and a constant coefficient, differ here).
+    pub fn design_hash(&self, dp: &Datapath) -> String {
+        use sha2::{Digest, Sha256};
+        let mut h = Sha256::new();
+        h.update(dp.hash.as_bytes());
+        h.update([0u8]);
+        h.update(self.describe().as_bytes());
+        crate::datapath::short_hex(&h.finalize())
+    }
+
+    /// A short stable description, used in headers, manifests and build keys.
+    pub fn describe(&self) -> String {
+        let coef = match (self.normalize, self.coef) {
+            (false, _) => "none (normalize off: coef = 1.0)".to_string(),
+            (true, CoefMode::Input) => "input port coef_in".to_string(),
+            (true, CoefMode::Constant(raw)) => format!("constant raw 0x{raw:x}"),
+        };
+        let n = match self.constant_n {
+            None => "input port n_in".to_string(),
+            Some(raw) => format!("constant raw 0x{raw:x} (shift-and-add)"),
+        };
+        let mut text = format!("coef: {coef}; n: {n}");
+        if self.top != TOP {
+            text.push_str(&format!("; top: {}", self.top));
+        }
+        if self.interface == Interface::Axis {
+            text.push_str("; interface: AXI4-Stream");
+        }
+        text
+    }
+
+    /// The graph variant these options select: where n and the coefficient come from.
+    pub fn variant(&self) -> Variant {
+        Variant {
+            constant_n: self.constant_n,
+            coef: match (self.normalize, self.coef) {
+                (false, _) => CoefSource::One,
+                (true, CoefMode::Input) => CoefSource::Port,
+                (true, CoefMode::Constant(raw)) => CoefSource::Constant(raw),
+            },
+        }
+    }
+
+    /// The datapath of the design these options select: its graph is the variant's (the
+    /// model, the vectors and the co-simulation then follow the design itself).
+    pub fn datapath(&self, dp: &Datapath) -> Datapath {
+        dp.specialize(self.variant())
+    }
+
+    /// The name of the pipeline module: the top itself, or `<top>_core` inside the AXI4-Stream
+    /// wrapper.
+    pub fn core(&self) -> String {
+        match self.interface {
+            Interface::Pipeline => self.top.clone(),
+            Interface::Axis => format!("{}_core", self.top),
+        }
+    }
+}
+
+/// A generated design: the top module's name, its files (name, text) and a JSON manifest.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RtlDesign {
+    /// Name of the top module.
+    pub top: String,
+    /// Verilog files in dependency order (leaf modules first), as (file name, text).
+    pub files: Vec<(String, String)>,
+    /// Widths per stage, latency, table size, ports, configuration hash.
+    pub manifest: serde_json::Value,
+}
+
+/// The name of the top module of every generated design.
+pub const TOP: &str = "schlick_unit";
+
+#[derive(Template)]
+#[template(path = "schlick_unit.v", escape = "none")]
+struct TopTemplate<'a> {
+    header: &'a [String],
+    top: &'a str,
+    ports: &'a [String],
+    constants: &'a [String],
+    stages: &'a [StageView],
+    out_reg: &'a str,
+    out_valid_reg: &'a str,
+}
+
+#[derive(Template)]
+#[template(path = "lzc.v", escape = "none")]
+struct LzcTemplate<'a> {
+    header: &'a [String],
+    module: &'a str,
+    in_width: u32,
+    in_range: String,
+    out_range: String,
+    rows: Vec<(String, String)>,
+    default: String,
+}
+
+#[derive(Template)]
+#[template(path = "recip_rom.v", escape = "none")]
+struct RomTemplate<'a> {
+    header: &'a [String],
+    module: &'a str,
+    index_range: String,
+    out_range: String,
+    entries: Vec<(String, String, String)>,
+    entry_format: String,
+}
+
+
+/// The header comment: full configuration, hash, options, schedule, stage formats.
+fn header_lines(dp: &Datapath, graph: &Graph, options: &RtlOptions, what: &str) -> Vec<String> {
+    let cfg = &dp.config;
+    let ov = serde_json::to_string(&cfg.overrides).expect("overrides serialize");
+    let schedule = &graph.schedule;
+    let mut lines = vec![
+        what.to_string(),
+        "Generated by schlick-rtl from rtl_templates/ -- do not edit; regenerate instead.".into(),
+        format!(
+            "configuration: bits={} form={} n_min={} n_max={} n_frac_bits={} target={} pipeline={}",
+            cfg.bits,
+            cfg.form.name(),
+            cfg.n_min,
+            cfg.n_max,
+            cfg.n_frac,
+            cfg.target.name(),
+            cfg.pipeline.describe()
+        ),
+        format!("overrides: {ov}"),
+        format!("configuration hash: {}", dp.hash),
+        format!("design options: {}", options.describe()),
+        format!(
+            "design hash: {} (configuration and design options)",
+            options.design_hash(dp)
+        ),
+        format!(
+            "latency: {} cycles; schedule for {}: stages of at most {} (estimated slowest {:.1}); reciprocal: {}-entry table of {}, {} Newton-Raphson step(s) at {}",
+            graph.latency(),
+            cfg.target.name(),
+            schedule
+                .budget()
+                .map_or("any delay".to_string(), |b| format!("{b:.1} {}", delay_unit(cfg.target))),
+            schedule.critical(),
+            dp.table.len(),
+            dp.y0.notation(),
+            dp.newton_steps,
+            dp.q.notation()
+        ),
+        format!(
+            "inputs: c {}  n {}  coef {}  -> output {}",
+            dp.c.notation(),
+            dp.n.notation(),
+            dp.coef.notation(),
+            dp.out.notation()
+        ),
+    ];
+    let levels = emit::register_levels(graph);
+    for s in 1..=graph.latency() {
+        let regs: Vec<String> = graph
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|&(id, _)| levels[id].start == s && !levels[id].is_empty())
+            .map(|(id, n)| format!("{} {}", emit::register_name(graph, id, s), n.format.notation()))
+            .collect();
+        lines.push(format!("stage {s:>2}: {}", regs.join(", ")));
+    }
+    lines
+}
+
+/// The unit of the schedule's delays: gate levels on the gate-level proxy, ns elsewhere.
+pub fn delay_unit(target: crate::target::Target) -> &'static str {
+    match target {
+        crate::target::Target::Gates => "gate levels",
+        _ => "ns",
+    }
+}
+
+/// Renders the Verilog of a datapath: the top module, its leading-zero counter and its
+/// reciprocal ROM, plus a manifest. Deterministic: the same datapath and options give the same
+/// text byte for byte.
+pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
+    let dp = &options.datapath(dp);
+    let graph = &dp.graph;
+    let top = options.top.as_str();
+    let core = options.core();
+    let lzc_module = format!("{top}_lzc");
+    let rom_module = format!("{top}_recip_rom");
+
+    let mut ports = vec![
+        "input  wire clk".to_string(),
+        "input  wire rst".to_string(),
+        "input  wire ce".to_string(),
+        "input  wire in_valid".to_string(),
+    ];
+    for (port, _, width) in emit::input_ports(graph) {
+        ports.push(format!("input  wire {}{port}", range(width)));
+    }
+    ports.push("output wire out_valid".to_string());
+    ports.push(format!("output wire {}out", range(dp.out.width())));
+    let (constants, stages) = emit::stages(graph, &lzc_module, &rom_module);
+    let latency = graph.latency();
+    let out_reg = emit::register_name(graph, graph.output, latency);
+    let out_valid_reg = format!("p{latency}_valid");
+
+    let header = header_lines(
+        dp,
+        graph,
+        options,
+        &format!("{core}: normalized modified Schlick lobe, pipelined"),
+    );
+    let top_text = TopTemplate {
+        header: &header,
+        top: &core,
+        ports: &ports,
+        constants: &constants,
+        stages: &stages,
+        out_reg: &out_reg,
+        out_valid_reg: &out_valid_reg,
+    }
+    .render()
+    .expect("top template renders")
+        + "\n";
+
+    // Leading-zero counter over d's integer part.
+    let iw = dp.d.int_bits;
+    let rows = (0..iw)
+        .map(|j| {
+            let pattern: String = (0..iw)
+                .map(|bit| match bit.cmp(&j) {
+                    std::cmp::Ordering::Less => '0',
+                    std::cmp::Ordering::Equal => '1',
+                    std::cmp::Ordering::Greater => '?',
+                })
+                .collect();
+            (format!("{iw}'b{pattern}"), lit(j as u128, dp.e_bits))
+        })
+        .collect();
+    let lzc_header = header_lines(
+        dp,
+        graph,
+        options,
+        &format!("{lzc_module}: leading-zero count of d's integer part"),
+    );
+    let lzc_text = LzcTemplate {
+        header: &lzc_header[..6],
+        module: &lzc_module,
+        in_width: iw,
+        in_range: range(iw),
+        out_range: range(dp.e_bits),
+        rows,
+        default: lit(dp.max_exponent as u128, dp.e_bits),
+    }
+    .render()
+    .expect("lzc template renders")
+        + "\n";
+
+    let t = dp.table_bits;
+    let entries = dp
+        .table
+        .iter()
+        .enumerate()
+        .map(|(i, &y)| {
+            let lo = 1.0 + i as f64 / dp.table.len() as f64;
+            (
+                lit(i as u128, t),
+                lit(y as u128, dp.y0.width()),
+                format!(
+                    "m in [{lo:.6}, {:.6}): y0 = {}",
+                    lo + 1.0 / dp.table.len() as f64,
+                    dp.y0.value(y as u128)
+                ),
+            )
+        })
+        .collect();
+    let rom_header = header_lines(
+        dp,
+        graph,
+        options,
+        &format!("{rom_module}: reciprocal seed table, contents from datapath::reciprocal_table"),
+    );
+    let rom_text = RomTemplate {
+        header: &rom_header[..6],
+        module: &rom_module,
+        index_range: range(t),
+        out_range: range(dp.y0.width()),
+        entries,
+        entry_format: dp.y0.notation(),
+    }
+    .render()
+    .expect("rom template renders")
+        + "\n";
+
+    let mut files = vec![
+        (format!("{lzc_module}.v"), lzc_text),
+        (format!("{rom_module}.v"), rom_text),
+        (format!("{core}.v"), top_text),
+    ];
+    let ports = match options.interface {
+        Interface::Pipeline => ports,
+        Interface::Axis => {
+            let (text, ports) = axis_wrapper(dp, options);
+            files.push((format!("{top}.v"), text));
+            ports
+        }
+    };
+    let manifest = manifest(dp, options, &files, &ports);
+    RtlDesign {
+        top: top.to_string(),
+        files,
+        manifest,
+    }
+}
+
+#[derive(Template)]
+#[template(path = "axis_wrapper.v", escape = "none")]
+struct AxisTemplate<'a> {
+    header: &'a [String],
+    top: &'a str,
+    core: &'a str,
+    ports: &'a [String],
+    fields: &'a [(&'static str, u32, u32)],
+    s_width: u32,
+    s_pad: u32,
+    m_width: u32,
+    m_pad: u32,
+    out_width: u32,
+}
+
+/// The pipeline's data input ports under these options, with the vectors column each one
+/// takes: `c_in` always, `n_in` without a constant exponent, `coef_in` with a coefficient port.
+pub fn input_ports(options: &RtlOptions) -> Vec<(&'static str, &'static str)> {
+    let mut ports = vec![("c_in", "c")];
+    if options.constant_n.is_none() {
+        ports.push(("n_in", "n"));
+    }
+    if options.has_coef_port() {
+        ports.push(("coef_in", "coef"));
+    }
+    ports
+}
+
+
+/// The fields of the AXI4-Stream input word, packed from bit 0 in port order:
+/// (port, width, lsb).
+pub fn axis_fields(dp: &Datapath, options: &RtlOptions) -> Vec<(&'static str, u32, u32)> {
+    let mut lsb = 0;
+    input_ports(options)
+        .into_iter()
+        .map(|(port, column)| {
+            let width = match column {
+                "c" => dp.c.width(),
+                "n" => dp.n.width(),
+                _ => dp.coef.width(),
+            };
+            let field = (port, width, lsb);
+            lsb += width;
+            field
+        })
+        .collect()
+}
+
+/// Widths of `s_axis_tdata` and `m_axis_tdata`: the packed fields and the output, each
+/// rounded up to whole bytes.
+pub fn axis_width(dp: &Datapath, options: &RtlOptions) -> (u32, u32) {
+    let s: u32 = axis_fields(dp, options).iter().map(|f| f.1).sum();
+    (s.div_ceil(8) * 8, dp.out.width().div_ceil(8) * 8)
+}
+
+/// The AXI4-Stream wrapper around `<top>_core` and its ports.
+fn axis_wrapper(dp: &Datapath, options: &RtlOptions) -> (String, Vec<String>) {
+    let fields = axis_fields(dp, options);
+    let (s_width, m_width) = axis_width(dp, options);
+    let used: u32 = fields.iter().map(|f| f.1).sum();
+    let ports = vec![
+        "input  wire clk".to_string(),
+        "input  wire rst".to_string(),
+        "input  wire s_axis_tvalid".to_string(),
+        "output wire s_axis_tready".to_string(),
+        format!("input  wire [{}:0] s_axis_tdata", s_width - 1),
+        "output wire m_axis_tvalid".to_string(),
+        "input  wire m_axis_tready".to_string(),
+        format!("output wire [{}:0] m_axis_tdata", m_width - 1),
+    ];
+    let header = header_lines(
+        dp,
+        &dp.graph,
+        options,
+        &format!(
+            "{}: AXI4-Stream interface of the modified Schlick unit",
+            options.top
+        ),
+    );
+    let text = AxisTemplate {
+        header: &header[..7],
+        top: &options.top,
+        core: &options.core(),
+        ports: &ports,
+        fields: &fields,
+        s_width,
+        s_pad: s_width - used,
+        m_width,
+        m_pad: m_width - dp.out.width(),
+        out_width: dp.out.width(),
+    }
+    .render()
+    .expect("axis template renders")
+        + "\n";
+    (text, ports)
+}
+
+fn manifest(
+    dp: &Datapath,
+    options: &RtlOptions,
+    files: &[(String, String)],
+    ports: &[String],
+) -> serde_json::Value {
+    let fmt = |f: Format| json!({"notation": f.notation(), "int_bits": f.int_bits, "frac_bits": f.frac_bits, "width": f.width()});
+    let graph = &dp.graph;
+    let levels = emit::register_levels(graph);
+    let stages: Vec<_> = (1..=graph.latency())
+        .map(|s| {
+            json!({
+                "index": s,
+                "nodes": graph.nodes.iter().enumerate()
+                    .filter(|&(id, n)| graph.schedule.stage[id] == s && !n.op.operands().is_empty())
+                    .map(|(_, n)| n.name.clone()).collect::<Vec<_>>(),
+                "registers": graph.nodes.iter().enumerate()
+                    .filter(|&(id, _)| levels[id].contains(&s))
+                    .map(|(id, n)| json!({
+                        "register": emit::register_name(graph, id, s),
+                        "node": n.name,
+                        "format": fmt(n.format),
+                        "carried": levels[id].start != s,
+                    })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let nodes: Vec<_> = graph
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(id, n)| {
+            json!({
+                "name": n.name,
+                "op": n.op.kind(),
+                "inputs": n.op.operands().iter().map(|&o| graph.nodes[o].name.clone()).collect::<Vec<_>>(),
+                "format": fmt(n.format),
+                "stage": graph.schedule.stage[id],
+                "arrival": graph.schedule.arrival_ps[id] as f64 / 1000.0,
+                "signal": n.signal.map(|s| s.name()),
+            })
+        })
+        .collect();
+    let coef_mode = match (options.normalize, options.coef) {
+        (false, _) => json!({"mode": "none"}),
+        (true, CoefMode::Input) => json!({"mode": "input"}),
+        (true, CoefMode::Constant(raw)) => {
+            json!({"mode": "constant", "raw": raw, "value": dp.coef.value(raw as u128)})
+        }
+    };
+    json!({
+        "generator": "schlick-rtl",
+        "top": options.top,
+        "core": options.core(),
+        "interface": match options.interface {
+            Interface::Pipeline => json!({"kind": "pipeline"}),
+            Interface::Axis => json!({
+                "kind": "axi4-stream",
+                "s_axis_tdata": axis_fields(dp, options).iter().map(|(n, w, lo)| json!({"field": n, "width": w, "lsb": lo})).collect::<Vec<_>>(),
+                "s_axis_tdata_width": axis_width(dp, options).0,
+                "m_axis_tdata_width": axis_width(dp, options).1,
+            }),
+        },
+        "config_hash": dp.hash,
+        "design_hash": options.design_hash(dp),
+        "config": dp.config,
+        "latency_cycles": graph.latency(),
+        "schedule": {
+            "target": dp.config.target.name(),
+            "pipeline": dp.config.pipeline.describe(),
+            "budget": graph.schedule.budget(),
+            "estimated_slowest_stage": graph.schedule.critical(),
+            "unit": delay_unit(dp.config.target),
+        },
+        "formats": {
+            "c": fmt(dp.c), "n": fmt(dp.n), "coef": fmt(dp.coef), "s": fmt(dp.s), "u": fmt(dp.u),
+            "a": fmt(dp.a), "b": fmt(dp.b), "d": fmt(dp.d), "e": fmt(Format::new(dp.e_bits, 0)),
+            "m": fmt(dp.m), "y0": fmt(dp.y0), "q": fmt(dp.q), "y": fmt(dp.y), "r": fmt(dp.r),
+            "f": fmt(dp.f), "out": fmt(dp.out),
+        },
+        "table": {"index_bits": dp.table_bits, "entries": dp.table.len(), "entry_format": dp.y0.notation(), "bits": dp.table.len() as u64 * dp.y0.width() as u64},
+        "newton_steps": dp.newton_steps,
+        "max_exponent": dp.max_exponent,
+        "stages": stages,
+        "nodes": nodes,
+        "ports": ports,
+        "coef": coef_mode,
+        "constant_n": options.constant_n,
+        "normalize": options.normalize,
+        "files": files.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+    })
+}
+
+/// The model output the RTL must produce for an input under these options (the coefficient
+/// and exponent the design actually uses).
+pub fn expected_trace(
+    dp: &Datapath,
+    options: &RtlOptions,
+    c: u64,
+    n: u64,
+    coef: u64,
+) -> crate::model::Trace {
+    crate::model::evaluate(
+        dp,
+        c,
+        options.effective_n(n),
+        options.effective_coef(dp, coef),
+    )
+}
+
+/// Every node that is registered, at its first register level: (register name, node, format,
+/// level), in pipeline order. Inputs are left out (their registers carry the ports).
+pub fn registers(graph: &Graph) -> Vec<(String, NodeId, Format, u32)> {
+    let levels = emit::register_levels(graph);
+    let mut regs: Vec<(String, NodeId, Format, u32)> = graph
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|&(id, n)| !levels[id].is_empty() && !n.op.operands().is_empty())
+        .map(|(id, n)| {
+            let level = levels[id].start;
+            (emit::register_name(graph, id, level), id, n.format, level)
+        })
+        .collect();
+    // The output last; otherwise by level, then graph order.
+    regs.sort_by_key(|&(_, id, _, level)| (id == graph.output, level, id));
+    regs
+}
+
+/// Strips `//` and `/* */` comments, for checks of the synthesizable text.
+pub fn strip_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while !rest.is_empty() {
+        if let Some(r) = rest.strip_prefix("//") {
+            rest = r.find('\n').map_or("", |i| &r[i..]);
+        } else if let Some(r) = rest.strip_prefix("/*") {
+            rest = r.find("*/").map_or("", |i| &r[i + 2..]);
+        } else {
+            let ch = rest.chars().next().expect("non-empty");
+            out.push(ch);
+            rest = &rest[ch.len_utf8()..];
+        }
+    }
+    out
+}
