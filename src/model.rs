@@ -149,6 +149,16 @@ pub struct Plan {
 impl Plan {
     /// Compiles a graph.
     pub fn compile(graph: &Graph) -> Plan {
+        Plan::compile_with(graph, true)
+    }
+
+    /// Compiles a graph that keeps every result at its natural width (no top bit dropped),
+    /// to check the range analysis: see [`overflows`].
+    pub fn compile_natural(graph: &Graph) -> Plan {
+        Plan::compile_with(graph, false)
+    }
+
+    fn compile_with(graph: &Graph, hold: bool) -> Plan {
         let mut plan = Plan {
             slots: graph.nodes.len(),
             output: graph.output,
@@ -157,7 +167,7 @@ impl Plan {
         for (id, node) in graph.nodes.iter().enumerate() {
             let width = node.format.width();
             let natural = graph.natural_width(id);
-            let m = mask(width.min(natural));
+            let m = mask(if hold { width.min(natural) } else { natural });
             let f = |i: NodeId| graph.nodes[i].format;
             let step = match &node.op {
                 Op::Input(port) => {
@@ -289,6 +299,22 @@ impl Plan {
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Vec<u128>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The nodes whose result, at its natural width, does not fit the node's format on these
+/// inputs: the bits the hardware drops there would not be zero (the range analysis would be
+/// wrong). `natural` is [`Plan::compile_natural`] of `graph`.
+pub fn overflows(graph: &Graph, natural: &Plan, c: u64, n: u64, coef: u64) -> Vec<NodeId> {
+    let values = evaluate_nodes(natural, c, n, coef);
+    graph
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|&(id, node)| {
+            !matches!(node.op, Op::Saturate(_)) && values[id] > node.format.max_raw()
+        })
+        .map(|(id, _)| id)
+        .collect()
 }
 
 /// Evaluates a compiled plan on raw inputs with a per-thread scratch vector.

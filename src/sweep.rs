@@ -627,6 +627,16 @@ pub fn design_source(dp: &Datapath, design: &str) -> Option<Design> {
     Baseline::parse(design).map(|b| baselines::design(dp, b))
 }
 
+/// The datapath with its pipeline scheduled for `target` (the unit's stages follow the
+/// device it is measured on).
+pub fn for_target(dp: &Datapath, target: crate::target::Target) -> Datapath {
+    if dp.config.target == target {
+        return dp.clone();
+    }
+    Datapath::new(&dp.config.clone().scheduled(target, dp.config.pipeline))
+        .expect("a valid configuration stays valid on another target")
+}
+
 /// Pipeline latency in cycles of a design of [`DESIGNS`].
 pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
     match Baseline::parse(design) {
@@ -1172,14 +1182,17 @@ impl State {
                 for design in options.selected_designs() {
                     let source = design_source(dp, design).expect("known design");
                     let digest = source.digest();
-                    let mut jobs: Vec<(Job, String, PathBuf)> = flows
+                    // The unit is scheduled for each flow's target; the baselines are not.
+                    let mut jobs: Vec<(Job, String, PathBuf, Design)> = flows
                         .iter()
                         .zip(&flow_versions)
                         .map(|(flow, versions)| {
+                            let source = design_source(&for_target(dp, flow.target), design)
+                                .expect("known design");
                             let key = hash_key(&[
                                 SCHEMA,
                                 synth::FLOW_VERSION,
-                                &digest,
+                                &source.digest(),
                                 &flow.name(),
                                 &versions.join(" | "),
                                 &options.place_and_route.to_string(),
@@ -1189,6 +1202,7 @@ impl State {
                                 format!("cost-{design}-w{w}-{}-{key}.json", flow.name()),
                                 out.join("work")
                                     .join(format!("{design}-w{w}-{}", flow.name())),
+                                source,
                             )
                         })
                         .collect();
@@ -1203,9 +1217,10 @@ impl State {
                             Job::Sim,
                             format!("sim-{design}-w{w}-{key}.json"),
                             out.join("work").join(format!("{design}-w{w}-sim")),
+                            source.clone(),
                         ));
                     }
-                    for (job, file, dir) in jobs {
+                    for (job, file, dir, source) in jobs {
                         let path = cache.join(file);
                         let cached = match job {
                             Job::Synth(_) => load_cached::<Cost>(&path)
@@ -1231,7 +1246,7 @@ impl State {
                                 bits: w,
                                 design: design.to_string(),
                                 job,
-                                source: source.clone(),
+                                source,
                                 path,
                                 dir,
                             }),
@@ -1723,7 +1738,7 @@ fn make_row(
     if acc.is_none() {
         notes.push("accuracy missing: its job has not run (see --plan)".into());
     }
-    let latency = design_latency(dp, design);
+    let latency = design_latency(&for_target(dp, flow.target), design);
     let mut row = Row {
         bits: dp.config.bits,
         design: design.into(),

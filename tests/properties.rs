@@ -62,9 +62,12 @@ proptest! {
         let more = evaluate(dp, input.c, input.n, dp.coef.max_raw() as u64);
         prop_assert!(t.out <= more.out);
         prop_assert!(more.out <= dp.out.max_raw());
-        // Every registered signal stays inside its format: no stage overflows.
-        for spec in dp.signals() {
-            prop_assert!(t.get(spec.signal) <= spec.format.max_raw(), "{} overflows", spec.name);
+        // Every node's result fits its format before the hardware drops its top bits: the
+        // range analysis holds and nothing wraps.
+        let natural = schlick_rtl::model::Plan::compile_natural(&dp.graph);
+        for coef in [input.coef, dp.coef.max_raw() as u64] {
+            let bad = schlick_rtl::model::overflows(&dp.graph, &natural, input.c, input.n, coef);
+            prop_assert!(bad.is_empty(), "{:?} overflow", bad.iter().map(|&i| &dp.graph.nodes[i].name).collect::<Vec<_>>());
         }
     }
 

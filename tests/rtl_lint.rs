@@ -61,16 +61,12 @@ fn generation_is_deterministic_and_synthesizable_text_has_no_forbidden_construct
                 assert!(!code.contains("lint_off"), "{name}: no waiver pragmas");
             }
             let top = &a.files.last().unwrap().1;
-            for st in &d.stages {
-                assert!(top.contains(&format!("reg {}_valid;", st.name)));
-                for s in &st.signals {
-                    assert!(
-                        top.contains(&format!("{}_{};", st.name, s.name)),
-                        "{}_{}",
-                        st.name,
-                        s.name
-                    );
-                }
+            for level in 1..=d.latency() {
+                assert!(top.contains(&format!("reg p{level}_valid;")));
+            }
+            // Every register the graph derives is declared, named as in the model.
+            for (register, _, _, _) in rtl::registers(&d.graph) {
+                assert!(top.contains(&format!("{register};")), "{register}");
             }
         }
     }
@@ -158,6 +154,7 @@ fn manifest_reports_widths_latency_table_and_hash() {
     assert_eq!(m["config_hash"], d.hash);
     assert_eq!(m["latency_cycles"], d.latency());
     assert_eq!(m["table"]["entries"], d.table.len());
-    assert_eq!(m["stages"].as_array().unwrap().len(), d.stages.len());
+    assert_eq!(m["stages"].as_array().unwrap().len() as u32, d.latency());
+    assert_eq!(m["nodes"].as_array().unwrap().len(), d.graph.nodes.len());
     assert_eq!(m["formats"]["out"]["width"], d.out.width());
 }

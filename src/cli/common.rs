@@ -1,5 +1,7 @@
 //! Arguments shared by the subcommands, and parsing of values with their legal ranges.
 
+use crate::graph::Pipeline;
+use crate::target::Target;
 use crate::datapath::{Config, Datapath, MAX_N, Overrides};
 use crate::error::InputError;
 use crate::reference::Form;
@@ -22,6 +24,17 @@ pub struct ConfigArgs {
     /// Per-stage width override NAME=VALUE (repeatable), e.g. scale_frac=20.
     #[arg(long = "override", value_name = "NAME=VALUE")]
     pub overrides: Vec<String>,
+    /// The target whose delays cut the pipeline (and that synth measures on): hx8k, up5k,
+    /// ecp5 or gates; `sweep` takes a list [default: hx8k].
+    #[arg(long, value_name = "TARGET")]
+    pub target: Option<String>,
+    /// How the pipeline is cut: auto (no stage slower than the target's lone WxW multiplier)
+    /// or min (the fewest stages) [default: auto].
+    #[arg(long, value_name = "auto|min")]
+    pub pipeline: Option<String>,
+    /// Cut the pipeline for this clock in MHz on the target instead (overrides --pipeline).
+    #[arg(long, value_name = "MHZ")]
+    pub target_mhz: Option<f64>,
 }
 
 impl ConfigArgs {
@@ -50,13 +63,27 @@ impl ConfigArgs {
         } else {
             self.parsed_overrides()?
         };
-        Config::build(
+        let target = match self.targets()? {
+            Some(list) => list[0],
+            None => base.target,
+        };
+        let pipeline = match (&self.pipeline, self.target_mhz) {
+            (None, None) => base.pipeline,
+            (mode, mhz) => Pipeline::parse(mode.as_deref().unwrap_or("auto"), mhz)?,
+        };
+        Ok(Config::build(
             bits,
             self.form.unwrap_or(base.form),
             n_max,
             self.n_frac_bits.unwrap_or(base.n_frac),
             overrides,
-        )
+        )?
+        .scheduled(target, pipeline))
+    }
+
+    /// The targets given with `--target` (a comma list), if any.
+    pub fn targets(&self) -> Result<Option<Vec<Target>>, InputError> {
+        self.target.as_deref().map(Target::parse_list).transpose()
     }
 }
 

@@ -150,8 +150,21 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let merged = args
         .config
         .config_over(&unit.config(unit.bits)?, unit.bits)?;
-    (unit.form, unit.n_max, unit.n_frac, unit.overrides) =
-        (merged.form, merged.n_max, merged.n_frac, merged.overrides);
+    (
+        unit.form,
+        unit.n_max,
+        unit.n_frac,
+        unit.overrides,
+        unit.target,
+        unit.pipeline,
+    ) = (
+        merged.form,
+        merged.n_max,
+        merged.n_frac,
+        merged.overrides,
+        merged.target,
+        merged.pipeline,
+    );
     let rendered = scene::render(&scene, &name, &options).map_err(|e| match e {
         RenderError::Input(e) => Failure::Input(e),
         RenderError::Rtl(msg) => Failure::Other(format!("rtl: {msg}")),

@@ -13,10 +13,6 @@ pub struct SweepConfig {
     /// The shared configuration flags, applied at every width.
     #[command(flatten)]
     config: ConfigArgs,
-    /// Targets, comma-separated: hx8k (iCE40 HX8K), up5k (iCE40 UltraPlus 5K, DSPs), ecp5
-    /// (ECP5-85F, DSPs), gates (generic gates, an ASIC proxy).
-    #[arg(long, value_name = "LIST", default_value = "hx8k")]
-    target: String,
     #[command(flatten)]
     yosys: YosysArgs,
     /// Yosys cell counts only, no nextpnr (much faster; no Fmax).
@@ -79,7 +75,10 @@ impl SweepConfig {
                 "60..=86400 seconds",
             ));
         }
-        let targets = crate::target::Target::parse_list(&self.target)?;
+        let targets = self
+            .config
+            .targets()?
+            .unwrap_or_else(|| vec![crate::target::Target::Hx8k]);
         let (yosys, booth) = self.yosys.choice()?;
         if self.no_pnr && !synth {
             return Err(InputError::new(
@@ -339,7 +338,12 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
         }
     }
     if synth && options.targets.len() != 1 {
-        return Err(InputError::new("--target", &args.config.target, "one target").into());
+        return Err(InputError::new(
+            "--target",
+            args.config.config.target.as_deref().unwrap_or("hx8k"),
+            "one target",
+        )
+        .into());
     }
     if args.job == "synth" {
         check_tools(&options)?;

@@ -16,9 +16,6 @@ pub struct Args {
     /// The design: unit, naive_divide, naive_square, multiplier or pipelined_divide.
     #[arg(long, value_name = "DESIGN", default_value = "unit")]
     design: String,
-    /// The target: hx8k, up5k, ecp5 or gates.
-    #[arg(long, value_name = "TARGET", default_value = "hx8k")]
-    target: String,
     #[command(flatten)]
     datapath: DatapathArgs,
     #[command(flatten)]
@@ -69,8 +66,8 @@ struct Report {
 
 /// Runs `synth`.
 pub fn run(args: Args) -> Result<i32, Failure> {
-    let target = Target::parse(&args.target)?;
     let dp = args.datapath.datapath()?;
+    let target = dp.config.target;
     let (yosys, booth) = args.yosys.choice()?;
     if !(60..=86_400).contains(&args.tool_limit) {
         return Err(InputError::new("--tool-limit", args.tool_limit, "60..=86400 seconds").into());

@@ -89,9 +89,10 @@ pub struct DelayModel {
     pub add_per_bit: f64,
     /// Fixed part of a LUT-array product.
     pub mul_base: f64,
-    /// Per bit of the narrower operand of a LUT-array product (one more row).
+    /// Per doubling of the narrower operand of a LUT-array product (one more adder-tree
+    /// level; on `gates` per bit of it).
     pub mul_per_row: f64,
-    /// Per bit of the wider operand (the row's carry chain).
+    /// Per bit of both operands (the carry chains).
     pub mul_per_col: f64,
     /// A hard multiplier tile's side (unsigned operands), when the target has DSP blocks.
     pub dsp_tile: Option<u32>,
@@ -107,61 +108,65 @@ pub struct DelayModel {
 }
 
 impl DelayModel {
-    /// The model of a target.
+    /// The model of a target. Delays are a whole register-to-register stage as nextpnr
+    /// times it, less the register overhead, plus one route (the one into the next
+    /// operation): measured on lone registered operations (docs/architecture.md).
     pub fn of(target: Target) -> DelayModel {
         match target {
-            // iCE40 HX8K (-1 speed grade numbers of nextpnr's timing model).
             Target::Hx8k => DelayModel {
                 target,
-                lut: 1.2,
-                add_base: 1.6,
-                add_per_bit: 0.13,
-                mul_base: 1.6,
-                mul_per_row: 0.55,
-                mul_per_col: 0.2,
+                lut: 1.15,
+                add_base: 1.9,
+                add_per_bit: 0.15,
+                mul_base: -1.56,
+                mul_per_row: 2.355,
+                mul_per_col: 0.1625,
                 dsp_tile: None,
                 dsp: 0.0,
                 bram_clock_to_out: 3.0,
                 bram_min_bits: 2048,
-                register: 1.4,
+                register: 1.6,
             },
+            // nextpnr does not time through an SB_MAC16 (every port is taken as registered);
+            // 9 ns is an estimate of the combinational multiply, not a measurement.
             Target::Up5k => DelayModel {
                 target,
-                lut: 1.8,
-                add_base: 2.4,
-                add_per_bit: 0.2,
-                mul_base: 2.4,
-                mul_per_row: 0.8,
-                mul_per_col: 0.3,
+                lut: 2.5,
+                add_base: 5.7,
+                add_per_bit: 0.35,
+                mul_base: -1.56,
+                mul_per_row: 5.0,
+                mul_per_col: 0.35,
                 dsp_tile: Some(16),
                 dsp: 9.0,
                 bram_clock_to_out: 4.5,
                 bram_min_bits: 2048,
-                register: 2.0,
+                register: 4.4,
             },
             Target::Ecp5 => DelayModel {
                 target,
-                lut: 0.7,
-                add_base: 1.2,
-                add_per_bit: 0.05,
-                mul_base: 1.0,
-                mul_per_row: 0.35,
-                mul_per_col: 0.1,
+                lut: 1.2,
+                add_base: 1.76,
+                add_per_bit: 0.035,
+                mul_base: 0.0,
+                mul_per_row: 0.0,
+                mul_per_col: 0.0,
                 dsp_tile: Some(18),
-                dsp: 6.0,
-                bram_clock_to_out: 4.5,
+                dsp: 6.2,
+                bram_clock_to_out: 5.6,
                 bram_min_bits: 4096,
-                register: 1.0,
+                register: 1.8,
             },
-            // Gate levels of ABC's mapping: ripple-carry adders, array products.
+            // Gate levels of ABC's mapping (`ltp -noff`): the lone W×W product measures 30, 46
+            // and 60 levels at W = 8, 12, 16 (1.9 per operand bit); adders ripple.
             Target::Gates => DelayModel {
                 target,
                 lut: 2.0,
                 add_base: 2.0,
-                add_per_bit: 2.0,
-                mul_base: 2.0,
-                mul_per_row: 3.0,
-                mul_per_col: 2.0,
+                add_per_bit: 1.0,
+                mul_base: 0.0,
+                mul_per_row: 0.0,
+                mul_per_col: 1.9,
                 dsp_tile: None,
                 dsp: 0.0,
                 bram_clock_to_out: 0.0,
@@ -186,7 +191,11 @@ impl DelayModel {
             Some(t) if hi <= t => self.dsp,
             // Bigger than one tile: Yosys splits it and adds the pieces.
             Some(_) => self.dsp + 2.0 * self.add(a + b),
-            None => self.mul_base + self.mul_per_row * lo as f64 + self.mul_per_col * hi as f64,
+            None => {
+                self.mul_base
+                    + self.mul_per_col * (a + b) as f64
+                    + self.mul_per_row * (lo as f64).log2()
+            }
         }
     }
 
@@ -346,9 +355,15 @@ pub fn schedule(graph: &Graph, model: &DelayModel, pipeline: Pipeline) -> Schedu
             .max()
             .unwrap_or(1)
             .max(1);
+        // An operand's arrival in stage s: its own time there, the block RAM's late data one
+        // stage on, a flip-flop's (0) beyond.
         let start_in = |s: u32, stage: &[u32], arrival: &[f64], late: &[f64]| {
             data.iter()
-                .map(|&o| if stage[o] == s { arrival[o] } else { late[o] })
+                .map(|&o| match s - stage[o] {
+                    0 => arrival[o],
+                    1 => late[o],
+                    _ => 0.0,
+                })
                 .fold(0.0, f64::max)
         };
         let start = start_in(earliest, &stage, &arrival, &late);

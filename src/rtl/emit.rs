@@ -106,6 +106,22 @@ pub fn register_name(graph: &Graph, id: NodeId, level: u32) -> String {
     }
 }
 
+/// Names of the top module's ports, which no wire may take.
+const PORTS: [&str; 9] = [
+    "clk", "rst", "ce", "in_valid", "c_in", "n_in", "coef_in", "out_valid", "out",
+];
+
+/// The wire holding node `id`'s value in its own stage: its name, or `<name>_next` where the
+/// name is a port's (the output `out`).
+pub fn wire_name(graph: &Graph, id: NodeId) -> String {
+    let name = &graph.nodes[id].name;
+    if PORTS.contains(&name.as_str()) {
+        format!("{name}_next")
+    } else {
+        name.clone()
+    }
+}
+
 /// The constant's localparam name.
 fn const_name(graph: &Graph, id: NodeId) -> String {
     graph.nodes[id].name.to_uppercase()
@@ -142,7 +158,7 @@ pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<String>, Vec<S
         match graph.nodes[id].op {
             Op::Const(_) => const_name(graph, id),
             _ if stage[id] == s && !matches!(graph.nodes[id].op, Op::Input(_)) => {
-                graph.nodes[id].name.clone()
+                wire_name(graph, id)
             }
             _ => register_name(graph, id, s - 1),
         }
@@ -186,7 +202,7 @@ pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<String>, Vec<S
                 Reg {
                     net: Net::new(register_name(graph, id, s), node.format.width()),
                     next: if own {
-                        node.name.clone()
+                        wire_name(graph, id)
                     } else {
                         register_name(graph, id, s - 1)
                     },
@@ -234,7 +250,8 @@ fn node_lines(
     out: &mut Vec<OpLine>,
 ) {
     let node = &graph.nodes[id];
-    let name = node.name.as_str();
+    let wire = wire_name(graph, id);
+    let name = wire.as_str();
     let width = node.format.width();
     let natural = graph.natural_width(id);
     let w = |i: NodeId| graph.nodes[i].format.width();

@@ -106,6 +106,12 @@ pub struct Unit {
     /// Per-stage width overrides (from the command line; not a scene field).
     #[serde(skip)]
     pub overrides: Overrides,
+    /// The target whose clock the pipeline is cut for (from the command line).
+    #[serde(skip)]
+    pub target: crate::target::Target,
+    /// How the pipeline is cut (from the command line).
+    #[serde(skip)]
+    pub pipeline: crate::graph::Pipeline,
 }
 
 impl Default for Unit {
@@ -116,6 +122,8 @@ impl Default for Unit {
             n_max: default_n_max(),
             n_frac: 0,
             overrides: Overrides::default(),
+            target: Default::default(),
+            pipeline: Default::default(),
         }
     }
 }
@@ -123,13 +131,14 @@ impl Default for Unit {
 impl Unit {
     /// The datapath configuration at width `bits`.
     pub fn config(&self, bits: u32) -> Result<Config, InputError> {
-        Config::build(
+        Ok(Config::build(
             bits,
             self.form,
             self.n_max,
             self.n_frac,
             self.overrides.clone(),
-        )
+        )?
+        .scheduled(self.target, self.pipeline))
     }
 }
 
