@@ -155,23 +155,67 @@ pub struct CheckReport {
     pub passed: bool,
 }
 
+/// Something that evaluates the unit: any `Fn(&Datapath, Input) -> Trace`, or [`Model`],
+/// which evaluates a whole range of codes column by column.
+pub trait Evaluator: Sync {
+    /// The trace of one input.
+    fn trace(&self, dp: &Datapath, input: Input) -> Trace;
+    /// Calls `each` with every c in [lo, hi) and its trace, for one n and coefficient.
+    fn codes(
+        &self,
+        dp: &Datapath,
+        lo: u64,
+        hi: u64,
+        n: u64,
+        coef: u64,
+        each: &mut dyn FnMut(Input, &Trace),
+    ) {
+        for c in lo..hi {
+            let input = Input { c, n, coef };
+            each(input, &self.trace(dp, input));
+        }
+    }
+}
+
+impl<F: Fn(&Datapath, Input) -> Trace + Sync> Evaluator for F {
+    fn trace(&self, dp: &Datapath, input: Input) -> Trace {
+        self(dp, input)
+    }
+}
+
+/// The bit-accurate model as an [`Evaluator`], batch-evaluating ranges of codes.
+pub struct Model;
+
+impl Evaluator for Model {
+    fn trace(&self, dp: &Datapath, input: Input) -> Trace {
+        evaluate(dp, input.c, input.n, input.coef)
+    }
+    fn codes(
+        &self,
+        dp: &Datapath,
+        lo: u64,
+        hi: u64,
+        n: u64,
+        coef: u64,
+        each: &mut dyn FnMut(Input, &Trace),
+    ) {
+        dp.fast
+            .run_codes(lo, hi, n, coef, |c, t| each(Input { c, n, coef }, t));
+    }
+}
+
 /// Checks every c code against exact math for one n and coefficient, with `eval` as the unit.
-pub fn check_codes(
-    dp: &Datapath,
-    n: u64,
-    coef: u64,
-    eval: &(impl Fn(&Datapath, Input) -> Trace + Sync),
-) -> ErrorStats {
+pub fn check_codes(dp: &Datapath, n: u64, coef: u64, eval: &impl Evaluator) -> ErrorStats {
     let codes = 1u64 << dp.config.bits;
     let chunk = 1u64 << 12;
     (0..=codes / chunk)
         .into_par_iter()
         .map(|i| {
             let mut stats = ErrorStats::default();
-            for c in i * chunk..((i + 1) * chunk).min(codes + 1) {
-                let input = Input { c, n, coef };
-                stats.add(dp, input, &eval(dp, input));
-            }
+            let (lo, hi) = (i * chunk, ((i + 1) * chunk).min(codes + 1));
+            eval.codes(dp, lo, hi, n, coef, &mut |input, trace| {
+                stats.add(dp, input, trace)
+            });
             stats
         })
         .reduce(ErrorStats::default, ErrorStats::merge)
@@ -184,10 +228,7 @@ pub fn model_eval(dp: &Datapath, input: Input) -> Trace {
 
 /// Every c code × every integer n in the range, each n with the unit's coefficient loaded;
 /// also checks ρ_q ≤ 1 for every n.
-pub fn check_exhaustive(
-    dp: &Datapath,
-    eval: &(impl Fn(&Datapath, Input) -> Trace + Sync),
-) -> CheckReport {
+pub fn check_exhaustive(dp: &Datapath, eval: &impl Evaluator) -> CheckReport {
     let start = Instant::now();
     let mut errors = ErrorStats::default();
     let mut coefs: Vec<UnitCoefficient> = Vec::new();

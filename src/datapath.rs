@@ -14,8 +14,8 @@
 use crate::error::InputError;
 use crate::graph::{self, DelayModel, Graph, Pipeline, Variant};
 use crate::model::Plan;
-use crate::target::Target;
 use crate::reference::{self, Form};
+use crate::target::Target;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -431,9 +431,14 @@ pub struct Datapath {
     /// Every operation with its stage: the default variant (coefficient and exponent ports),
     /// scheduled for the configuration's target and pipeline.
     pub graph: Graph,
-    /// The graph compiled for the model.
+    /// The graph compiled for the model: every node of [`Datapath::graph`], tiles included
+    /// (the vectors' register columns and `eval`'s stage listing read it).
     #[serde(skip)]
     pub plan: Plan,
+    /// The same datapath with untiled products, compiled: what [`crate::model::evaluate`]
+    /// runs (equal outputs, fewer steps).
+    #[serde(skip)]
+    pub fast: Plan,
     /// Hex SHA-256 prefix of everything above.
     pub hash: String,
 }
@@ -701,10 +706,12 @@ impl Datapath {
             budget,
             graph: Graph::default(),
             plan: Plan::default(),
+            fast: Plan::default(),
             hash: String::new(),
         };
         datapath.graph = datapath.design(Variant::default());
         datapath.plan = Plan::compile(&datapath.graph);
+        datapath.fast = datapath.fast_plan(Variant::default());
         datapath.hash = datapath.compute_hash();
         Ok(datapath)
     }
@@ -726,7 +733,13 @@ impl Datapath {
         let mut dp = self.clone();
         dp.graph = self.design(variant);
         dp.plan = Plan::compile(&dp.graph);
+        dp.fast = self.fast_plan(variant);
         dp
+    }
+
+    fn fast_plan(&self, variant: Variant) -> Plan {
+        let model = DelayModel::of(self.config.target);
+        Plan::compile(&graph::build_untiled(self, variant, &model))
     }
 
     /// Pipeline latency in clock cycles of the default variant.

@@ -7,7 +7,6 @@
 //! the whole sum is formed exactly in 128-bit integers and rounded once.
 
 use crate::datapath::Datapath;
-use crate::model::evaluate;
 use crate::reference;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -54,8 +53,9 @@ fn weight(k: u64, codes: u64) -> u128 {
     }
 }
 
-/// Σ value(k)·weight(k) over every code k ∈ [0, 2^W], exact.
-fn weighted_sum(dp: &Datapath, value: impl Fn(u64) -> u128 + Sync) -> u128 {
+/// Σ value(k)·weight(k) over every code k ∈ [0, 2^W], exact, where value(k) is the model's
+/// output at c = k (batch-evaluated), or its f when `coef` is `None`.
+fn weighted_sum(dp: &Datapath, n: u64, coef: Option<u64>) -> u128 {
     let codes = 1u64 << dp.config.bits;
     let chunks = codes / CHUNK + 1;
     (0..chunks)
@@ -63,9 +63,20 @@ fn weighted_sum(dp: &Datapath, value: impl Fn(u64) -> u128 + Sync) -> u128 {
         .map(|chunk| {
             let start = chunk * CHUNK;
             let end = (start + CHUNK).min(codes + 1);
-            (start..end)
-                .map(|k| value(k) * weight(k, codes))
-                .sum::<u128>()
+            let mut sum = 0u128;
+            match coef {
+                Some(coef) => {
+                    let mut outs = Vec::with_capacity((end - start) as usize);
+                    dp.fast.output_codes(start, end, n, coef, &mut outs);
+                    for (k, v) in (start..end).zip(outs) {
+                        sum += v * weight(k, codes);
+                    }
+                }
+                None => dp
+                    .fast
+                    .run_codes(start, end, n, 0, |k, t| sum += t.f * weight(k, codes)),
+            }
+            sum
         })
         .sum()
 }
@@ -78,13 +89,13 @@ fn to_reflectance(dp: &Datapath, sum: u128, frac: u32) -> f64 {
 
 /// ρ_q(n) for the unit with coefficient code `coef` loaded (`n` as a raw code).
 pub fn rho_q(dp: &Datapath, n: u64, coef: u64) -> f64 {
-    let sum = weighted_sum(dp, |k| evaluate(dp, k, n, coef).out);
+    let sum = weighted_sum(dp, n, Some(coef));
     to_reflectance(dp, sum, dp.out.frac_bits)
 }
 
 /// ρ of the unnormalized model (f before the coefficient), used to start the search.
 fn rho_of_f(dp: &Datapath, n: u64) -> f64 {
-    let sum = weighted_sum(dp, |k| evaluate(dp, k, n, 0).f);
+    let sum = weighted_sum(dp, n, None);
     to_reflectance(dp, sum, dp.f.frac_bits)
 }
 

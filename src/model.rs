@@ -201,11 +201,7 @@ impl Plan {
                 }
                 &Op::LeadingZeros(x) => {
                     plan.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
-                    Some(Step::LeadingZeros(
-                    x,
-                    f(x).frac_bits,
-                    f(x).int_bits,
-                    ))
+                    Some(Step::LeadingZeros(x, f(x).frac_bits, f(x).int_bits))
                 }
                 &Op::ShlBy { x, amount, .. } => Some(Step::ShlBy(x, amount, m)),
                 Op::Table { index, entries } => {
@@ -231,6 +227,7 @@ impl Plan {
     /// Evaluates every node into `values` (one slot per node) from raw inputs.
     #[inline]
     pub fn run(&self, values: &mut [u128], c: u64, n: u64, coef: u64) {
+        assert!(values.len() >= self.slots, "a slot per node");
         for &(slot, port) in &self.inputs {
             values[slot] = match port {
                 Port::C => c,
@@ -238,20 +235,25 @@ impl Plan {
                 Port::Coef => coef,
             } as u128;
         }
+        // SAFETY: `compile` takes every slot from a node id of the graph, and every node id
+        // is below `self.slots`, which `values` covers (asserted above).
+        let get = |values: &[u128], i: usize| unsafe { *values.get_unchecked(i) };
         for (dst, step) in &self.steps {
             let v = match *step {
                 Step::Const(v) => v,
-                Step::Mul64(a, b, m) => ((values[a] as u64).wrapping_mul(values[b] as u64)) as u128 & m,
-                Step::Mul(a, b, m) => values[a].wrapping_mul(values[b]) & m,
-                Step::Add(a, b, m) => (values[a] + values[b]) & m,
-                Step::Sub(a, b, m) => values[a].wrapping_sub(values[b]) & m,
-                Step::Shl(x, k, m) => (values[x] << k) & m,
-                Step::Xor(x, v, m) => (values[x] ^ v) & m,
-                Step::Shr(x, k, m) => (values[x] >> k) & m,
-                Step::RoundNearest(x, k, m) => ((values[x] + (1u128 << (k - 1))) >> k) & m,
-                Step::Saturate(x, max) => values[x].min(max),
+                Step::Mul64(a, b, m) => {
+                    ((get(values, a) as u64).wrapping_mul(get(values, b) as u64)) as u128 & m
+                }
+                Step::Mul(a, b, m) => get(values, a).wrapping_mul(get(values, b)) & m,
+                Step::Add(a, b, m) => (get(values, a) + get(values, b)) & m,
+                Step::Sub(a, b, m) => get(values, a).wrapping_sub(get(values, b)) & m,
+                Step::Shl(x, k, m) => (get(values, x) << k) & m,
+                Step::Xor(x, v, m) => (get(values, x) ^ v) & m,
+                Step::Shr(x, k, m) => (get(values, x) >> k) & m,
+                Step::RoundNearest(x, k, m) => ((get(values, x) + (1u128 << (k - 1))) >> k) & m,
+                Step::Saturate(x, max) => get(values, x).min(max),
                 Step::LeadingZeros(x, frac, int_bits) => {
-                    let int = values[x] >> frac;
+                    let int = get(values, x) >> frac;
                     let lz = if int == 0 {
                         int_bits
                     } else {
@@ -259,10 +261,132 @@ impl Plan {
                     };
                     lz.min(int_bits.saturating_sub(1)) as u128
                 }
-                Step::ShlBy(x, amount, m) => (values[x] << values[amount]) & m,
-                Step::Table(index, table) => self.tables[table][values[index] as usize] as u128,
+                Step::ShlBy(x, amount, m) => (get(values, x) << get(values, amount)) & m,
+                Step::Table(index, table) => {
+                    self.tables[table][get(values, index) as usize] as u128
+                }
             };
-            values[*dst] = v;
+            // SAFETY: as above.
+            unsafe { *values.get_unchecked_mut(*dst) = v };
+        }
+    }
+
+    /// Evaluates the codes c ∈ [lo, hi) for one n and coefficient, column by column: each
+    /// step runs over the whole batch, so its dispatch is paid once per batch. Calls `each`
+    /// with every c and its slot values' named signals in order.
+    pub fn run_codes(
+        &self,
+        lo: u64,
+        hi: u64,
+        n: u64,
+        coef: u64,
+        mut each: impl FnMut(u64, &Trace),
+    ) {
+        const BATCH: usize = 256;
+        let mut cols = vec![0u128; self.slots * BATCH];
+        let mut start = lo;
+        while start < hi {
+            let len = ((hi - start) as usize).min(BATCH);
+            self.run_columns(&mut cols, BATCH, len, start, n, coef);
+            let mut values = vec![0u128; self.slots];
+            for i in 0..len {
+                for &(_, slot) in &self.tags {
+                    values[slot] = cols[slot * BATCH + i];
+                }
+                if let Some((x, _)) = self.saturate {
+                    values[x] = cols[x * BATCH + i];
+                }
+                if let Some((x, _)) = self.exponent {
+                    values[x] = cols[x * BATCH + i];
+                }
+                each(start + i as u64, &self.trace(&values));
+            }
+            start += len as u64;
+        }
+    }
+
+    /// The output codes of c ∈ [lo, hi) for one n and coefficient (see [`Plan::run_codes`]).
+    pub fn output_codes(&self, lo: u64, hi: u64, n: u64, coef: u64, out: &mut Vec<u128>) {
+        const BATCH: usize = 256;
+        let mut cols = vec![0u128; self.slots * BATCH];
+        let mut start = lo;
+        while start < hi {
+            let len = ((hi - start) as usize).min(BATCH);
+            self.run_columns(&mut cols, BATCH, len, start, n, coef);
+            out.extend_from_slice(&cols[self.output * BATCH..self.output * BATCH + len]);
+            start += len as u64;
+        }
+    }
+
+    /// Column-wise evaluation: slot s of item i lives at `cols[s * stride + i]`; c runs from
+    /// `c0` over `len` items.
+    fn run_columns(
+        &self,
+        cols: &mut [u128],
+        stride: usize,
+        len: usize,
+        c0: u64,
+        n: u64,
+        coef: u64,
+    ) {
+        for &(slot, port) in &self.inputs {
+            let col = &mut cols[slot * stride..slot * stride + len];
+            for (i, v) in col.iter_mut().enumerate() {
+                *v = match port {
+                    Port::C => (c0 + i as u64) as u128,
+                    Port::N => n as u128,
+                    Port::Coef => coef as u128,
+                };
+            }
+        }
+        for (dst, step) in &self.steps {
+            // The destination column is written from source columns that precede it in
+            // topological order, so they never alias it.
+            let (before, rest) = cols.split_at_mut(dst * stride);
+            let out = &mut rest[..len];
+            let col = |i: usize| &before[i * stride..i * stride + len];
+            macro_rules! map1 {
+                ($x:expr, |$v:ident| $e:expr) => {
+                    for (o, &$v) in out.iter_mut().zip(col($x)) {
+                        *o = $e;
+                    }
+                };
+            }
+            macro_rules! map2 {
+                ($a:expr, $b:expr, |$x:ident, $y:ident| $e:expr) => {
+                    for ((o, &$x), &$y) in out.iter_mut().zip(col($a)).zip(col($b)) {
+                        *o = $e;
+                    }
+                };
+            }
+            match *step {
+                Step::Const(v) => out.fill(v),
+                Step::Mul64(a, b, m) => {
+                    map2!(a, b, |x, y| ((x as u64).wrapping_mul(y as u64)) as u128 & m)
+                }
+                Step::Mul(a, b, m) => map2!(a, b, |x, y| x.wrapping_mul(y) & m),
+                Step::Add(a, b, m) => map2!(a, b, |x, y| (x + y) & m),
+                Step::Sub(a, b, m) => map2!(a, b, |x, y| x.wrapping_sub(y) & m),
+                Step::Shl(x, k, m) => map1!(x, |v| (v << k) & m),
+                Step::Xor(x, c, m) => map1!(x, |v| (v ^ c) & m),
+                Step::Shr(x, k, m) => map1!(x, |v| (v >> k) & m),
+                Step::RoundNearest(x, k, m) => map1!(x, |v| ((v + (1u128 << (k - 1))) >> k) & m),
+                Step::Saturate(x, max) => map1!(x, |v| v.min(max)),
+                Step::LeadingZeros(x, frac, int_bits) => map1!(x, |v| {
+                    let int = v >> frac;
+                    let lz = if int == 0 {
+                        int_bits
+                    } else {
+                        int_bits - (128 - int.leading_zeros())
+                    };
+                    lz.min(int_bits.saturating_sub(1)) as u128
+                }),
+                Step::ShlBy(x, amount, m) => map2!(x, amount, |v, k| (v << k) & m),
+                Step::Table(index, table) => {
+                    let t = &self.tables[table];
+                    map1!(index, |v| t[v as usize] as u128)
+                }
+            }
         }
     }
 
@@ -297,8 +421,22 @@ impl Plan {
     }
 }
 
-thread_local! {
-    static SCRATCH: std::cell::RefCell<Vec<u128>> = const { std::cell::RefCell::new(Vec::new()) };
+/// Slots a plan may have for the stack-held evaluation of [`evaluate_plan`]; larger plans
+/// use the heap.
+const STACK_SLOTS: usize = 96;
+
+/// Evaluates a compiled plan on raw inputs.
+#[inline]
+pub fn evaluate_plan(plan: &Plan, c: u64, n: u64, coef: u64) -> Trace {
+    if plan.slots <= STACK_SLOTS {
+        let mut values = [0u128; STACK_SLOTS];
+        plan.run(&mut values, c, n, coef);
+        plan.trace(&values)
+    } else {
+        let mut values = vec![0u128; plan.slots];
+        plan.run(&mut values, c, n, coef);
+        plan.trace(&values)
+    }
 }
 
 /// The nodes whose result, at its natural width, does not fit the node's format on these
@@ -317,19 +455,6 @@ pub fn overflows(graph: &Graph, natural: &Plan, c: u64, n: u64, coef: u64) -> Ve
         .collect()
 }
 
-/// Evaluates a compiled plan on raw inputs with a per-thread scratch vector.
-#[inline]
-pub fn evaluate_plan(plan: &Plan, c: u64, n: u64, coef: u64) -> Trace {
-    SCRATCH.with(|cell| {
-        let mut values = cell.borrow_mut();
-        if values.len() < plan.slots {
-            values.resize(plan.slots, 0);
-        }
-        plan.run(&mut values, c, n, coef);
-        plan.trace(&values)
-    })
-}
-
 /// Every node's value on raw inputs (for the per-register checks of the co-simulation).
 pub fn evaluate_nodes(plan: &Plan, c: u64, n: u64, coef: u64) -> Vec<u128> {
     let mut values = vec![0u128; plan.slots];
@@ -342,7 +467,7 @@ pub fn evaluate_nodes(plan: &Plan, c: u64, n: u64, coef: u64) -> Vec<u128> {
 /// generator check that before calling.
 #[inline]
 pub fn evaluate(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
-    evaluate_plan(&dp.plan, c, n, coef)
+    evaluate_plan(&dp.fast, c, n, coef)
 }
 
 #[cfg(test)]

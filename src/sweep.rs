@@ -446,7 +446,7 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
                 energy::unit_coefficient(dp, n as u64).unit.raw
             };
             let per = [
-                check_codes(dp, n as u64, coef, &model_eval),
+                check_codes(dp, n as u64, coef, &contract::Model),
                 check_codes(dp, n as u64, coef, &divide),
                 check_codes(dp, n as u64, coef, &square),
                 check_codes(dp, n as u64, coef, &long),

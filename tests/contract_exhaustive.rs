@@ -8,7 +8,7 @@ use schlick_rtl::reference::Form;
 
 fn exhaustive(bits: u32, form: Form) -> CheckReport {
     let dp = Datapath::new(&Config::new(bits, form).unwrap()).unwrap();
-    let report = contract::check_exhaustive(&dp, &contract::model_eval);
+    let report = contract::check_exhaustive(&dp, &contract::Model);
     assert_eq!(report.errors.inputs, ((1u64 << bits) + 1) * 1023);
     assert_eq!(
         report.errors.failures, 0,

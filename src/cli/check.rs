@@ -42,7 +42,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             )
             .into());
         }
-        contract::check_exhaustive(&dp, &contract::model_eval)
+        contract::check_exhaustive(&dp, &contract::Model)
     } else {
         let k = args.random.unwrap_or_else(|| {
             if !args.json {

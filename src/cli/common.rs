@@ -1,10 +1,10 @@
 //! Arguments shared by the subcommands, and parsing of values with their legal ranges.
 
-use crate::graph::Pipeline;
-use crate::target::Target;
 use crate::datapath::{Config, Datapath, MAX_N, Overrides};
 use crate::error::InputError;
+use crate::graph::Pipeline;
 use crate::reference::Form;
+use crate::target::Target;
 use clap::Args;
 
 /// The configuration flags every subcommand that builds a datapath shares, besides the

@@ -263,6 +263,7 @@ pub struct Builder<'a> {
     nodes: Vec<Node>,
     model: &'a DelayModel,
     budget: f64,
+    tiles: bool,
 }
 
 impl Builder<'_> {
@@ -323,7 +324,14 @@ impl Builder<'_> {
         self.push(name, Op::Add(a, b), format, note)
     }
 
-    fn round(&mut self, name: &str, x: NodeId, mode: RoundMode, format: Format, note: &str) -> NodeId {
+    fn round(
+        &mut self,
+        name: &str,
+        x: NodeId,
+        mode: RoundMode,
+        format: Format,
+        note: &str,
+    ) -> NodeId {
         if self.format(x) == format {
             return x;
         }
@@ -336,7 +344,7 @@ impl Builder<'_> {
     fn mul(&mut self, name: &str, a: NodeId, b: NodeId, format: Format, note: &str) -> NodeId {
         let (wa, wb) = (self.format(a).width(), self.format(b).width());
         let (ta, tb) = self.model.tile(wa, wb, self.budget);
-        if ta >= wa && tb >= wb {
+        if !self.tiles || (ta >= wa && tb >= wb) {
             return self.push(name, Op::Mul(a, b), format, note);
         }
         let pieces = |this: &mut Self, x: NodeId, width: u32, tile: u32, tag: &str| {
@@ -366,7 +374,10 @@ impl Builder<'_> {
                 let w = self.format(pa).width() + self.format(pb).width();
                 let tile = format!("{}_t", self.nodes[pa].name);
                 let id = self.push(
-                    &format!("{tile}{}", self.nodes[pb].name.rsplit('_').next().unwrap_or("")),
+                    &format!(
+                        "{tile}{}",
+                        self.nodes[pb].name.rsplit('_').next().unwrap_or("")
+                    ),
                     Op::Mul(pa, pb),
                     Format::new(w, 0),
                     "partial product (one tile)",
@@ -415,11 +426,29 @@ impl Builder<'_> {
 /// Builds the graph of a datapath for one variant, with products tiled and stages cut by
 /// `model` under `pipeline`.
 pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipeline) -> Graph {
+    build_with(dp, variant, model, pipeline, true)
+}
+
+/// The same graph with every product in one piece: the tiles of [`build`] sum to exactly
+/// these products (their raw codes are equal by construction, and the co-simulation checks
+/// every tile register), so the model evaluates this smaller graph for speed.
+pub fn build_untiled(dp: &Datapath, variant: Variant, model: &DelayModel) -> Graph {
+    build_with(dp, variant, model, Pipeline::Min, false)
+}
+
+fn build_with(
+    dp: &Datapath,
+    variant: Variant,
+    model: &DelayModel,
+    pipeline: Pipeline,
+    tiles: bool,
+) -> Graph {
     let w = dp.config.bits;
     let mut b = Builder {
         nodes: Vec::new(),
         model,
         budget: model.budget(w, pipeline),
+        tiles,
     };
     let c = b.push("c", Op::Input(Port::C), dp.c, "input c");
     let n = match variant.constant_n {
@@ -435,12 +464,21 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
     b.tag(u, Signal::U);
 
     // a = n·u rounded to nearest at G fraction bits.
-    let nu_format = Format::new(dp.n.int_bits + dp.u.int_bits, dp.n.frac_bits + dp.u.frac_bits);
+    let nu_format = Format::new(
+        dp.n.int_bits + dp.u.int_bits,
+        dp.n.frac_bits + dp.u.frac_bits,
+    );
     let nu = match variant.constant_n {
         None => b.mul("nu", n, u, nu_format, "n*u, exact"),
         Some(raw) => shift_add(&mut b, raw, u, nu_format),
     };
-    let a = b.round("a", nu, RoundMode::Nearest, dp.a, "a = n*u rounded to nearest");
+    let a = b.round(
+        "a",
+        nu,
+        RoundMode::Nearest,
+        dp.a,
+        "a = n*u rounded to nearest",
+    );
     b.tag(a, Signal::A);
 
     // b = a + c + (c >> 2): c + c/4 = 5c at W + 2 fraction bits, one adder.
@@ -461,7 +499,13 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
     let d = match dp.config.form {
         Form::Integral => {
             let b4 = b.shl(bv, 2);
-            b.add("d", b4, bv, dp.d, "d = b + (b >> 2) = 5b at 2 more fraction bits")
+            b.add(
+                "d",
+                b4,
+                bv,
+                dp.d,
+                "d = b + (b >> 2) = 5b at 2 more fraction bits",
+            )
         }
         Form::Printed => {
             let b_al = b.shl(bv, dp.d.frac_bits - dp.b.frac_bits);
@@ -474,7 +518,12 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
     // Normalize: lz = max_exponent − e leading zeros (e = floor(log2 d), which the model's
     // trace reports); m = d·2^−e = d << lz, truncated.
     let e_format = Format::new(dp.e_bits, 0);
-    let lz = b.push("lz", Op::LeadingZeros(d), e_format, "leading zeros of d's integer part: max_exponent - e");
+    let lz = b.push(
+        "lz",
+        Op::LeadingZeros(d),
+        e_format,
+        "leading zeros of d's integer part: max_exponent - e",
+    );
     let norm = b.push(
         "norm",
         Op::ShlBy {
@@ -485,7 +534,13 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
         Format::new(1, dp.d.width() - 1),
         "d << lz: the leading one at the top bit",
     );
-    let m = b.round("m", norm, RoundMode::Truncate, dp.m, "m = d * 2^-e, truncated");
+    let m = b.round(
+        "m",
+        norm,
+        RoundMode::Truncate,
+        dp.m,
+        "m = d * 2^-e, truncated",
+    );
     b.tag(m, Signal::M);
 
     // The table seed y0 ≈ 1/m, indexed by m's top fraction bits.
@@ -519,18 +574,41 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
             Format::new(2, p + yf.frac_bits),
             &format!("m*{prev}, exact"),
         );
-        let q = b.round(&format!("q{k}"), mq, RoundMode::Truncate, dp.q, &format!("q{k} = m*{prev}, truncated"));
+        let q = b.round(
+            &format!("q{k}"),
+            mq,
+            RoundMode::Truncate,
+            dp.q,
+            &format!("q{k} = m*{prev}, truncated"),
+        );
         b.tag(q, Signal::Q(k as u8));
         let prod_format = Format::new(yf.int_bits + 2, yf.frac_bits + p);
         let prod = match dp.newton_offset_bits[k as usize - 1] {
             Some(bits) => newton_offset_update(&mut b, k, y, q, p, bits, prod_format),
             None => {
                 let two = b.konst(&format!("two{k}"), 2u128 << p, Format::new(2, p));
-                let tmq = b.push(&format!("two_minus_q{k}"), Op::Sub(two, q), Format::new(2, p), &format!("2 - q{k}"));
-                b.mul(&format!("yq{k}"), y, tmq, prod_format, &format!("{prev}*(2 - q{k}), exact"))
+                let tmq = b.push(
+                    &format!("two_minus_q{k}"),
+                    Op::Sub(two, q),
+                    Format::new(2, p),
+                    &format!("2 - q{k}"),
+                );
+                b.mul(
+                    &format!("yq{k}"),
+                    y,
+                    tmq,
+                    prod_format,
+                    &format!("{prev}*(2 - q{k}), exact"),
+                )
             }
         };
-        y = b.round(&format!("y{k}"), prod, RoundMode::Truncate, dp.y, &format!("y{k} = {prev}*(2 - q{k}), truncated"));
+        y = b.round(
+            &format!("y{k}"),
+            prod,
+            RoundMode::Truncate,
+            dp.y,
+            &format!("y{k} = {prev}*(2 - q{k}), truncated"),
+        );
         b.tag(y, Signal::Y(k as u8));
     }
 
@@ -552,10 +630,19 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
         "sr",
         s,
         r,
-        Format::new(dp.s.int_bits + dp.r.int_bits, dp.s.frac_bits + dp.r.frac_bits),
+        Format::new(
+            dp.s.int_bits + dp.r.int_bits,
+            dp.s.frac_bits + dp.r.frac_bits,
+        ),
         "s*r, exact",
     );
-    let f = b.round("f", sr, RoundMode::Nearest, dp.f, "f = s*r rounded to nearest");
+    let f = b.round(
+        "f",
+        sr,
+        RoundMode::Nearest,
+        dp.f,
+        "f = s*r rounded to nearest",
+    );
     b.tag(f, Signal::F);
 
     // out = coef·f rounded to nearest, then saturated at the format's maximum.
@@ -570,7 +657,10 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
                 "cf",
                 coef,
                 f,
-                Format::new(dp.coef.int_bits + dp.f.int_bits, dp.coef.frac_bits + dp.f.frac_bits),
+                Format::new(
+                    dp.coef.int_bits + dp.f.int_bits,
+                    dp.coef.frac_bits + dp.f.frac_bits,
+                ),
                 "coef*f, exact",
             )
         }
@@ -592,9 +682,20 @@ pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipe
             Format::new(kept_int, to),
             "rounded to nearest, every integer bit kept",
         );
-        b.push("out", Op::Saturate(rounded), dp.out, "saturate at the format's maximum, never wrap")
+        b.push(
+            "out",
+            Op::Saturate(rounded),
+            dp.out,
+            "saturate at the format's maximum, never wrap",
+        )
     } else {
-        b.round("out", full, RoundMode::Nearest, dp.out, "out, rounded (cannot exceed its format)")
+        b.round(
+            "out",
+            full,
+            RoundMode::Nearest,
+            dp.out,
+            "out, rounded (cannot exceed its format)",
+        )
     };
     b.tag(out, Signal::Out);
 
@@ -632,7 +733,13 @@ fn shift_add(b: &mut Builder, n: u64, u: NodeId, format: Format) -> NodeId {
             .map(|pair| match *pair {
                 [x, y] => {
                     let w = (b.format(x).width().max(b.format(y).width()) + 1).min(format.width());
-                    b.add(&format!("nu_sum{round}"), x, y, Format::new(w, 0), "shift-and-add term")
+                    b.add(
+                        &format!("nu_sum{round}"),
+                        x,
+                        y,
+                        Format::new(w, 0),
+                        "shift-and-add term",
+                    )
                 }
                 [x] => x,
                 _ => unreachable!(),
@@ -640,7 +747,12 @@ fn shift_add(b: &mut Builder, n: u64, u: NodeId, format: Format) -> NodeId {
             .collect();
         round += 1;
     }
-    b.push("nu", Op::Slice(level[0], 0), format, &format!("n*u for constant n = {n} by shift-and-add"))
+    b.push(
+        "nu",
+        Op::Slice(level[0], 0),
+        format,
+        &format!("n*u for constant n = {n} by shift-and-add"),
+    )
 }
 
 /// y·(2 − q) exactly, as y·(1 − 2^(j−p)) + y·o with the narrow offset o = 1 − q + 2^(j−p)
@@ -680,9 +792,32 @@ fn newton_offset_update(
         raw,
         &format!("{prev}*(1 - 2^-{})", p - j),
     );
-    let base = b.add(&format!("base{k}"), base_hi, y, raw, &format!("{prev}*(1 - 2^-{} + 2^-{p})", p - j));
+    let base = b.add(
+        &format!("base{k}"),
+        base_hi,
+        y,
+        raw,
+        &format!("{prev}*(1 - 2^-{} + 2^-{p})", p - j),
+    );
     let corr_format = Format::new(b.format(y).width() + bits, 0);
-    let corr = b.mul(&format!("corr{k}"), y, flipped, corr_format, &format!("{prev}*(o - 2^-{p})"));
-    let sum = b.add(&format!("yq{k}_raw"), base, corr, raw, &format!("{prev}*(2 - q{k}), exact"));
-    b.push(&format!("yq{k}"), Op::Slice(sum, 0), format, "the raw product in its format")
+    let corr = b.mul(
+        &format!("corr{k}"),
+        y,
+        flipped,
+        corr_format,
+        &format!("{prev}*(o - 2^-{p})"),
+    );
+    let sum = b.add(
+        &format!("yq{k}_raw"),
+        base,
+        corr,
+        raw,
+        &format!("{prev}*(2 - q{k}), exact"),
+    );
+    b.push(
+        &format!("yq{k}"),
+        Op::Slice(sum, 0),
+        format,
+        "the raw product in its format",
+    )
 }

@@ -386,7 +386,11 @@ pub fn schedule(graph: &Graph, model: &DelayModel, pipeline: Pipeline) -> Schedu
     Schedule {
         stage,
         arrival_ps: arrival.iter().map(|&t| ps(t)).collect(),
-        budget_ps: if budget.is_finite() { ps(budget) } else { u32::MAX },
+        budget_ps: if budget.is_finite() {
+            ps(budget)
+        } else {
+            u32::MAX
+        },
         latency,
         target: Some(model.target),
         pipeline,

@@ -73,7 +73,6 @@ pub(crate) struct Reg {
 #[derive(Clone, Debug)]
 pub(crate) struct StageView {
     pub(crate) index: u32,
-    pub(crate) name: String,
     pub(crate) computes: String,
     pub(crate) formats: String,
     pub(crate) ops: Vec<OpLine>,
@@ -108,7 +107,15 @@ pub fn register_name(graph: &Graph, id: NodeId, level: u32) -> String {
 
 /// Names of the top module's ports, which no wire may take.
 const PORTS: [&str; 9] = [
-    "clk", "rst", "ce", "in_valid", "c_in", "n_in", "coef_in", "out_valid", "out",
+    "clk",
+    "rst",
+    "ce",
+    "in_valid",
+    "c_in",
+    "n_in",
+    "coef_in",
+    "out_valid",
+    "out",
 ];
 
 /// The wire holding node `id`'s value in its own stage: its name, or `<name>_next` where the
@@ -219,7 +226,6 @@ pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<String>, Vec<S
             .collect();
         views.push(StageView {
             index: s,
-            name: format!("stage{s}"),
             computes: if computes.is_empty() {
                 "partial results".into()
             } else {
@@ -472,7 +478,13 @@ pub fn input_ports(graph: &Graph) -> Vec<(String, Port, u32)> {
     graph
         .ports()
         .into_iter()
-        .map(|(id, p)| (format!("{}_in", p.name()), p, graph.nodes[id].format.width()))
+        .map(|(id, p)| {
+            (
+                format!("{}_in", p.name()),
+                p,
+                graph.nodes[id].format.width(),
+            )
+        })
         .collect()
 }
 

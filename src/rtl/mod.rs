@@ -18,8 +18,8 @@ pub mod emit;
 
 use crate::datapath::{Datapath, Format};
 use crate::graph::{CoefSource, Graph, NodeId, Variant};
-use emit::{Line, Net, StageView, lit, range};
 use askama::Template;
+use emit::{Line, StageView, lit, range};
 use serde_json::json;
 
 /// How the per-material coefficient enters the unit.
@@ -248,7 +248,6 @@ struct RomTemplate<'a> {
     entry_format: String,
 }
 
-
 /// The header comment: full configuration, hash, options, schedule, stage formats.
 fn header_lines(dp: &Datapath, graph: &Graph, options: &RtlOptions, what: &str) -> Vec<String> {
     let cfg = &dp.config;
@@ -280,7 +279,10 @@ fn header_lines(dp: &Datapath, graph: &Graph, options: &RtlOptions, what: &str) 
             cfg.target.name(),
             schedule
                 .budget()
-                .map_or("any delay".to_string(), |b| format!("{b:.1} {}", delay_unit(cfg.target))),
+                .map_or("any delay".to_string(), |b| format!(
+                    "{b:.1} {}",
+                    delay_unit(cfg.target)
+                )),
             schedule.critical(),
             dp.table.len(),
             dp.y0.notation(),
@@ -302,7 +304,13 @@ fn header_lines(dp: &Datapath, graph: &Graph, options: &RtlOptions, what: &str) 
             .iter()
             .enumerate()
             .filter(|&(id, _)| levels[id].start == s && !levels[id].is_empty())
-            .map(|(id, n)| format!("{} {}", emit::register_name(graph, id, s), n.format.notation()))
+            .map(|(id, n)| {
+                format!(
+                    "{} {}",
+                    emit::register_name(graph, id, s),
+                    n.format.notation()
+                )
+            })
             .collect();
         lines.push(format!("stage {s:>2}: {}", regs.join(", ")));
     }
@@ -480,7 +488,6 @@ pub fn input_ports(options: &RtlOptions) -> Vec<(&'static str, &'static str)> {
     }
     ports
 }
-
 
 /// The fields of the AXI4-Stream input word, packed from bit 0 in port order:
 /// (port, width, lsb).
