@@ -155,7 +155,7 @@ pub fn header(dp: &Datapath, count: usize) -> String {
         .map(|c| format!("{}:{}", c.name, c.format.notation()))
         .collect();
     format!(
-        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} target={} pipeline={} latency={} count={} columns={}",
+        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} target={} pipeline={} variant={} latency={} count={} columns={}",
         dp.hash,
         cfg.bits,
         cfg.form.name(),
@@ -165,6 +165,7 @@ pub fn header(dp: &Datapath, count: usize) -> String {
         ov,
         cfg.target.name(),
         cfg.pipeline.token(),
+        dp.graph.variant.token(),
         dp.latency(),
         count,
         cols.join(",")
@@ -310,6 +311,8 @@ pub struct Header {
     pub hash: String,
     /// The configuration (bits, form, n range, overrides).
     pub config: Config,
+    /// The design variant (constant exponent or coefficient) the registers are of.
+    pub variant: crate::graph::Variant,
     /// The pipeline latency the file claims.
     pub latency: u32,
     /// How many vector lines follow.
@@ -373,6 +376,11 @@ impl Header {
                     Err(_) => Default::default(),
                 },
             },
+            variant: match get("variant") {
+                Ok(v) => crate::graph::Variant::from_token(v)
+                    .ok_or_else(|| format!("header variant={v} is not n=…,coef=…"))?,
+                Err(_) => Default::default(),
+            },
             latency: small("latency")?,
             count: usize::try_from(num("count")?).map_err(|_| "header count= is too large")?,
             columns: get("columns")?.split(',').map(str::to_string).collect(),
@@ -397,12 +405,14 @@ pub fn check_file(path: &Path) -> Result<(Header, Datapath), InputError> {
         .read_line(&mut first)
         .map_err(|e| bad(format!("cannot be read ({e})")))?;
     let header = Header::parse(first.trim_end_matches(['\n', '\r'])).map_err(bad)?;
-    let dp = Datapath::new(&header.config).map_err(|e| {
-        bad(format!(
-            "its header names an invalid configuration ({} = {}: legal {})",
-            e.field, e.value, e.legal
-        ))
-    })?;
+    let dp = Datapath::new(&header.config)
+        .map_err(|e| {
+            bad(format!(
+                "its header names an invalid configuration ({} = {}: legal {})",
+                e.field, e.value, e.legal
+            ))
+        })?
+        .specialize(header.variant);
     if dp.hash != header.hash {
         return Err(bad(format!(
             "header hash={} but its configuration derives hash={}",

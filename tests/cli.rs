@@ -106,26 +106,19 @@ fn eval_reports_every_stage_and_a_faithful_output() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v["error_ulps"].as_f64().unwrap() <= 1.0);
-    let registers: Vec<&str> = v["stages"]
+    let signals: Vec<&str> = v["stages"]
         .as_array()
         .unwrap()
         .iter()
         .map(|s| s["signal"].as_str().unwrap())
         .collect();
-    // Every named quantity of the datapath is reported at the register that first holds it.
-    let latency = v["latency"].as_u64().unwrap();
-    for name in ["s", "u", "a", "b", "d", "m", "y0", "r", "f"] {
-        assert!(
-            registers
-                .iter()
-                .any(|r| r.split_once('_').is_some_and(|(_, n)| n == name)),
-            "{name} missing from {registers:?}"
-        );
+    // Every named quantity of the datapath, in pipeline order; the output is registered last.
+    for name in ["s", "u", "a", "b", "d", "m", "y0", "r", "f", "out"] {
+        assert!(signals.contains(&name), "{name} missing from {signals:?}");
     }
-    assert_eq!(
-        registers.last().copied(),
-        Some(format!("p{latency}_out").as_str())
-    );
+    let latency = v["latency"].as_u64().unwrap();
+    let last = v["stages"].as_array().unwrap().last().unwrap();
+    assert_eq!(last["register"], format!("p{latency}_out"));
     assert_eq!(v["coef_kind"], "unit");
 }
 

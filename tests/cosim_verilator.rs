@@ -8,7 +8,7 @@ use schlick_rtl::contract::{self, Input};
 use schlick_rtl::cosim::{self, CosimOptions, CosimReport, Simulator};
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::reference::Form;
-use schlick_rtl::rtl::{CoefMode, RtlOptions};
+use schlick_rtl::rtl::{self, CoefMode, RtlOptions};
 use schlick_rtl::vectors::{self, Selection};
 use std::path::PathBuf;
 
@@ -232,11 +232,15 @@ fn a_corrupted_vector_makes_the_run_fail_and_names_the_stage() {
     vectors::write_file(&d, &inputs, &path).unwrap();
     let cols = vectors::columns(&d);
     let index = 321;
-    for (col_name, sim) in [
-        ("newton1_mul_q1", Simulator::Verilator),
-        ("output_out", Simulator::Verilator),
-        ("scale_a", Simulator::Icarus),
-    ] {
+    // Three registers of the schedule: an early one, one in the middle, the output.
+    let regs = rtl::registers(&d.graph);
+    let picks = [
+        (regs[1].0.clone(), Simulator::Verilator),
+        (regs[regs.len() - 1].0.clone(), Simulator::Verilator),
+        (regs[regs.len() / 2].0.clone(), Simulator::Icarus),
+    ];
+    for (col_name, sim) in &picks {
+        let (col_name, sim) = (col_name.as_str(), *sim);
         let p = dir.path().join(format!("bad-{col_name}.txt"));
         std::fs::copy(&path, &p).unwrap();
         let column = cols.iter().position(|c| c.name == col_name).unwrap();
@@ -277,7 +281,10 @@ fn trace_dumps_the_failing_window() {
     assert!(!report.ok());
     let text = std::fs::read_to_string(&vcd).unwrap();
     assert!(
-        text.contains("$enddefinitions") && text.contains("shift_add_d_d"),
+        text.contains("$enddefinitions")
+            && rtl::registers(&d.graph)
+                .iter()
+                .any(|r| d.graph.nodes[r.1].name == "d" && text.contains(&r.0)),
         "a VCD of the design"
     );
 }

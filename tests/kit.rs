@@ -223,16 +223,27 @@ fn cosim_of_an_edited_copy_with_trace_and_junit() {
     let top = dir.join("schlick_unit.v");
     let text = std::fs::read_to_string(&top).unwrap();
     let msb = out_width(&dir) - 1;
+    // The registers the two output assignments read (`p<latency>_valid`, `p<latency>_out`).
+    let source = |port: &str| {
+        text.lines()
+            .find_map(|l| l.trim().strip_prefix(&format!("assign {port} = ")))
+            .and_then(|r| r.strip_suffix(';'))
+            .unwrap_or_else(|| panic!("an assignment to {port}"))
+            .to_string()
+    };
+    let (valid, out) = (source("out_valid"), source("out"));
     let edited = text
         .replace(
-            "    assign out_valid = output_valid;",
-            "    reg late_valid;\n    always @(posedge clk) if (rst) late_valid <= 1'b0; \
-             else if (ce) late_valid <= output_valid;\n    assign out_valid = late_valid;",
+            &format!("    assign out_valid = {valid};"),
+            &format!(
+                "    reg late_valid;\n    always @(posedge clk) if (rst) late_valid <= 1'b0; \
+                 else if (ce) late_valid <= {valid};\n    assign out_valid = late_valid;"
+            ),
         )
         .replace(
-            "    assign out = output_out;",
+            &format!("    assign out = {out};"),
             &format!(
-                "    reg [{msb}:0] late_out;\n    always @(posedge clk) if (ce) late_out <= output_out;\n    \
+                "    reg [{msb}:0] late_out;\n    always @(posedge clk) if (ce) late_out <= {out};\n    \
                  assign out = late_out;"
             ),
         );

@@ -117,7 +117,10 @@ fn vectors_are_byte_identical_and_hold_every_stage() {
     assert_eq!(text.lines().count(), 1 + 3 * 257);
     let header = text.lines().next().unwrap();
     assert!(header.contains("count=771"));
-    assert!(header.contains("newton1_mul_q1:"));
+    // The registers of the schedule have their columns, from the first level to the output.
+    assert!(header.contains(",p1_"), "{header}");
+    assert!(header.contains("_out:UQ"), "{header}");
+    assert!(header.contains("variant=n=port,coef=port"));
 }
 
 fn one_line_exit_2(args: &[&str], path: Option<&str>, needle: &str) {

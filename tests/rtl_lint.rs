@@ -61,11 +61,13 @@ fn generation_is_deterministic_and_synthesizable_text_has_no_forbidden_construct
                 assert!(!code.contains("lint_off"), "{name}: no waiver pragmas");
             }
             let top = &a.files.last().unwrap().1;
-            for level in 1..=d.latency() {
+            // The variant's own graph: its schedule can differ from the default's.
+            let dv = options.datapath(&d);
+            for level in 1..=dv.latency() {
                 assert!(top.contains(&format!("reg p{level}_valid;")));
             }
             // Every register the graph derives is declared, named as in the model.
-            for (register, _, _, _) in rtl::registers(&d.graph) {
+            for (register, _, _, _) in rtl::registers(&dv.graph) {
                 assert!(top.contains(&format!("{register};")), "{register}");
             }
         }

@@ -31,8 +31,10 @@ fn flow_or_skip(target: Target) -> Option<SynthOptions> {
     }
 }
 
-fn unit_w6() -> Design {
-    schlick_rtl::sweep::unit_design(&dp(6, Form::Integral))
+/// The unit at W = 6 with its pipeline cut for `target`.
+fn unit_w6(target: Target) -> Design {
+    let d = schlick_rtl::sweep::for_target(&dp(6, Form::Integral), target);
+    schlick_rtl::sweep::unit_design(&d)
 }
 
 #[test]
@@ -42,7 +44,7 @@ fn every_target_measures_the_unit_at_w6() {
             continue;
         };
         let dir = tempfile::tempdir().unwrap();
-        let r = synth::synthesize(&unit_w6(), dir.path(), &options).unwrap();
+        let r = synth::synthesize(&unit_w6(target), dir.path(), &options).unwrap();
         assert_eq!(r.target, target);
         assert!(r.unit.ffs > 50, "{target}: {r:?}");
         assert!(r.fits(), "{target}: {r:?}");

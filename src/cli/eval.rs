@@ -36,6 +36,8 @@ pub struct Args {
 struct StageValue {
     stage: String,
     signal: String,
+    /// The register that first holds it, if the schedule registers it.
+    register: Option<String>,
     format: String,
     raw_hex: String,
     value: f64,
@@ -92,13 +94,21 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let input = Input { c, n, coef };
     let trace = evaluate(&dp, c, n, coef);
     let values = crate::model::evaluate_nodes(&dp.plan, c, n, coef);
-    let stages = crate::rtl::registers(&dp.graph)
-        .into_iter()
-        .map(|(register, node, format, level)| {
-            let raw = values[node];
+    // Every named quantity of the graph, in the stage the schedule computes it.
+    let registers = crate::rtl::registers(&dp.graph);
+    let stages = dp
+        .graph
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|(_, node)| node.signal.is_some() && !node.op.operands().is_empty())
+        .map(|(id, node)| {
+            let raw = values[id];
+            let format = node.format;
             StageValue {
-                stage: format!("stage{level}"),
-                signal: register,
+                stage: format!("stage{}", dp.graph.schedule.stage[id]),
+                signal: node.name.clone(),
+                register: registers.iter().find(|r| r.1 == id).map(|r| r.0.clone()),
                 format: format.notation(),
                 raw_hex: format!("{raw:x}"),
                 value: format
@@ -153,8 +163,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         println!("stages ({} cycles):", report.latency);
         for s in &report.stages {
             println!(
-                "  {:<16} {:<4} {:<10} {:>34}  {}",
-                s.stage, s.signal, s.format, s.raw_hex, s.value
+                "  {:<8} {:<4} {:<12} {:<10} {:>34}  {}",
+                s.stage,
+                s.signal,
+                s.register.as_deref().unwrap_or("(wire)"),
+                s.format,
+                s.raw_hex,
+                s.value
             );
         }
     }

@@ -167,6 +167,39 @@ pub struct Variant {
     pub coef: CoefSource,
 }
 
+impl Variant {
+    /// A token without spaces, as in the vectors header: `n=port,coef=port`, with
+    /// `n=0x<raw>` for a constant exponent and `coef=0x<raw>` or `coef=one` for the others.
+    pub fn token(self) -> String {
+        let n = self
+            .constant_n
+            .map_or("port".to_string(), |raw| format!("0x{raw:x}"));
+        let coef = match self.coef {
+            CoefSource::Port => "port".to_string(),
+            CoefSource::Constant(raw) => format!("0x{raw:x}"),
+            CoefSource::One => "one".to_string(),
+        };
+        format!("n={n},coef={coef}")
+    }
+
+    /// Reads [`Variant::token`] back.
+    pub fn from_token(text: &str) -> Option<Variant> {
+        let (n, coef) = text.strip_prefix("n=")?.split_once(",coef=")?;
+        let hex = |t: &str| u64::from_str_radix(t.strip_prefix("0x")?, 16).ok();
+        Some(Variant {
+            constant_n: match n {
+                "port" => None,
+                t => Some(hex(t)?),
+            },
+            coef: match coef {
+                "port" => CoefSource::Port,
+                "one" => CoefSource::One,
+                t => CoefSource::Constant(hex(t)?),
+            },
+        })
+    }
+}
+
 /// The source of the coefficient.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]

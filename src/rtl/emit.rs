@@ -170,11 +170,15 @@ pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<String>, Vec<S
             _ => register_name(graph, id, s - 1),
         }
     };
+    let users = graph.users();
     let constants = graph
         .nodes
         .iter()
         .enumerate()
         .filter_map(|(id, n)| match n.op {
+            // A constant no operation reads (a specialized exponent folded into
+            // shift-and-add terms) is not declared.
+            Op::Const(_) if users[id].is_empty() => None,
             Op::Const(v) => Some(format!(
                 "localparam {}{} = {}; // {} ({})",
                 range(n.format.width()),
