@@ -18,7 +18,13 @@ fn inputs(dp: &Datapath) -> Vec<(u64, u64, u64)> {
         .collect()
 }
 
+/// The model over all inputs at once: the compiled plan evaluated column by column.
 fn run_model(dp: &Datapath, xs: &[(u64, u64, u64)]) -> u128 {
+    dp.fast.outputs(xs).into_iter().fold(0, u128::wrapping_add)
+}
+
+/// One input at a time (`model::evaluate`, the whole trace).
+fn run_model_single(dp: &Datapath, xs: &[(u64, u64, u64)]) -> u128 {
     xs.iter()
         .map(|&(c, n, coef)| evaluate(dp, c, n, coef).out)
         .fold(0, u128::wrapping_add)
@@ -39,6 +45,9 @@ fn bench(c: &mut Criterion) {
         let mut group = c.benchmark_group(format!("W{bits}"));
         group.throughput(Throughput::Elements(INPUTS));
         group.bench_function("model", |b| b.iter(|| run_model(&dp, black_box(&xs))));
+        group.bench_function("model_single", |b| {
+            b.iter(|| run_model_single(&dp, black_box(&xs)))
+        });
         group.bench_function("f64_reference", |b| {
             b.iter(|| run_reference(&dp, black_box(&xs)))
         });

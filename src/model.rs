@@ -329,14 +329,25 @@ impl Plan {
         n: u64,
         coef: u64,
     ) {
+        self.run_columns_with(cols, stride, len, |port, i| match port {
+            Port::C => c0 + i as u64,
+            Port::N => n,
+            Port::Coef => coef,
+        });
+    }
+
+    /// Column-wise evaluation of `len` items whose inputs `input(port, i)` gives.
+    fn run_columns_with(
+        &self,
+        cols: &mut [u128],
+        stride: usize,
+        len: usize,
+        input: impl Fn(Port, usize) -> u64,
+    ) {
         for &(slot, port) in &self.inputs {
             let col = &mut cols[slot * stride..slot * stride + len];
             for (i, v) in col.iter_mut().enumerate() {
-                *v = match port {
-                    Port::C => (c0 + i as u64) as u128,
-                    Port::N => n as u128,
-                    Port::Coef => coef as u128,
-                };
+                *v = input(port, i) as u128;
             }
         }
         for (dst, step) in &self.steps {
@@ -408,16 +419,23 @@ impl Plan {
         values[self.output]
     }
 
-    /// The output codes of many inputs (c, n, coef), with one scratch vector.
+    /// The output codes of many inputs (c, n, coef), evaluated column by column in batches.
     pub fn outputs(&self, inputs: &[(u64, u64, u64)]) -> Vec<u128> {
-        let mut values = vec![0u128; self.slots];
-        inputs
-            .iter()
-            .map(|&(c, n, coef)| {
-                self.run(&mut values, c, n, coef);
-                values[self.output]
-            })
-            .collect()
+        const BATCH: usize = 256;
+        let mut cols = vec![0u128; self.slots * BATCH];
+        let mut out = Vec::with_capacity(inputs.len());
+        for chunk in inputs.chunks(BATCH) {
+            self.run_columns_with(&mut cols, BATCH, chunk.len(), |port, i| {
+                let (c, n, coef) = chunk[i];
+                match port {
+                    Port::C => c,
+                    Port::N => n,
+                    Port::Coef => coef,
+                }
+            });
+            out.extend_from_slice(&cols[self.output * BATCH..self.output * BATCH + chunk.len()]);
+        }
+        out
     }
 }
 
@@ -483,6 +501,37 @@ mod tests {
         assert_eq!(round_nearest(0b1001, 2, 0), 0b10); // 2.25 → 2
         assert_eq!(truncate(0b1011, 2, 0), 0b10);
         assert_eq!(round_nearest(3, 0, 2), 12);
+    }
+
+    #[test]
+    fn batch_paths_equal_one_input_at_a_time_and_the_tiled_graph() {
+        for (bits, form) in [
+            (8, Form::Integral),
+            (16, Form::Printed),
+            (32, Form::Integral),
+        ] {
+            let dp = Datapath::new(&Config::new(bits, form).unwrap()).unwrap();
+            let one = 1u64 << bits;
+            let coef = (1u64 << dp.coef.frac_bits) * 3;
+            let inputs: Vec<(u64, u64, u64)> = (0..1000u64)
+                .map(|i| ((i * 7919) % (one + 1), 1 + (i * 31) % 1023, coef + i))
+                .collect();
+            let batch = dp.fast.outputs(&inputs);
+            for (&(c, n, k), &out) in inputs.iter().zip(&batch) {
+                let t = evaluate(&dp, c, n, k);
+                assert_eq!(t.out, out, "W={bits} c={c} n={n}");
+                // The tiled graph (the RTL's) gives the same named signals.
+                let tiled = dp.plan.trace(&evaluate_nodes(&dp.plan, c, n, k));
+                assert_eq!(tiled, t, "W={bits} c={c} n={n}");
+            }
+            let mut traces = Vec::new();
+            dp.fast
+                .run_codes(0, 700, 5, coef, |c, t| traces.push((c, *t)));
+            assert_eq!(traces.len(), 700);
+            for (c, t) in traces {
+                assert_eq!(t, evaluate(&dp, c, 5, coef));
+            }
+        }
     }
 
     #[test]
