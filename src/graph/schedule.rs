@@ -380,7 +380,21 @@ pub fn schedule(graph: &Graph, model: &DelayModel, pipeline: Pipeline) -> Schedu
             late[id] = model.bram_clock_to_out;
         }
     }
-    // Constants sit with their first user (they are literals in the Verilog).
+    // A constant shift is wires: it moves to the stage of its first reader, so the registers
+    // between carry the value without the zeros the shift appends.
+    let users = graph.users();
+    for id in (0..n).rev() {
+        if let Op::Shl(x, _) = graph.nodes[id].op
+            && id != graph.output
+            && !users[id].is_empty()
+        {
+            let first = users[id].iter().map(|&u| stage[u]).min().expect("read");
+            if first > stage[id] && stage[x] < first {
+                stage[id] = first;
+                arrival[id] = if stage[x] + 1 == first { late[x] } else { 0.0 };
+            }
+        }
+    }
     let latency = stage[graph.output].max(1);
     let ps = |t: f64| (t * 1000.0).round().min(u32::MAX as f64 - 1.0) as u32;
     Schedule {
