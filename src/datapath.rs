@@ -739,7 +739,7 @@ impl Datapath {
 
     fn fast_plan(&self, variant: Variant) -> Plan {
         let model = DelayModel::of(self.config.target);
-        Plan::compile(&graph::build_untiled(self, variant, &model))
+        Plan::compile_fast(&graph::build_untiled(self, variant, &model))
     }
 
     /// Pipeline latency in clock cycles of the default variant.

@@ -118,6 +118,10 @@ enum Step {
     Mul64(usize, usize, u128),
     Add(usize, usize, u128),
     Sub(usize, usize, u128),
+    /// (a << ka) + (b << kb): an addition with its constant-shift operands folded in.
+    AddShifted(usize, u32, usize, u32, u128),
+    /// (a << ka) − (b << kb).
+    SubShifted(usize, u32, usize, u32, u128),
     Shl(usize, u32, u128),
     Xor(usize, u128, u128),
     Shr(usize, u32, u128),
@@ -128,6 +132,29 @@ enum Step {
     LeadingZeros(usize, u32, u32),
     ShlBy(usize, usize, u128),
     Table(usize, usize),
+}
+
+impl Step {
+    /// The slots a step reads.
+    fn reads(&self) -> Vec<usize> {
+        match *self {
+            Step::Const(_) => vec![],
+            Step::Mul(a, b, _)
+            | Step::Mul64(a, b, _)
+            | Step::Add(a, b, _)
+            | Step::Sub(a, b, _)
+            | Step::AddShifted(a, _, b, _, _)
+            | Step::SubShifted(a, _, b, _, _)
+            | Step::ShlBy(a, b, _) => vec![a, b],
+            Step::Shl(x, ..)
+            | Step::Xor(x, ..)
+            | Step::Shr(x, ..)
+            | Step::RoundNearest(x, ..)
+            | Step::Saturate(x, _)
+            | Step::LeadingZeros(x, ..)
+            | Step::Table(x, _) => vec![x],
+        }
+    }
 }
 
 /// A graph compiled for interpretation.
@@ -147,9 +174,52 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// Compiles a graph.
+    /// Compiles a graph: one step per node, so every node's value is in its slot.
     pub fn compile(graph: &Graph) -> Plan {
         Plan::compile_with(graph, true)
+    }
+
+    /// Compiles a graph for speed: constant shifts are folded into the additions and
+    /// subtractions that read them, and a shift nothing else reads gets no step (its slot is
+    /// then not filled; the named signals and the output are).
+    pub fn compile_fast(graph: &Graph) -> Plan {
+        let mut plan = Plan::compile_with(graph, true);
+        // A shift is folded when its own result is not cut to a narrower width.
+        let shift = |i: usize| match graph.nodes[i].op {
+            Op::Shl(x, k) if graph.natural_width(i) <= graph.nodes[i].format.width() => {
+                Some((x, k))
+            }
+            _ => None,
+        };
+        let fold = |i: usize| shift(i).unwrap_or((i, 0));
+        for (_, step) in plan.steps.iter_mut() {
+            match *step {
+                Step::Add(a, b, m) if shift(a).is_some() || shift(b).is_some() => {
+                    let ((a, ka), (b, kb)) = (fold(a), fold(b));
+                    *step = Step::AddShifted(a, ka, b, kb, m);
+                }
+                Step::Sub(a, b, m) if shift(a).is_some() || shift(b).is_some() => {
+                    let ((a, ka), (b, kb)) = (fold(a), fold(b));
+                    *step = Step::SubShifted(a, ka, b, kb, m);
+                }
+                _ => {}
+            }
+        }
+        // Slots still read directly, or reported.
+        let mut read = vec![false; plan.slots];
+        for (_, step) in &plan.steps {
+            for slot in step.reads() {
+                read[slot] = true;
+            }
+        }
+        for &(_, slot) in &plan.tags {
+            read[slot] = true;
+        }
+        read[plan.output] = true;
+        plan.steps.retain(|(dst, step)| {
+            !matches!(step, Step::Shl(..)) || read[*dst] || shift(*dst).is_none()
+        });
+        plan
     }
 
     /// Compiles a graph that keeps every result at its natural width (no top bit dropped),
@@ -247,6 +317,12 @@ impl Plan {
                 Step::Mul(a, b, m) => get(values, a).wrapping_mul(get(values, b)) & m,
                 Step::Add(a, b, m) => (get(values, a) + get(values, b)) & m,
                 Step::Sub(a, b, m) => get(values, a).wrapping_sub(get(values, b)) & m,
+                Step::AddShifted(a, ka, b, kb, m) => {
+                    ((get(values, a) << ka) + (get(values, b) << kb)) & m
+                }
+                Step::SubShifted(a, ka, b, kb, m) => {
+                    (get(values, a) << ka).wrapping_sub(get(values, b) << kb) & m
+                }
                 Step::Shl(x, k, m) => (get(values, x) << k) & m,
                 Step::Xor(x, v, m) => (get(values, x) ^ v) & m,
                 Step::Shr(x, k, m) => (get(values, x) >> k) & m,
@@ -378,6 +454,12 @@ impl Plan {
                 Step::Mul(a, b, m) => map2!(a, b, |x, y| x.wrapping_mul(y) & m),
                 Step::Add(a, b, m) => map2!(a, b, |x, y| (x + y) & m),
                 Step::Sub(a, b, m) => map2!(a, b, |x, y| x.wrapping_sub(y) & m),
+                Step::AddShifted(a, ka, b, kb, m) => {
+                    map2!(a, b, |x, y| ((x << ka) + (y << kb)) & m)
+                }
+                Step::SubShifted(a, ka, b, kb, m) => {
+                    map2!(a, b, |x, y| (x << ka).wrapping_sub(y << kb) & m)
+                }
                 Step::Shl(x, k, m) => map1!(x, |v| (v << k) & m),
                 Step::Xor(x, c, m) => map1!(x, |v| (v ^ c) & m),
                 Step::Shr(x, k, m) => map1!(x, |v| (v >> k) & m),
