@@ -3,8 +3,8 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use schlick_rtl::datapath::{Config, Datapath};
+use schlick_rtl::math::reference::{self, Form};
 use schlick_rtl::model::evaluate;
-use schlick_rtl::reference::{self, Form};
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -11,11 +11,11 @@
 //! `a = n·u`, the reciprocal, rounding of `f = s·r` — are each held to 1/8 ulp of the output, so
 //! with the final round-to-nearest (1/2 ulp) the output is within 7/8 ulp of exact: faithful.
 
+use crate::eda::target::Target;
 use crate::error::InputError;
 use crate::graph::{self, DelayModel, Graph, Pipeline, Variant};
+use crate::math::reference::{self, Form};
 use crate::model::Plan;
-use crate::reference::{self, Form};
-use crate::target::Target;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 

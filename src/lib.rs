@@ -2,35 +2,34 @@
 //! lobe, its reference mathematics and contract checks, the Verilog generated from the same
 //! datapath description, its co-simulation, the width sweep and the scenes.
 //!
-//! Layout: [`reference`](mod@reference) (exact f64 math) → [`datapath`] (the one description of stages,
-//! formats, widths, table and latency) → [`model`] (bit-accurate evaluation) → [`energy`] and
-//! [`contract`] (what the unit must guarantee) → [`rtl`], [`vectors`], [`cosim`] (hardware and
-//! its proof) → [`synth`], [`baselines`], [`sweep`], [`plots`] (cost) → [`scene`] (pictures)
-//! → `cli` (thin). Beside them, [`compare`](mod@compare) measures the lobe against Phong,
-//! Schlick and Gauss.
+//! Layout, each layer using only those before it:
+//! * [`math`]: exact f64 mathematics ([`math::reference`], [`math::quadrature`]);
+//! * [`datapath`] (the one description of stages, formats, widths, table and latency),
+//!   [`graph`] (its operation graph and pipeline schedule) and [`model`] (bit-accurate
+//!   evaluation);
+//! * [`rtl`]: the Verilog generated from the graph;
+//! * [`verify`]: what the unit must guarantee and its proof ([`verify::contract`],
+//!   [`verify::energy`], [`verify::vectors`], [`verify::cosim`], [`verify::kit`]);
+//! * [`eda`]: targets, synthesis and place-and-route flows, tool lookup and the process
+//!   groups the tools run in ([`eda::target`], [`eda::synth`], [`eda::interrupt`]);
+//! * [`sweep`]: the width sweep and its cost, with the naive baselines
+//!   ([`sweep::baselines`], [`sweep::baseline_sim`]) and the plots ([`sweep::plots`]);
+//! * [`scene`]: pictures; [`compare`](mod@compare) measures the lobe against Phong, Schlick
+//!   and Gauss;
+//! * `cli`: thin commands over the above; [`error`] and [`fsutil`] are shared by all.
 
 #![warn(missing_docs)]
 
-pub mod baseline_sim;
-pub mod baselines;
 pub mod cli;
 pub mod compare;
-pub mod contract;
-pub mod cosim;
 pub mod datapath;
-pub mod energy;
+pub mod eda;
 pub mod error;
 pub mod fsutil;
 pub mod graph;
-pub mod interrupt;
-pub mod kit;
+pub mod math;
 pub mod model;
-pub mod plots;
-pub mod quadrature;
-pub mod reference;
 pub mod rtl;
 pub mod scene;
 pub mod sweep;
-pub mod synth;
-pub mod target;
-pub mod vectors;
+pub mod verify;

@@ -492,7 +492,7 @@ pub fn evaluate(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
 mod tests {
     use super::*;
     use crate::datapath::Config;
-    use crate::reference::Form;
+    use crate::math::reference::Form;
 
     #[test]
     fn rounding_helpers() {

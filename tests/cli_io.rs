@@ -3,7 +3,7 @@
 //! and leave nothing behind, file modes that follow the umask, and `--json` on gen, vectors,
 //! cosim and render.
 
-use schlick_rtl::vectors;
+use schlick_rtl::verify::vectors;
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

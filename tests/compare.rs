@@ -2,7 +2,7 @@
 //! round trip, bad input, the plots, and scenes whose materials name their lobe model.
 
 use schlick_rtl::compare::{self, LobeModel, MODELS, half_width, level_angle, measure};
-use schlick_rtl::reference::Form;
+use schlick_rtl::math::reference::Form;
 use schlick_rtl::scene::format::parse;
 use schlick_rtl::scene::specular::{self, Evaluation, UnitSetup};
 use schlick_rtl::scene::{RenderOptions, Simulator, geometry, render};
@@ -208,7 +208,7 @@ fn normalizing_integrals_agree_with_independent_forms() {
     // Phong's 1/(n+2) is what the modified lobe's quadrature machinery gives too.
     for n in [1.0, 50.0] {
         let f = |t: f64| t * t.powf(n);
-        let q = schlick_rtl::quadrature::integrate(f, 0.0, 1.0, 1e-14);
+        let q = schlick_rtl::math::quadrature::integrate(f, 0.0, 1.0, 1e-14);
         assert!(close(
             LobeModel::Phong.int_hemisphere(Form::Printed, n),
             q,

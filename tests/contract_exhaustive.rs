@@ -2,9 +2,9 @@
 //! widths up to 16: every c code × every integer n in 1..=1023, each n with the unit's
 //! coefficient. Run at release speed (`cargo test --release`).
 
-use schlick_rtl::contract::{self, CheckReport};
 use schlick_rtl::datapath::{Config, Datapath};
-use schlick_rtl::reference::Form;
+use schlick_rtl::math::reference::Form;
+use schlick_rtl::verify::contract::{self, CheckReport};
 
 fn exhaustive(bits: u32, form: Form) -> CheckReport {
     let dp = Datapath::new(&Config::new(bits, form).unwrap()).unwrap();

@@ -1,11 +1,11 @@
 //! Icarus Verilog, the second and independent simulator, on a small set of the same vectors.
 
-use schlick_rtl::contract;
-use schlick_rtl::cosim::{self, CosimOptions, Simulator};
 use schlick_rtl::datapath::{Config, Datapath};
-use schlick_rtl::reference::Form;
+use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::RtlOptions;
-use schlick_rtl::vectors::{self, Selection};
+use schlick_rtl::verify::contract;
+use schlick_rtl::verify::cosim::{self, CosimOptions, Simulator};
+use schlick_rtl::verify::vectors::{self, Selection};
 use std::path::PathBuf;
 
 fn dp(w: u32, form: Form) -> Datapath {

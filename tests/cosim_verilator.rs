@@ -4,12 +4,12 @@
 //! constant-n designs, and checks that the comparison can fail.
 
 use rayon::prelude::*;
-use schlick_rtl::contract::{self, Input};
-use schlick_rtl::cosim::{self, CosimOptions, CosimReport, Simulator};
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
-use schlick_rtl::reference::Form;
+use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::{self, CoefMode, RtlOptions};
-use schlick_rtl::vectors::{self, Selection};
+use schlick_rtl::verify::contract::{self, Input};
+use schlick_rtl::verify::cosim::{self, CosimOptions, CosimReport, Simulator};
+use schlick_rtl::verify::vectors::{self, Selection};
 use std::path::PathBuf;
 
 fn dp(w: u32, form: Form) -> Datapath {
@@ -155,7 +155,9 @@ fn constant_coefficient_design_matches_the_model() {
     for form in [Form::Integral, Form::Printed] {
         let d = dp(12, form);
         let n = 200;
-        let raw = schlick_rtl::energy::unit_coefficient(&d, n).unit.raw;
+        let raw = schlick_rtl::verify::energy::unit_coefficient(&d, n)
+            .unit
+            .raw;
         let rtl = RtlOptions {
             coef: CoefMode::Constant(raw),
             ..RtlOptions::default()

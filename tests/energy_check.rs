@@ -1,9 +1,9 @@
 //! The energy check (docs/math.md §5) can fail: a coefficient that is not the unit's own is caught.
 
-use schlick_rtl::contract::summarize_energy;
 use schlick_rtl::datapath::{Config, Datapath};
-use schlick_rtl::energy::{self, LoadedCoef, unit_coefficient};
-use schlick_rtl::reference::{self, Form};
+use schlick_rtl::math::reference::{self, Form};
+use schlick_rtl::verify::contract::summarize_energy;
+use schlick_rtl::verify::energy::{self, LoadedCoef, unit_coefficient};
 
 #[test]
 fn continuous_coefficient_gains_energy_at_coarse_widths_and_large_n() {

@@ -1,10 +1,10 @@
 //! The hard cases of docs/math.md §6, each a named test, at several widths and both forms.
 
-use schlick_rtl::contract::{self, Input, error_ulps, table_boundary_codes};
 use schlick_rtl::datapath::{Config, Datapath};
-use schlick_rtl::energy::coef_code;
+use schlick_rtl::math::reference::{self, Form};
 use schlick_rtl::model::evaluate;
-use schlick_rtl::reference::{self, Form};
+use schlick_rtl::verify::contract::{self, Input, error_ulps, table_boundary_codes};
+use schlick_rtl::verify::energy::coef_code;
 
 const FORMS: [Form; 2] = [Form::Integral, Form::Printed];
 const WIDTHS: [u32; 6] = [6, 8, 12, 16, 24, 32];

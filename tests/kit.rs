@@ -183,7 +183,7 @@ fn two_tops_lint_clean_and_coexist_in_one_design() {
             &dir,
             &["--bits", bits, "--top", top, "--interface", interface],
         );
-        let sources: Vec<PathBuf> = schlick_rtl::kit::design_sources(&dir).unwrap();
+        let sources: Vec<PathBuf> = schlick_rtl::verify::kit::design_sources(&dir).unwrap();
         assert!(
             sources
                 .iter()

@@ -5,8 +5,8 @@
 //! their neighbours) and on random m, at every width and both forms.
 
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
+use schlick_rtl::math::reference::Form;
 use schlick_rtl::model::evaluate;
-use schlick_rtl::reference::Form;
 
 /// The raw q_k of every step for a raw m (UQ1.p), with the model's truncations.
 fn chain(dp: &Datapath, m: u128) -> Vec<u128> {

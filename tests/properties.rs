@@ -1,11 +1,11 @@
 //! Properties over random inputs (proptest).
 
 use proptest::prelude::*;
-use schlick_rtl::contract::{Input, error_ulps};
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
-use schlick_rtl::energy;
+use schlick_rtl::math::reference::{self, Form};
 use schlick_rtl::model::evaluate;
-use schlick_rtl::reference::{self, Form};
+use schlick_rtl::verify::contract::{Input, error_ulps};
+use schlick_rtl::verify::energy;
 use std::sync::OnceLock;
 
 /// Datapaths for every width and form, built once.

@@ -1,6 +1,6 @@
 //! Reference mathematics: closed form against quadrature, the article's fit, the albedo.
 
-use schlick_rtl::reference::{self, Form};
+use schlick_rtl::math::reference::{self, Form};
 
 const FORMS: [Form; 2] = [Form::Integral, Form::Printed];
 

@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
-use schlick_rtl::reference::Form;
+use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::{self, CoefMode, RtlOptions};
 use std::process::Command;
 
@@ -13,7 +13,7 @@ fn dp(w: u32, form: Form) -> Datapath {
 }
 
 fn have(program: &str) -> bool {
-    schlick_rtl::cosim::find_program(program).is_some()
+    schlick_rtl::verify::cosim::find_program(program).is_some()
 }
 
 fn all_configs() -> Vec<(u32, Form)> {
@@ -26,7 +26,7 @@ fn variants(d: &Datapath) -> Vec<RtlOptions> {
     vec![
         RtlOptions::default(),
         RtlOptions {
-            coef: CoefMode::Constant(schlick_rtl::energy::coef_code(d, 3.0)),
+            coef: CoefMode::Constant(schlick_rtl::verify::energy::coef_code(d, 3.0)),
             ..RtlOptions::default()
         },
         RtlOptions {

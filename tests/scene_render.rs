@@ -131,7 +131,7 @@ fn specialization_follows_the_scene() {
     let scene_in = parse(SCENE).unwrap();
     let with_coef = UnitSetup::new(&scene_in, 10).unwrap();
     for c in [1u64, 100, 700, 1024] {
-        let input = schlick_rtl::contract::Input {
+        let input = schlick_rtl::verify::contract::Input {
             c,
             n: 30,
             coef: with_coef.coef_raw[2],

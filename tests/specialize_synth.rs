@@ -2,9 +2,9 @@
 //! than the general unit at the same width.
 
 use schlick_rtl::datapath::{Config, Datapath};
-use schlick_rtl::reference::Form;
+use schlick_rtl::eda::synth::{self, Design, SynthOptions};
+use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::{CoefMode, RtlOptions, generate};
-use schlick_rtl::synth::{self, Design, SynthOptions};
 
 fn luts(dp: &Datapath, options: &RtlOptions, dir: &std::path::Path) -> u64 {
     let rtl = generate(dp, options);

@@ -1,7 +1,7 @@
 //! The sweep end to end at small widths without synthesis: the CSV/JSON schema, the report,
 //! the plots, resuming from the cache, and recomputing a changed configuration.
 
-use schlick_rtl::reference::Form;
+use schlick_rtl::math::reference::Form;
 use schlick_rtl::sweep::{self, COLUMNS, SweepOptions};
 use std::path::Path;
 
@@ -98,7 +98,7 @@ fn schema_report_and_plots() {
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## The generated unit on `hx8k`, per width"));
     assert!(report.contains("Bits the naive square loses"));
-    if schlick_rtl::plots::ensure_font().is_ok() {
+    if schlick_rtl::sweep::plots::ensure_font().is_ok() {
         for f in ["error_bits.svg", "error_bits.png"] {
             assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");
         }

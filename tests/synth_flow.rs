@@ -3,11 +3,11 @@
 //! throughput, and a sweep with `--synth` end to end at W = 6. Skipped, with a message, when
 //! Yosys is missing.
 
-use schlick_rtl::baselines::{self, Baseline};
 use schlick_rtl::datapath::{Config, Datapath};
-use schlick_rtl::reference::Form;
+use schlick_rtl::eda::synth::{self, SynthOptions};
+use schlick_rtl::math::reference::Form;
+use schlick_rtl::sweep::baselines::{self, Baseline};
 use schlick_rtl::sweep::{self, SweepOptions};
-use schlick_rtl::synth::{self, SynthOptions};
 use std::time::Duration;
 
 fn tools_or_skip() -> Option<synth::Tools> {
@@ -103,7 +103,7 @@ fn sweep_with_synthesis_end_to_end() {
     for f in ["sweep.csv", "sweep.json", "report.md"] {
         assert!(dir.path().join(f).exists());
     }
-    if schlick_rtl::plots::ensure_font().is_ok() {
+    if schlick_rtl::sweep::plots::ensure_font().is_ok() {
         for f in [
             "area-hx8k.png",
             "area-hx8k.svg",

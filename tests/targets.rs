@@ -3,14 +3,14 @@
 //! small widths, equal to the naive divide everywhere) and its co-simulation. Flows whose
 //! tools are missing are skipped with a message (`make test` installs them).
 
-use schlick_rtl::baseline_sim::{self, Simulator};
-use schlick_rtl::baselines::{self, Baseline};
-use schlick_rtl::contract::{self, check_codes};
 use schlick_rtl::datapath::{Config, Datapath};
-use schlick_rtl::energy;
-use schlick_rtl::reference::{self, Form};
-use schlick_rtl::synth::{self, Design, Flow, SynthOptions};
-use schlick_rtl::target::Target;
+use schlick_rtl::eda::synth::{self, Design, Flow, SynthOptions};
+use schlick_rtl::eda::target::Target;
+use schlick_rtl::math::reference::{self, Form};
+use schlick_rtl::sweep::baseline_sim::{self, Simulator};
+use schlick_rtl::sweep::baselines::{self, Baseline};
+use schlick_rtl::verify::contract::{self, check_codes};
+use schlick_rtl::verify::energy;
 use std::process::Command;
 
 fn dp(w: u32, form: Form) -> Datapath {

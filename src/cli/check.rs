@@ -2,8 +2,8 @@
 
 use super::Failure;
 use super::common::{DatapathArgs, print_json};
-use crate::contract::{self, CheckReport};
 use crate::error::InputError;
+use crate::verify::contract::{self, CheckReport};
 
 /// Arguments of `check`.
 #[derive(clap::Args, Debug)]

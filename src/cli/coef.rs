@@ -3,8 +3,8 @@
 use super::Failure;
 use super::common::{ConfigArgs, parse_n_list, print_json};
 use crate::datapath::Datapath;
-use crate::energy::{self, LoadedCoef, UnitCoefficient};
-use crate::reference::{self, Form};
+use crate::math::reference::{self, Form};
+use crate::verify::energy::{self, LoadedCoef, UnitCoefficient};
 use serde::Serialize;
 use std::f64::consts::PI;
 

@@ -1,10 +1,10 @@
 //! Arguments shared by the subcommands, and parsing of values with their legal ranges.
 
 use crate::datapath::{Config, Datapath, MAX_N, Overrides};
+use crate::eda::target::Target;
 use crate::error::InputError;
 use crate::graph::Pipeline;
-use crate::reference::Form;
-use crate::target::Target;
+use crate::math::reference::Form;
 use clap::Args;
 
 /// The configuration flags every subcommand that builds a datapath shares, besides the
@@ -100,9 +100,9 @@ pub struct YosysArgs {
 
 impl YosysArgs {
     /// The Yosys and the booth choice, checked together.
-    pub fn choice(&self) -> Result<(crate::synth::Yosys, bool), InputError> {
-        let yosys = crate::synth::Yosys::parse(&self.yosys)?;
-        if self.booth && yosys != crate::synth::Yosys::Current {
+    pub fn choice(&self) -> Result<(crate::eda::synth::Yosys, bool), InputError> {
+        let yosys = crate::eda::synth::Yosys::parse(&self.yosys)?;
+        if self.booth && yosys != crate::eda::synth::Yosys::Current {
             return Err(InputError::new(
                 "--booth",
                 "with --yosys system",

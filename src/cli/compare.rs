@@ -4,7 +4,7 @@ use super::Failure;
 use super::common::{ConfigArgs, DatapathArgs, parse_n_list, print_json};
 use crate::compare::{self, PhongMatch, Row};
 use crate::error::InputError;
-use crate::reference::Form;
+use crate::math::reference::Form;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 

@@ -4,13 +4,14 @@
 use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
-use crate::contract::Input;
-use crate::cosim::{self, CosimError, CosimOptions, CosimReport, Simulator};
 use crate::datapath::Datapath;
 use crate::error::InputError;
 use crate::rtl::{Interface, RtlOptions};
-use crate::vectors::{self, Header};
-use crate::{fsutil, kit, rtl};
+use crate::verify::contract::Input;
+use crate::verify::cosim::{self, CosimError, CosimOptions, CosimReport, Simulator};
+use crate::verify::kit;
+use crate::verify::vectors::{self, Header};
+use crate::{fsutil, rtl};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -2,12 +2,12 @@
 
 use super::Failure;
 use super::common::{DatapathArgs, parse_c, parse_n, print_json};
-use crate::contract::{Input, error_ulps, exact_output};
 use crate::datapath::Datapath;
-use crate::energy;
 use crate::error::InputError;
+use crate::math::reference;
 use crate::model::evaluate;
-use crate::reference;
+use crate::verify::contract::{Input, error_ulps, exact_output};
+use crate::verify::energy;
 use serde::Serialize;
 
 /// Widest W at which `eval` searches for the unit's coefficient by default (2^W codes a pass).

@@ -5,7 +5,8 @@ use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::fsutil::OutputDir;
-use crate::{kit, rtl, vectors};
+use crate::rtl;
+use crate::verify::{kit, vectors};
 use std::path::PathBuf;
 
 /// Arguments of `gen`.

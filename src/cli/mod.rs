@@ -75,10 +75,10 @@ impl From<std::io::Error> for Failure {
     }
 }
 
-impl From<crate::vectors::VectorsError> for Failure {
-    fn from(e: crate::vectors::VectorsError) -> Self {
+impl From<crate::verify::vectors::VectorsError> for Failure {
+    fn from(e: crate::verify::vectors::VectorsError) -> Self {
         match e {
-            crate::vectors::VectorsError::Io(e) => Failure::Io(e.to_string()),
+            crate::verify::vectors::VectorsError::Io(e) => Failure::Io(e.to_string()),
             other => Failure::Other(other.to_string()),
         }
     }

@@ -3,10 +3,10 @@
 
 use super::common::{parse_n, parse_n_list};
 use crate::datapath::Datapath;
-use crate::energy;
 use crate::error::InputError;
 use crate::rtl::{CoefMode, Interface, RtlOptions};
-use crate::vectors::{self, Selection};
+use crate::verify::energy;
+use crate::verify::vectors::{self, Selection};
 
 /// Which vectors (at most one of --exhaustive, --random, --hard; --hard by default).
 #[derive(clap::Args, Debug, Clone)]

@@ -78,7 +78,7 @@ impl SweepConfig {
         let targets = self
             .config
             .targets()?
-            .unwrap_or_else(|| vec![crate::target::Target::Hx8k]);
+            .unwrap_or_else(|| vec![crate::eda::target::Target::Hx8k]);
         let (yosys, booth) = self.yosys.choice()?;
         if self.no_pnr && !synth {
             return Err(InputError::new(
@@ -170,7 +170,7 @@ fn parse_designs(text: &str) -> Result<Vec<String>, InputError> {
 fn check_tools(options: &SweepOptions) -> Result<(), InputError> {
     if options.synth {
         for flow in options.flows() {
-            crate::synth::check_flow_tools(&flow, options.place_and_route).map_err(|e| {
+            crate::eda::synth::check_flow_tools(&flow, options.place_and_route).map_err(|e| {
                 InputError::new(
                     "--target",
                     flow.target.name(),
@@ -267,7 +267,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         return Ok(0);
     }
     check_tools(&options)?;
-    crate::interrupt::install("rerun the same command to resume");
+    crate::eda::interrupt::install("rerun the same command to resume");
     let summary = sweep::run(&options).map_err(Failure::Other)?;
     if args.json {
         print_json(&serde_json::json!({
@@ -348,7 +348,7 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
     if args.job == "synth" {
         check_tools(&options)?;
     }
-    crate::interrupt::install("no cache entry was written; rerun the job");
+    crate::eda::interrupt::install("no cache entry was written; rerun the job");
     let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
     if args.json {
         print_json(&serde_json::json!({ "entry": path }));

@@ -3,9 +3,9 @@
 
 use super::Failure;
 use super::common::{DatapathArgs, YosysArgs, print_json};
+use crate::eda::synth::{self, Flow, SynthOptions};
+use crate::eda::target::Target;
 use crate::error::InputError;
-use crate::synth::{self, Flow, SynthOptions};
-use crate::target::Target;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -105,7 +105,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         place_and_route,
         limit: Duration::from_secs(args.tool_limit),
     };
-    crate::interrupt::install("no result was written");
+    crate::eda::interrupt::install("no result was written");
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
     let latency = crate::sweep::design_latency(&dp, &args.design);
     let fpga = target != Target::Gates;

@@ -3,7 +3,7 @@
 use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::SelectionArgs;
-use crate::vectors;
+use crate::verify::vectors;
 use std::path::PathBuf;
 
 /// Arguments of `vectors`.

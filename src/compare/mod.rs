@@ -33,8 +33,8 @@
 
 pub mod plot;
 
-use crate::quadrature::integrate;
-use crate::reference::{self, Form};
+use crate::math::quadrature::integrate;
+use crate::math::reference::{self, Form};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 

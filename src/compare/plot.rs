@@ -3,10 +3,10 @@
 //! log scale), and the equivalent Phong exponent against n.
 //!
 //! Everything is drawn in memory first (SVG into a string, PNG into a buffer encoded here);
-//! the same form and n_max give the same bytes. Text uses the font of [`crate::plots`].
+//! the same form and n_max give the same bytes. Text uses the font of [`crate::sweep::plots`].
 
 use super::{LobeModel, MODELS, TAIL_LEVEL, equivalent_phong_n, half_width, level_angle};
-use crate::reference::Form;
+use crate::math::reference::Form;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::f64::consts::FRAC_PI_2;
@@ -226,7 +226,7 @@ fn exponent_grid(n_max: u32) -> Vec<f64> {
 /// Every plot as (file name, bytes): `lobes_linear`, `lobes_log` and `equivalent_phong_n`,
 /// each `.svg` and `.png`. The shapes are drawn at [`SHAPE_EXPONENTS`] within 1..=n_max.
 pub fn plots(form: Form, n_max: u32) -> Result<Vec<(String, Vec<u8>)>, String> {
-    crate::plots::ensure_font()?;
+    crate::sweep::plots::ensure_font()?;
     let ns: Vec<f64> = SHAPE_EXPONENTS
         .iter()
         .copied()

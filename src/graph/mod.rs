@@ -16,7 +16,7 @@
 pub mod schedule;
 
 use crate::datapath::{Datapath, Format, Signal};
-use crate::reference::Form;
+use crate::math::reference::Form;
 use serde::Serialize;
 
 pub use schedule::{DelayModel, Pipeline, Schedule};

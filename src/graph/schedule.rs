@@ -11,8 +11,8 @@
 //! measured against.
 
 use super::{Graph, NodeId, Op, RoundMode};
+use crate::eda::target::Target;
 use crate::error::InputError;
-use crate::target::Target;
 use serde::{Deserialize, Serialize};
 
 /// How the scheduler cuts stages.

@@ -318,9 +318,9 @@ fn header_lines(dp: &Datapath, graph: &Graph, options: &RtlOptions, what: &str) 
 }
 
 /// The unit of the schedule's delays: gate levels on the gate-level proxy, ns elsewhere.
-pub fn delay_unit(target: crate::target::Target) -> &'static str {
+pub fn delay_unit(target: crate::eda::target::Target) -> &'static str {
     match target {
-        crate::target::Target::Gates => "gate levels",
+        crate::eda::target::Target::Gates => "gate levels",
         _ => "ns",
     }
 }

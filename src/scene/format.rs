@@ -7,7 +7,7 @@
 
 use crate::datapath::{Config, MAX_BITS, MAX_N, MIN_BITS, Overrides};
 use crate::error::InputError;
-use crate::reference::Form;
+use crate::math::reference::Form;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -108,7 +108,7 @@ pub struct Unit {
     pub overrides: Overrides,
     /// The target whose clock the pipeline is cut for (from the command line).
     #[serde(skip)]
-    pub target: crate::target::Target,
+    pub target: crate::eda::target::Target,
     /// How the pipeline is cut (from the command line).
     #[serde(skip)]
     pub pipeline: crate::graph::Pipeline,

@@ -188,10 +188,10 @@ pub struct Rendered {
 }
 
 impl Simulator {
-    fn cosim(self) -> crate::cosim::Simulator {
+    fn cosim(self) -> crate::verify::cosim::Simulator {
         match self {
-            Simulator::Verilator => crate::cosim::Simulator::Verilator,
-            Simulator::Icarus => crate::cosim::Simulator::Icarus,
+            Simulator::Verilator => crate::verify::cosim::Simulator::Verilator,
+            Simulator::Icarus => crate::verify::cosim::Simulator::Icarus,
         }
     }
 }
@@ -213,10 +213,10 @@ pub fn rtl_options(spec: &Specialization) -> crate::rtl::RtlOptions {
 /// scene. A missing simulator or a bad option is bad input (exit 2); anything else exit 1.
 fn rtl_outputs(
     setup: &UnitSetup,
-    inputs: &[crate::contract::Input],
+    inputs: &[crate::verify::contract::Input],
     simulator: Simulator,
 ) -> Result<Vec<u128>, RenderError> {
-    use crate::cosim::{CosimError, simulate_outputs};
+    use crate::verify::cosim::{CosimError, simulate_outputs};
     simulate_outputs(
         &setup.dp,
         &rtl_options(&setup.spec),

@@ -9,12 +9,12 @@
 
 use super::format::Scene;
 use super::geometry::{Frame, Sample};
-use crate::contract::Input;
 use crate::datapath::{Datapath, MAX_BITS};
-use crate::energy;
 use crate::error::InputError;
+use crate::math::reference;
 use crate::model::{evaluate, round_nearest};
-use crate::reference;
+use crate::verify::contract::Input;
+use crate::verify::energy;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{BTreeSet, HashMap};

@@ -18,11 +18,11 @@
 //! output formats); the baselines' internal widths are the exact widths of their integer
 //! expressions, derived here once and shared by the model and the template.
 
-use crate::contract::Input;
 use crate::datapath::{Datapath, int_bits_for};
+use crate::eda::synth::Design;
+use crate::math::reference::{self, Form};
 use crate::model::Trace;
-use crate::reference::{self, Form};
-use crate::synth::Design;
+use crate::verify::contract::Input;
 use askama::Template;
 use serde::Serialize;
 
@@ -403,9 +403,9 @@ pub fn shape_holds(dp: &Datapath, shape: &DivideShape) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contract::{check_codes, model_eval};
     use crate::datapath::Config;
-    use crate::energy;
+    use crate::verify::contract::{check_codes, model_eval};
+    use crate::verify::energy;
 
     fn dp(w: u32, form: Form) -> Datapath {
         Datapath::new(&Config::new(w, form).unwrap()).unwrap()

@@ -3,9 +3,9 @@
 //! with `$readmemh`, drives one vector per clock with pseudo-random bubbles, and counts
 //! matches; it runs under Verilator (`--binary`) or Icarus.
 
-use crate::baselines::{self, Baseline};
-use crate::contract::Input;
 use crate::datapath::Datapath;
+use crate::sweep::baselines::{self, Baseline};
+use crate::verify::contract::Input;
 use askama::Template;
 use std::path::Path;
 use std::process::Command;
@@ -105,7 +105,7 @@ pub fn run_with_outputs(
         .collect();
     let output = match sim {
         Simulator::Verilator => {
-            let build = crate::synth::tool_command("verilator")
+            let build = crate::eda::synth::tool_command("verilator")
                 .args([
                     "--binary",
                     "--timing",
@@ -141,7 +141,7 @@ pub fn run_with_outputs(
                 .map_err(|e| format!("cannot run the Verilator testbench: {e}"))?
         }
         Simulator::Icarus => {
-            let build = crate::synth::tool_command("iverilog")
+            let build = crate::eda::synth::tool_command("iverilog")
                 .args(["-g2012", "-o", "tb.vvp"])
                 .args(&names)
                 .current_dir(dir)
@@ -153,7 +153,7 @@ pub fn run_with_outputs(
                     String::from_utf8_lossy(&build.stderr)
                 ));
             }
-            crate::synth::tool_command("vvp")
+            crate::eda::synth::tool_command("vvp")
                 .args(["-n", "tb.vvp"])
                 .current_dir(dir)
                 .output()

@@ -2,9 +2,9 @@
 //! evaluator — the model itself, or a corrupted one in the tests that prove the check can fail.
 
 use crate::datapath::Datapath;
-use crate::energy::{self, UnitCoefficient};
+use crate::math::reference;
 use crate::model::{Trace, evaluate};
-use crate::reference;
+use crate::verify::energy::{self, UnitCoefficient};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -472,7 +472,7 @@ pub fn check_random(
 mod tests {
     use super::*;
     use crate::datapath::Config;
-    use crate::reference::Form;
+    use crate::math::reference::Form;
 
     fn dp(w: u32, form: Form) -> Datapath {
         Datapath::new(&Config::new(w, form).unwrap()).unwrap()

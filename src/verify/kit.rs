@@ -5,16 +5,16 @@
 //! a design (the generated one, an AXI4-Stream wrapper, or a user's edited copy) against the
 //! model.
 
-use crate::contract::Input;
-use crate::cosim::{CosimError, CosimReport, Simulator};
 use crate::datapath::Datapath;
 use crate::rtl::{self, Interface, RtlOptions};
+use crate::verify::contract::Input;
+use crate::verify::cosim::{CosimError, CosimReport, Simulator};
 use askama::Template;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The cocotb test (static).
-const COCOTB_TEST: &str = include_str!("../testbenches/kit_test.py");
+const COCOTB_TEST: &str = include_str!("../../testbenches/kit_test.py");
 /// Prefix of the `$readmemh` files.
 pub const MEMH_PREFIX: &str = "vectors_";
 
@@ -73,7 +73,7 @@ fn columns(dp: &Datapath) -> [(&'static str, u32); 4] {
     ]
 }
 
-/// The `$readmemh` files of `inputs` (already passed through [`crate::vectors::apply_options`]):
+/// The `$readmemh` files of `inputs` (already passed through [`crate::verify::vectors::apply_options`]):
 /// (file name, text), each a comment line then one hex value per line.
 pub fn memh_files(dp: &Datapath, inputs: &[Input]) -> Vec<(String, String)> {
     use std::fmt::Write as _;
@@ -241,7 +241,7 @@ pub fn run(
     sources: &[PathBuf],
     how: &KitRun,
 ) -> Result<CosimReport, CosimError> {
-    crate::cosim::require(how.simulator)?;
+    crate::verify::cosim::require(how.simulator)?;
     let start = std::time::Instant::now();
     crate::fsutil::create_dir_all(&how.build_dir)?;
     let dir = tempfile::Builder::new()
@@ -336,7 +336,7 @@ pub fn run(
     let summary = lines
         .iter()
         .rev()
-        .find_map(|l| crate::cosim::parse_summary(l))
+        .find_map(|l| crate::verify::cosim::parse_summary(l))
         .ok_or_else(|| {
             CosimError::Run(format!(
                 "{}{}",

@@ -1,8 +1,8 @@
 //! The bit-width sweep: for every width, how accurate the unit is and what that accuracy costs
-//! in area and in time, beside the naive designs of [`crate::baselines`].
+//! in area and in time, beside the naive designs of [`crate::sweep::baselines`].
 //!
 //! # What is measured
-//! * Accuracy (unit, naive divide, naive square) against exact math, [`crate::contract`]'s
+//! * Accuracy (unit, naive divide, naive square) against exact math, [`crate::verify::contract`]'s
 //!   statistics: exhaustive over every c code × every integer n up to
 //!   [`SweepOptions::exhaustive_max_bits`] (each n with the unit's coefficient,
 //!   [`energy::unit_coefficient`]); above, the hard cases of docs/math.md §6 plus
@@ -12,23 +12,29 @@
 //!   evaluations per bisection pass per n, so above the exhaustive limit n is sampled (see
 //!   [`energy_plan`]) and above [`ENERGY_MAX_BITS`] ρ_q is not computed; the JSON says which.
 //! * Cost: latency, Yosys cells, nextpnr Fmax on the HX8K, ns per result and latency in ns,
-//!   Verilator build time and vectors/s ([`crate::synth`]), model evaluations per second.
+//!   Verilator build time and vectors/s ([`crate::eda::synth`]), model evaluations per second.
 //!
 //! # Resuming
 //! Every result is cached under `OUT/cache/` in a file whose name carries a SHA-256 key of
 //! everything it depends on (the datapath hash, the design's Verilog, the flow and the sweep
 //! options). A rerun loads what matches and recomputes only what changed.
 
-use crate::baselines::{self, Baseline};
-use crate::contract::{self, ErrorStats, Input, Worst, check_codes, check_inputs, model_eval};
+pub mod baseline_sim;
+pub mod baselines;
+pub mod plots;
+
 use crate::datapath::{Config, Datapath, Overrides};
-use crate::energy;
+use crate::eda::synth::{self, Design, Flow, SimReport, SynthOptions, SynthReport, Yosys};
+use crate::eda::target::Target;
 use crate::error::InputError;
 use crate::fsutil::write_atomic;
+use crate::math::reference::{self, Form};
 use crate::model::Trace;
-use crate::reference::{self, Form};
-use crate::synth::{self, Design, Flow, SimReport, SynthOptions, SynthReport, Yosys};
-use crate::target::Target;
+use crate::sweep::baselines::Baseline;
+use crate::verify::contract::{
+    self, ErrorStats, Input, Worst, check_codes, check_inputs, model_eval,
+};
+use crate::verify::energy;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
@@ -629,7 +635,7 @@ pub fn design_source(dp: &Datapath, design: &str) -> Option<Design> {
 
 /// The datapath with its pipeline scheduled for `target` (the unit's stages follow the
 /// device it is measured on).
-pub fn for_target(dp: &Datapath, target: crate::target::Target) -> Datapath {
+pub fn for_target(dp: &Datapath, target: crate::eda::target::Target) -> Datapath {
     if dp.config.target == target {
         return dp.clone();
     }
@@ -1922,7 +1928,7 @@ fn write_outputs(
     });
     let text = serde_json::to_vec_pretty(&json).map_err(|e| e.to_string())?;
     write_atomic(&out.join("sweep.json"), &text).map_err(err)?;
-    let plots = crate::plots::write_all(&summary.rows, out)?;
+    let plots = crate::sweep::plots::write_all(&summary.rows, out)?;
     let report = report_markdown(options, summary, &plots, tool_versions);
     write_atomic(&out.join("report.md"), report.as_bytes()).map_err(err)?;
     Ok(())
@@ -1941,7 +1947,7 @@ fn fmt_count(v: Option<u64>) -> String {
 pub fn report_markdown(
     options: &SweepOptions,
     summary: &SweepSummary,
-    plots: &crate::plots::PlotFiles,
+    plots: &crate::sweep::plots::PlotFiles,
     tool_versions: &str,
 ) -> String {
     let rows = &summary.rows;
@@ -2087,12 +2093,12 @@ pub fn report_markdown(
     md += "* Resource counts are the design alone (it keeps its hierarchy inside the wrapper); `logic cells` and Fmax are for the placed wrapper. `LUTs` are LUT4 sites: on ECP5 a CCU2C adder cell takes two, so LUTs = LUT4 + 2 × CCU2C. A design that needs more of any resource than the device has is reported as not fitting and not placed.\n";
     md += &format!(
         "* `gates`: Yosys `synth -flatten` and ABC mapped to AND, NAND, OR, NOR, XOR, XNOR, MUX (and NOT); NAND2 equivalents: {}, D flip-flop {}, each enable +{:.2}, each synchronous set/reset +{:.2}; depth = gate levels of the longest path between registers or ports (`ltp -noff`). A proxy for an ASIC, not a sign-off figure.\n",
-        crate::target::NAND2_WEIGHTS
+        crate::eda::target::NAND2_WEIGHTS
             .iter()
             .map(|(g, w)| format!("{g} {w:.2}"))
             .collect::<Vec<_>>()
             .join(", "),
-        crate::target::NAND2_DFF,
+        crate::eda::target::NAND2_DFF,
         7.0 / 3.0,
         4.0 / 3.0
     );

@@ -7,11 +7,11 @@
 //! compare every stage register at its cycle and the output at the latency, and end with the
 //! line `N passed, M failed`.
 
-use crate::contract::Input;
 use crate::datapath::Datapath;
 use crate::error::InputError;
 use crate::rtl::{self, RtlDesign, RtlOptions};
-use crate::vectors::{self, Column, VectorsError};
+use crate::verify::contract::Input;
+use crate::verify::vectors::{self, Column, VectorsError};
 use askama::Template;
 use sha2::{Digest, Sha256};
 use std::io::{BufRead, BufReader};
@@ -20,9 +20,9 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 /// The C++ testbench main program (static).
-const COSIM_MAIN: &str = include_str!("../testbenches/cosim_main.cpp");
+const COSIM_MAIN: &str = include_str!("../../testbenches/cosim_main.cpp");
 /// Helpers of the C++ testbench (static).
-const TB_UTIL: &str = include_str!("../testbenches/tb_util.h");
+const TB_UTIL: &str = include_str!("../../testbenches/tb_util.h");
 
 /// Which simulator runs the vectors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -7,7 +7,7 @@
 //! the whole sum is formed exactly in 128-bit integers and rounded once.
 
 use crate::datapath::Datapath;
-use crate::reference;
+use crate::math::reference;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -199,7 +199,7 @@ pub fn coef_code(dp: &Datapath, value: f64) -> u64 {
 mod tests {
     use super::*;
     use crate::datapath::Config;
-    use crate::reference::Form;
+    use crate::math::reference::Form;
 
     #[test]
     fn weights_sum_to_one_half() {

@@ -4,7 +4,7 @@
 //! Written for large n: `1 − c²` is formed as `(1 − c)(1 + c)` and every denominator is a sum of
 //! non-negative terms, so nothing cancels.
 
-use crate::quadrature::integrate;
+use crate::math::quadrature::integrate;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 

@@ -16,7 +16,7 @@
 //! module counts the unit alone (its own submodules flattened into it), without the wrapper's
 //! shift registers. The netlist is flattened only afterwards, for place and route.
 
-use crate::target::{self, Target};
+use crate::eda::target::{self, Target};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -275,13 +275,13 @@ fn run_logged(
         .spawn()
         .map_err(|e| format!("cannot run {program}: {e}"))?;
     let pid = child.id();
-    crate::interrupt::register(pid);
+    crate::eda::interrupt::register(pid);
     let status = loop {
         match child.try_wait() {
             Ok(Some(status)) => break Some(status),
             Ok(None) => {}
             Err(e) => {
-                crate::interrupt::unregister(pid);
+                crate::eda::interrupt::unregister(pid);
                 return Err(e.to_string());
             }
         }
@@ -295,7 +295,7 @@ fn run_logged(
         }
         std::thread::sleep(Duration::from_millis(50));
     };
-    crate::interrupt::unregister(pid);
+    crate::eda::interrupt::unregister(pid);
     Ok(Outcome {
         ok: status.is_some_and(|s| s.success()),
         timed_out: status.is_none(),
@@ -463,7 +463,7 @@ pub struct Resources {
     /// Gates (gate-level proxy): logic gates, flip-flops not included.
     pub gates: Option<u64>,
     /// NAND2-equivalent area (gate-level proxy), flip-flops included; see
-    /// [`crate::target::NAND2_WEIGHTS`].
+    /// [`crate::eda::target::NAND2_WEIGHTS`].
     pub nand2_eq: Option<f64>,
     /// Gate levels of the longest register-to-register (or port) path (gate-level proxy).
     pub depth: Option<u32>,

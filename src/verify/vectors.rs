@@ -7,11 +7,11 @@
 //! order, lower-case hex without prefix, separated by one space. The same configuration and
 //! selection give a byte-identical file.
 
-use crate::contract::{self, Input};
 use crate::datapath::{Config, Datapath, Format};
-use crate::energy;
 use crate::error::InputError;
 use crate::rtl::RtlOptions;
+use crate::verify::contract::{self, Input};
+use crate::verify::energy;
 use rayon::prelude::*;
 use std::io::Write;
 use std::path::Path;
@@ -346,7 +346,7 @@ impl Header {
                 .parse()
                 .map_err(|_| format!("header {k}={} is not a number", get(k).unwrap_or("")))
         };
-        let form: crate::reference::Form = get("form")?.parse().map_err(|_| {
+        let form: crate::math::reference::Form = get("form")?.parse().map_err(|_| {
             format!(
                 "header form={} is not integral or printed",
                 get("form").unwrap_or("")
@@ -367,7 +367,7 @@ impl Header {
                 n_frac: small("n_frac_bits")?,
                 overrides,
                 target: match get("target") {
-                    Ok(t) => crate::target::Target::parse(t).map_err(|e| e.to_string())?,
+                    Ok(t) => crate::eda::target::Target::parse(t).map_err(|e| e.to_string())?,
                     Err(_) => Default::default(),
                 },
                 pipeline: match get("pipeline") {

@@ -333,8 +333,8 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
     )];
 
     for (flow, target_name) in flows {
-        let target = crate::target::Target::parse(target_name).ok();
-        let gates = target == Some(crate::target::Target::Gates);
+        let target = crate::eda::target::Target::parse(target_name).ok();
+        let gates = target == Some(crate::eda::target::Target::Gates);
         let frows: Vec<Row> = rows.iter().filter(|r| r.flow == flow).cloned().collect();
         let area = |r: &Row| -> Option<f64> {
             if gates {

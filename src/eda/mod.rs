@@ -1,0 +1,7 @@
+//! The EDA side: the implementation targets and their delay models ([`target`]), the
+//! synthesis and place-and-route flows ([`synth`]), and the process groups that let an
+//! interrupt stop the tools they run ([`interrupt`]).
+
+pub mod interrupt;
+pub mod synth;
+pub mod target;

@@ -1,0 +1,9 @@
+//! What the unit must guarantee and its proof: the contract checks ([`contract`]), the
+//! energy bounds ([`energy`]), the test vectors ([`vectors`]), the co-simulation of the
+//! generated Verilog ([`cosim`]) and the standalone verification kit ([`kit`]).
+
+pub mod contract;
+pub mod cosim;
+pub mod energy;
+pub mod kit;
+pub mod vectors;
