@@ -2,7 +2,8 @@
 //! the plots, resuming from the cache, and recomputing a changed configuration.
 
 use schlick_rtl::math::reference::Form;
-use schlick_rtl::sweep::{self, COLUMNS, SweepOptions};
+use schlick_rtl::sweep::row::COLUMNS;
+use schlick_rtl::sweep::{self, SweepOptions};
 use std::path::Path;
 
 fn options(out: &Path) -> SweepOptions {
@@ -31,7 +32,7 @@ fn schema_report_and_plots() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path();
     let summary = sweep::run(&options(out)).unwrap();
-    assert_eq!(summary.rows.len(), 2 * sweep::DESIGNS.len());
+    assert_eq!(summary.rows.len(), 2 * sweep::row::DESIGNS.len());
 
     // CSV: header is exactly the documented columns (JSON-only from_cache excluded).
     let (header, rows) = csv_rows(out);

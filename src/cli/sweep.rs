@@ -160,7 +160,7 @@ fn parse_designs(text: &str) -> Result<Vec<String>, InputError> {
     if designs.is_empty()
         || designs
             .iter()
-            .any(|d| !sweep::DESIGNS.contains(&d.as_str()))
+            .any(|d| !sweep::row::DESIGNS.contains(&d.as_str()))
     {
         return Err(InputError::new("--designs", text, legal));
     }

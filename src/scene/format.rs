@@ -5,6 +5,7 @@
 //! legal range. Every error names the line and the field (`lights[1].intensity`), so a bad
 //! scene gets one line on the command line and exit status 2.
 
+use super::vec3::{self, Vec3};
 use crate::datapath::{Config, MAX_BITS, MAX_N, MIN_BITS, Overrides};
 use crate::error::InputError;
 use crate::math::reference::Form;
@@ -24,8 +25,6 @@ pub const MAX_INTENSITY: f64 = 1e9;
 
 /// An RGB triple (linear).
 pub type Rgb = [f64; 3];
-/// A point or direction.
-pub type Vec3 = [f64; 3];
 
 /// How linear radiance becomes an 8-bit value (before the sRGB curve).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Default)]
@@ -818,16 +817,16 @@ fn validate(src: &str, raw: RawScene) -> Result<Scene, SceneError> {
     ck.point("look_at", camera.look_at)?;
     ck.direction("up", camera.up)?;
     ck.range("fov_deg", camera.fov_deg, 1.0, 179.0)?;
-    let view = super::geometry::sub(camera.look_at, camera.position);
-    if super::geometry::length(view) < 1e-9 {
+    let view = vec3::sub(camera.look_at, camera.position);
+    if vec3::length(view) < 1e-9 {
         return Err(ck.fail(
             "look_at",
             show(camera.look_at),
             "a point other than the position",
         ));
     }
-    let side = super::geometry::cross(view, camera.up);
-    if super::geometry::length(side) <= 1e-9 * super::geometry::length(view) {
+    let side = vec3::cross(view, camera.up);
+    if vec3::length(side) <= 1e-9 * vec3::length(view) {
         return Err(ck.fail(
             "up",
             show(camera.up),

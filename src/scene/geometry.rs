@@ -1,41 +1,9 @@
 //! Rays, the pinhole camera, sphere and plane intersection, and the per-pixel shading pass
 //! that produces the diffuse image and the list of specular samples the unit must evaluate.
 
-use super::format::{Camera, Light, Lobe, Object, Rgb, Scene, Vec3};
+use super::format::{Camera, Light, Lobe, Object, Rgb, Scene};
+use super::vec3::{Vec3, add, cross, dot, length, normalize, scale, sub};
 use rayon::prelude::*;
-
-/// a − b.
-pub fn sub(a: Vec3, b: Vec3) -> Vec3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-/// a + b.
-pub fn add(a: Vec3, b: Vec3) -> Vec3 {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-/// s·a.
-pub fn scale(a: Vec3, s: f64) -> Vec3 {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-/// a·b.
-pub fn dot(a: Vec3, b: Vec3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-/// a × b.
-pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-/// |a|.
-pub fn length(a: Vec3) -> f64 {
-    dot(a, a).sqrt()
-}
-/// a/|a|.
-pub fn normalize(a: Vec3) -> Vec3 {
-    scale(a, 1.0 / length(a))
-}
 
 /// Offset along the normal for shadow rays, against self-intersection.
 const EPSILON: f64 = 1e-7;

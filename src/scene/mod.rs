@@ -11,6 +11,7 @@ pub mod format;
 pub mod geometry;
 pub mod image;
 pub mod specular;
+pub mod vec3;
 
 use crate::error::InputError;
 use format::Scene;

@@ -6,7 +6,7 @@
 //! `fonts-dejavu-core` (which `scripts/install-tools.sh` installs). Without a font no plot is
 //! drawn and the report says why.
 
-use crate::sweep::Row;
+use crate::sweep::row::Row;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
