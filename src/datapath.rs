@@ -227,7 +227,17 @@ impl Config {
 /// The project's short hashes (configuration, design, cache keys): the first 8 bytes of a
 /// digest as 16 hex digits.
 pub fn short_hex(digest: &[u8]) -> String {
-    digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
+    hex_prefix(digest, 8)
+}
+
+/// The first `bytes` bytes of a digest as 2 × `bytes` hex digits (the build directories'
+/// shorter keys); [`short_hex`] is the project's usual length.
+pub fn hex_prefix(digest: &[u8], bytes: usize) -> String {
+    digest
+        .iter()
+        .take(bytes)
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// An unsigned fixed-point format UQ`int_bits`.`frac_bits`.

@@ -66,12 +66,9 @@ pub fn create_dir_all(dir: &Path) -> io::Result<Vec<PathBuf>> {
     Ok(missing)
 }
 
-/// A temporary file beside `path`, created with mode 0666 (the kernel applies the umask), and
-/// filled by `fill`. Errors name `path`.
-fn staged<E: From<io::Error>>(
-    path: &Path,
-    fill: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), E>,
-) -> Result<tempfile::NamedTempFile, E> {
+/// An empty temporary file beside `path` named `.NAME.XXXXXX` + `suffix`, created with mode
+/// 0666 (the kernel applies the umask). Errors name `path`.
+fn temp_beside(path: &Path, suffix: &str) -> io::Result<tempfile::NamedTempFile> {
     let dir = parent_of(path);
     let name = path
         .file_name()
@@ -79,12 +76,21 @@ fn staged<E: From<io::Error>>(
         .unwrap_or_default();
     let prefix = format!(".{name}.");
     let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(".tmp");
+    builder.prefix(&prefix).suffix(suffix);
     #[cfg(unix)]
     builder.permissions(Permissions::from_mode(0o666));
-    let mut tmp = builder
+    builder
         .tempfile_in(&dir)
-        .map_err(|e| path_error(e, "write", path))?;
+        .map_err(|e| path_error(e, "write", path))
+}
+
+/// A temporary file beside `path`, created with mode 0666 (the kernel applies the umask), and
+/// filled by `fill`. Errors name `path`.
+fn staged<E: From<io::Error>>(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), E>,
+) -> Result<tempfile::NamedTempFile, E> {
+    let mut tmp = temp_beside(path, ".tmp")?;
     {
         let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
         fill(&mut w)?;
@@ -114,6 +120,39 @@ pub fn write_atomic_with<E: From<io::Error>>(
 ) -> Result<(), E> {
     let tmp = staged(path, fill)?;
     place(tmp, path).map_err(E::from)
+}
+
+/// A temporary file beside a target, for writers that take a path rather than a stream (the
+/// plot backends): write it at [`StagedPath::path`], then [`StagedPath::place`] renames it onto
+/// the target. Its name keeps the target's extension, for writers that pick the format by it.
+/// Dropped without being placed, it is removed.
+pub struct StagedPath {
+    tmp: tempfile::NamedTempFile,
+    target: PathBuf,
+}
+
+impl StagedPath {
+    /// Creates the temporary file for `target` (whose directory must exist).
+    pub fn new(target: &Path) -> io::Result<Self> {
+        let suffix = match target.extension() {
+            Some(ext) => format!(".tmp.{}", ext.to_string_lossy()),
+            None => ".tmp".to_string(),
+        };
+        Ok(StagedPath {
+            tmp: temp_beside(target, &suffix)?,
+            target: target.to_path_buf(),
+        })
+    }
+
+    /// Where to write.
+    pub fn path(&self) -> &Path {
+        self.tmp.path()
+    }
+
+    /// Renames the written file onto the target.
+    pub fn place(self) -> io::Result<()> {
+        place(self.tmp, &self.target)
+    }
 }
 
 /// A set of files written into one directory as a unit: each is staged as a temporary file

@@ -10,8 +10,9 @@
 //! * [`rtl`]: the Verilog generated from the graph;
 //! * [`verify`]: what the unit must guarantee and its proof ([`verify::contract`],
 //!   [`verify::energy`], [`verify::vectors`], [`verify::cosim`], [`verify::kit`]);
-//! * [`eda`]: targets, synthesis and place-and-route flows, tool lookup and the process
-//!   groups the tools run in ([`eda::target`], [`eda::synth`], [`eda::interrupt`]);
+//! * [`eda`]: targets, synthesis and place-and-route flows, tool lookup and versions, and
+//!   the process groups the tools run in ([`eda::target`], [`eda::synth`], [`eda::tools`],
+//!   [`eda::interrupt`]);
 //! * [`sweep`]: the width sweep and its cost, with the naive baselines
 //!   ([`sweep::baselines`], [`sweep::baseline_sim`]) and the plots ([`sweep::plots`]);
 //! * [`scene`]: pictures; [`compare`](mod@compare) measures the lobe against Phong, Schlick

@@ -1,16 +1,15 @@
 //! Icarus Verilog, the second and independent simulator, on a small set of the same vectors.
 
-use schlick_rtl::datapath::{Config, Datapath};
+mod common;
+
+use common::dp;
+
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::RtlOptions;
 use schlick_rtl::verify::contract;
 use schlick_rtl::verify::cosim::{self, CosimOptions, Simulator};
 use schlick_rtl::verify::vectors::{self, Selection};
 use std::path::PathBuf;
-
-fn dp(w: u32, form: Form) -> Datapath {
-    Datapath::new(&Config::new(w, form).unwrap()).unwrap()
-}
 
 fn icarus() -> CosimOptions {
     CosimOptions {

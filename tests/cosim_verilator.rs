@@ -3,18 +3,17 @@
 //! 32, the hard cases at every width 6..=32, bubbles and stalls, constant-coefficient and
 //! constant-n designs, and checks that the comparison can fail.
 
+mod common;
+
+use common::dp;
 use rayon::prelude::*;
-use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
+use schlick_rtl::datapath::{Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::{self, CoefMode, RtlOptions};
 use schlick_rtl::verify::contract::{self, Input};
 use schlick_rtl::verify::cosim::{self, CosimOptions, CosimReport, Simulator};
 use schlick_rtl::verify::vectors::{self, Selection};
 use std::path::PathBuf;
-
-fn dp(w: u32, form: Form) -> Datapath {
-    Datapath::new(&Config::new(w, form).unwrap()).unwrap()
-}
 
 /// Tests build with -O1 (the CLI default is -O2): a few seconds less per build.
 fn opts() -> CosimOptions {

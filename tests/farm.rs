@@ -8,12 +8,11 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 mod common;
-use common::{bin, have, rows, small_sweep};
+use common::{bin, rows, small_sweep};
 
 #[test]
 fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
-    if !have("parallel") || !have("yosys") {
-        eprintln!("GNU parallel or yosys not installed: farm test skipped (run `make tools`)");
+    if common::skip_without(&["parallel", "yosys"], "farm test") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -75,8 +74,7 @@ fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
 
 #[test]
 fn a_killed_job_leaves_no_entry_and_its_rerun_completes() {
-    if !have("yosys") {
-        eprintln!("yosys not installed: farm test skipped (run `make tools`)");
+    if common::skip_without(&["yosys"], "farm test") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

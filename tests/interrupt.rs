@@ -1,6 +1,8 @@
 //! SIGTERM or SIGINT sent to a running `sweep --synth` alone (as a CI cancel or an IDE stop
 //! does) stops every tool it started, says how to resume, and exits 143 or 130.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -82,8 +84,7 @@ fn interrupt_run(signal: i32, expected_status: i32) {
 
 #[test]
 fn sigterm_and_sigint_stop_every_tool() {
-    if Command::new("yosys").arg("-V").output().is_err() {
-        eprintln!("yosys not installed: interruption test skipped (run `make tools`)");
+    if common::skip_without(&["yosys"], "interruption test") {
         return;
     }
     interrupt_run(libc::SIGTERM, 143);

@@ -2,19 +2,14 @@
 //! `verilator --lint-only -Wall` at every width and form (no waiver pragmas), synthesizable
 //! by Yosys.
 
+mod common;
+
+use common::dp;
 use rayon::prelude::*;
-use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
+use schlick_rtl::datapath::{Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::{self, CoefMode, RtlOptions};
 use std::process::Command;
-
-fn dp(w: u32, form: Form) -> Datapath {
-    Datapath::new(&Config::new(w, form).unwrap()).unwrap()
-}
-
-fn have(program: &str) -> bool {
-    schlick_rtl::verify::cosim::find_program(program).is_some()
-}
 
 fn all_configs() -> Vec<(u32, Form)> {
     (MIN_BITS..=MAX_BITS)
@@ -96,8 +91,8 @@ fn lint(d: &Datapath, options: &RtlOptions) -> (bool, String) {
 
 #[test]
 fn every_width_and_form_lints_clean_under_verilator_wall() {
-    if !have("verilator") {
-        panic!("verilator is not installed (make tools)");
+    if common::skip_without(&["verilator"], "Verilator lint") {
+        return;
     }
     let failures: Vec<String> = all_configs()
         .par_iter()
@@ -117,8 +112,8 @@ fn every_width_and_form_lints_clean_under_verilator_wall() {
 
 #[test]
 fn yosys_synthesizes_small_designs_of_both_forms() {
-    if !have("yosys") {
-        panic!("yosys is not installed (make tools)");
+    if common::skip_without(&["yosys"], "Yosys synthesis test") {
+        return;
     }
     let configs = [(6, Form::Integral), (12, Form::Printed)];
     configs.par_iter().for_each(|&(w, form)| {

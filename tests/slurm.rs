@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 use std::time::Instant;
 
 mod common;
-use common::{have, rows, small_sweep};
+use common::{rows, small_sweep};
 
 fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-local.sh")
@@ -50,8 +50,7 @@ impl Drop for Cluster {
 
 #[test]
 fn a_plan_as_a_slurm_job_array_gives_the_plain_sweeps_rows() {
-    if !have("yosys") {
-        eprintln!("yosys not installed: Slurm test skipped (run `make tools`)");
+    if common::skip_without(&["yosys"], "Slurm test") {
         return;
     }
     let t0 = Instant::now();

@@ -1,7 +1,10 @@
 //! The single-exponent design (issue 5) has no general n multiplier and is smaller in Yosys
 //! than the general unit at the same width.
 
+mod common;
+
 use schlick_rtl::datapath::{Config, Datapath};
+
 use schlick_rtl::eda::synth::{self, Design, SynthOptions};
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::{CoefMode, RtlOptions, generate};
@@ -26,8 +29,8 @@ fn luts(dp: &Datapath, options: &RtlOptions, dir: &std::path::Path) -> u64 {
 
 #[test]
 fn single_exponent_design_is_smaller_than_the_general_unit() {
-    if !synth::tools().yosys {
-        panic!("yosys is missing: `make test` installs it (scripts/install-tools.sh)");
+    if common::skip_without(&["yosys"], "specialization synthesis test") {
+        return;
     }
     let dp = Datapath::new(&Config::new(8, Form::Integral).unwrap()).unwrap();
     let tmp = tempfile::tempdir().unwrap();

@@ -3,20 +3,21 @@
 //! throughput, and a sweep with `--synth` end to end at W = 6. Skipped, with a message, when
 //! Yosys is missing.
 
+mod common;
+
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::eda::synth::{self, SynthOptions};
+use schlick_rtl::eda::tools;
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::sweep::baselines::{self, Baseline};
 use schlick_rtl::sweep::{self, SweepOptions};
 use std::time::Duration;
 
-fn tools_or_skip() -> Option<synth::Tools> {
-    let t = synth::tools();
-    if !t.yosys {
-        eprintln!("yosys not installed: synthesis tests skipped (run `make tools`)");
+fn tools_or_skip() -> Option<tools::Tools> {
+    if common::skip_without(&["yosys"], "synthesis tests") {
         return None;
     }
-    Some(t)
+    Some(tools::tools())
 }
 
 #[test]

@@ -3,7 +3,10 @@
 //! small widths, equal to the naive divide everywhere) and its co-simulation. Flows whose
 //! tools are missing are skipped with a message (`make test` installs them).
 
-use schlick_rtl::datapath::{Config, Datapath};
+mod common;
+
+use common::dp;
+
 use schlick_rtl::eda::synth::{self, Design, Flow, SynthOptions};
 use schlick_rtl::eda::target::Target;
 use schlick_rtl::math::reference::{self, Form};
@@ -12,10 +15,6 @@ use schlick_rtl::sweep::baselines::{self, Baseline};
 use schlick_rtl::verify::contract::{self, check_codes};
 use schlick_rtl::verify::energy;
 use std::process::Command;
-
-fn dp(w: u32, form: Form) -> Datapath {
-    Datapath::new(&Config::new(w, form).unwrap()).unwrap()
-}
 
 fn flow_or_skip(target: Target) -> Option<SynthOptions> {
     let flow = Flow::new(target);
@@ -229,12 +228,7 @@ fn pipelined_divide_cosimulates_bit_exactly() {
         (Simulator::Verilator, "verilator"),
         (Simulator::Icarus, "iverilog"),
     ] {
-        if !synth::tool_works(tool) && tool != "iverilog" {
-            eprintln!("{tool} not installed: pipelined-divide co-simulation skipped");
-            continue;
-        }
-        if tool == "iverilog" && synth::find_tool("iverilog").is_none() {
-            eprintln!("iverilog not installed: pipelined-divide co-simulation skipped");
+        if common::skip_without(&[tool], "pipelined-divide co-simulation") {
             continue;
         }
         let widths: &[u32] = if sim == Simulator::Verilator {
@@ -268,8 +262,7 @@ fn pipelined_divide_cosimulates_bit_exactly() {
 
 #[test]
 fn baseline_cosimulation_catches_a_wrong_output() {
-    if !synth::tool_works("verilator") {
-        eprintln!("verilator not installed: skipped");
+    if common::skip_without(&["verilator"], "baseline co-simulation") {
         return;
     }
     let d = dp(8, Form::Integral);

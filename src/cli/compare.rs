@@ -4,6 +4,7 @@ use super::Failure;
 use super::common::{ConfigArgs, DatapathArgs, parse_n_list, print_json};
 use crate::compare::{self, PhongMatch, Row};
 use crate::error::InputError;
+use crate::fsutil;
 use crate::math::reference::Form;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -61,9 +62,7 @@ fn write_plots(dir: &Path, form: Form, n_max: u32) -> Result<Vec<String>, Failur
     std::fs::create_dir_all(dir)?;
     let mut names = Vec::new();
     for (name, bytes) in files {
-        let tmp = dir.join(format!(".{name}.tmp"));
-        std::fs::write(&tmp, &bytes)?;
-        std::fs::rename(&tmp, dir.join(&name))?;
+        fsutil::write_atomic(&dir.join(&name), &bytes)?;
         names.push(name);
     }
     Ok(names)

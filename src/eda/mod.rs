@@ -1,7 +1,9 @@
 //! The EDA side: the implementation targets and their delay models ([`target`]), the
-//! synthesis and place-and-route flows ([`synth`]), and the process groups that let an
-//! interrupt stop the tools they run ([`interrupt`]).
+//! synthesis and place-and-route flows ([`synth`]), the tool lookup and versions
+//! ([`tools`]), and the process groups that let an interrupt stop the tools they run
+//! ([`interrupt`]).
 
 pub mod interrupt;
 pub mod synth;
 pub mod target;
+pub mod tools;

@@ -105,7 +105,7 @@ pub fn run_with_outputs(
         .collect();
     let output = match sim {
         Simulator::Verilator => {
-            let build = crate::eda::synth::tool_command("verilator")
+            let build = crate::eda::tools::tool_command("verilator")
                 .args([
                     "--binary",
                     "--timing",
@@ -141,7 +141,7 @@ pub fn run_with_outputs(
                 .map_err(|e| format!("cannot run the Verilator testbench: {e}"))?
         }
         Simulator::Icarus => {
-            let build = crate::eda::synth::tool_command("iverilog")
+            let build = crate::eda::tools::tool_command("iverilog")
                 .args(["-g2012", "-o", "tb.vvp"])
                 .args(&names)
                 .current_dir(dir)
@@ -153,7 +153,7 @@ pub fn run_with_outputs(
                     String::from_utf8_lossy(&build.stderr)
                 ));
             }
-            crate::eda::synth::tool_command("vvp")
+            crate::eda::tools::tool_command("vvp")
                 .args(["-n", "tb.vvp"])
                 .current_dir(dir)
                 .output()

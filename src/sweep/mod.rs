@@ -27,6 +27,7 @@ pub mod row;
 use crate::datapath::{Config, Datapath, Overrides};
 use crate::eda::synth::{self, Design, Flow, SimReport, SynthOptions, SynthReport, Yosys};
 use crate::eda::target::Target;
+use crate::eda::tools;
 use crate::error::InputError;
 use crate::fsutil::write_atomic;
 use crate::math::reference::{self, Form};
@@ -886,7 +887,7 @@ impl State {
     fn load(options: &SweepOptions) -> Result<State, String> {
         let out = &options.out;
         let cache = options.cache_dir();
-        let verilator = options.synth && synth::tool_works("verilator");
+        let verilator = options.synth && tools::tool_works("verilator");
         let datapaths: Vec<Datapath> = options
             .bits
             .iter()
@@ -904,7 +905,7 @@ impl State {
             vec![Vec::new(); flows.len()]
         };
         let verilator_version = if verilator {
-            synth::tool_version("verilator")
+            tools::tool_version("verilator")
         } else {
             String::new()
         };
@@ -1600,7 +1601,7 @@ fn make_row(
         if let Some(e) = &s.sim_error {
             notes.push(format!("simulation: {e}"));
         }
-    } else if options.synth && synth::find_tool("verilator").is_none() {
+    } else if options.synth && tools::find_tool("verilator").is_none() {
         notes.push("verilator not installed: no simulation rate".into());
     }
     row.note = notes.join("; ");

@@ -6,6 +6,7 @@
 //! `fonts-dejavu-core` (which `scripts/install-tools.sh` installs). Without a font no plot is
 //! drawn and the report says why.
 
+use crate::fsutil::StagedPath;
 use crate::sweep::row::Row;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -260,16 +261,18 @@ where
 /// Writes `stem.svg` and `stem.png` into `dir` (each through a temporary name and a rename).
 fn write_plot(dir: &Path, stem: &str, panels: &[Panel]) -> Result<(), String> {
     let size = (1100 * panels.len() as u32, 700);
-    let svg_tmp = dir.join(format!(".{stem}.tmp.svg"));
-    let png_tmp = dir.join(format!(".{stem}.tmp.png"));
-    render(SVGBackend::new(&svg_tmp, size).into_drawing_area(), panels)?;
+    let svg = StagedPath::new(&dir.join(format!("{stem}.svg"))).map_err(|e| e.to_string())?;
+    let png = StagedPath::new(&dir.join(format!("{stem}.png"))).map_err(|e| e.to_string())?;
     render(
-        BitMapBackend::new(&png_tmp, size).into_drawing_area(),
+        SVGBackend::new(svg.path(), size).into_drawing_area(),
         panels,
     )?;
-    std::fs::rename(&svg_tmp, dir.join(format!("{stem}.svg"))).map_err(|e| e.to_string())?;
-    std::fs::rename(&png_tmp, dir.join(format!("{stem}.png"))).map_err(|e| e.to_string())?;
-    Ok(())
+    render(
+        BitMapBackend::new(png.path(), size).into_drawing_area(),
+        panels,
+    )?;
+    svg.place().map_err(|e| e.to_string())?;
+    png.place().map_err(|e| e.to_string())
 }
 
 /// Draws every plot of the sweep into `out`; plots without data are skipped (and named in

@@ -7,7 +7,8 @@
 //! compare every stage register at its cycle and the output at the latency, and end with the
 //! line `N passed, M failed`.
 
-use crate::datapath::Datapath;
+use crate::datapath::{Datapath, hex_prefix};
+use crate::eda::tools::{find_on_path, tool_version};
 use crate::error::InputError;
 use crate::rtl::{self, RtlDesign, RtlOptions};
 use crate::verify::contract::Input;
@@ -216,18 +217,10 @@ impl CosimReport {
     }
 }
 
-/// Finds a program on PATH.
-pub fn find_program(name: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|dir| dir.join(name))
-        .find(|candidate| candidate.is_file())
-}
-
 /// Checks that a simulator's programs are installed.
 pub fn require(sim: Simulator) -> Result<(), CosimError> {
     for program in sim.programs() {
-        if find_program(program).is_none() {
+        if find_on_path(program).is_none() {
             let package = match sim {
                 Simulator::Verilator => "verilator",
                 Simulator::Icarus => "iverilog",
@@ -242,21 +235,6 @@ pub fn require(sim: Simulator) -> Result<(), CosimError> {
         }
     }
     Ok(())
-}
-
-/// `program --version`'s first line (empty when it cannot run).
-fn tool_version(program: &str) -> String {
-    Command::new(program)
-        .arg("--version")
-        .output()
-        .map(|o| {
-            String::from_utf8_lossy(&o.stdout)
-                .lines()
-                .next()
-                .unwrap_or("")
-                .to_string()
-        })
-        .unwrap_or_default()
 }
 
 /// Keeps the Verilator runtime objects of a build for later builds (atomically renamed).
@@ -515,12 +493,7 @@ pub fn build_verilator(
         hasher.update([0]);
     }
     hasher.update(args.join(" ").as_bytes());
-    let key: String = hasher
-        .finalize()
-        .iter()
-        .take(6)
-        .map(|b| format!("{b:02x}"))
-        .collect();
+    let key = hex_prefix(&hasher.finalize(), 6);
     let dir = options.build_dir.join(format!("{}-{key}", dp.hash));
     let binary = dir.join("obj").join("cosim_tb");
     if binary.is_file() {
@@ -543,16 +516,12 @@ pub fn build_verilator(
     )?;
     // Verilator's runtime objects (verilated.o, ...) depend only on the tool and the flags:
     // reuse them from an earlier build so `make` compiles only this design and the testbench.
-    let runtime_key: String = {
+    let runtime_key = {
         let mut h = Sha256::new();
         h.update(tool_version("verilator").as_bytes());
         h.update(options.cxx_opt.as_bytes());
         h.update([trace_level]);
-        h.finalize()
-            .iter()
-            .take(6)
-            .map(|b| format!("{b:02x}"))
-            .collect()
+        hex_prefix(&h.finalize(), 6)
     };
     let runtime = options.build_dir.join(format!("runtime-{runtime_key}"));
     let obj = tmp.path().join("obj");

@@ -1,8 +1,11 @@
-//! What the farm tests share: the binary, a tool probe, the small sweep they run, and its rows
-//! without the seconds that differ between runs.
+//! What the integration tests share: the binary, the datapath of a width and form, the rule
+//! for a missing tool (the test is skipped with a message), the small sweep the farm tests
+//! run, and its rows without the seconds that differ between runs.
 
 #![allow(dead_code)]
 
+use schlick_rtl::datapath::{Config, Datapath};
+use schlick_rtl::math::reference::Form;
 use std::path::Path;
 use std::process::Command;
 
@@ -11,12 +14,27 @@ pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_schlick-rtl"))
 }
 
-/// Whether `tool --version` runs and succeeds.
+/// The datapath of width `bits` and `form` with the default configuration.
+pub fn dp(bits: u32, form: Form) -> Datapath {
+    Datapath::new(&Config::new(bits, form).unwrap()).unwrap()
+}
+
+/// Whether `tool` is installed: on the PATH or in `build/venv/bin`, as the crate looks its
+/// tools up ([`schlick_rtl::eda::tools::find_tool`]).
 pub fn have(tool: &str) -> bool {
-    Command::new(tool)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
+    schlick_rtl::eda::tools::find_tool(tool).is_some()
+}
+
+/// The rule for a missing tool: when one of `tools` is not installed, says so on stderr with
+/// what is skipped and returns true (the test then returns; `make test` installs the tools).
+pub fn skip_without(tools: &[&str], what: &str) -> bool {
+    match tools.iter().find(|t| !have(t)) {
+        Some(tool) => {
+            eprintln!("{tool} not installed: {what} skipped (run `make tools`)");
+            true
+        }
+        None => false,
+    }
 }
 
 /// A sweep small enough for a test: W = 6, the unit and the multiplier, placed on the HX8K and
