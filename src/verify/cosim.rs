@@ -7,11 +7,12 @@
 //! compare every stage register at its cycle and the output at the latency, and end with the
 //! line `N passed, M failed`.
 
-use crate::contract::Input;
-use crate::datapath::Datapath;
+use crate::datapath::{Datapath, hex_prefix};
+use crate::eda::tools::{find_on_path, tool_version};
 use crate::error::InputError;
 use crate::rtl::{self, RtlDesign, RtlOptions};
-use crate::vectors::{self, Column, VectorsError};
+use crate::verify::contract::Input;
+use crate::verify::vectors::{self, Column, VectorsError};
 use askama::Template;
 use sha2::{Digest, Sha256};
 use std::io::{BufRead, BufReader};
@@ -20,9 +21,9 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 /// The C++ testbench main program (static).
-const COSIM_MAIN: &str = include_str!("../testbenches/cosim_main.cpp");
+const COSIM_MAIN: &str = include_str!("../../testbenches/cosim_main.cpp");
 /// Helpers of the C++ testbench (static).
-const TB_UTIL: &str = include_str!("../testbenches/tb_util.h");
+const TB_UTIL: &str = include_str!("../../testbenches/tb_util.h");
 
 /// Which simulator runs the vectors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -216,18 +217,10 @@ impl CosimReport {
     }
 }
 
-/// Finds a program on PATH.
-pub fn find_program(name: &str) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    std::env::split_paths(&path)
-        .map(|dir| dir.join(name))
-        .find(|candidate| candidate.is_file())
-}
-
 /// Checks that a simulator's programs are installed.
 pub fn require(sim: Simulator) -> Result<(), CosimError> {
     for program in sim.programs() {
-        if find_program(program).is_none() {
+        if find_on_path(program).is_none() {
             let package = match sim {
                 Simulator::Verilator => "verilator",
                 Simulator::Icarus => "iverilog",
@@ -242,21 +235,6 @@ pub fn require(sim: Simulator) -> Result<(), CosimError> {
         }
     }
     Ok(())
-}
-
-/// `program --version`'s first line (empty when it cannot run).
-fn tool_version(program: &str) -> String {
-    Command::new(program)
-        .arg("--version")
-        .output()
-        .map(|o| {
-            String::from_utf8_lossy(&o.stdout)
-                .lines()
-                .next()
-                .unwrap_or("")
-                .to_string()
-        })
-        .unwrap_or_default()
 }
 
 /// Keeps the Verilator runtime objects of a build for later builds (atomically renamed).
@@ -515,12 +493,7 @@ pub fn build_verilator(
         hasher.update([0]);
     }
     hasher.update(args.join(" ").as_bytes());
-    let key: String = hasher
-        .finalize()
-        .iter()
-        .take(6)
-        .map(|b| format!("{b:02x}"))
-        .collect();
+    let key = hex_prefix(&hasher.finalize(), 6);
     let dir = options.build_dir.join(format!("{}-{key}", dp.hash));
     let binary = dir.join("obj").join("cosim_tb");
     if binary.is_file() {
@@ -543,16 +516,12 @@ pub fn build_verilator(
     )?;
     // Verilator's runtime objects (verilated.o, ...) depend only on the tool and the flags:
     // reuse them from an earlier build so `make` compiles only this design and the testbench.
-    let runtime_key: String = {
+    let runtime_key = {
         let mut h = Sha256::new();
         h.update(tool_version("verilator").as_bytes());
         h.update(options.cxx_opt.as_bytes());
         h.update([trace_level]);
-        h.finalize()
-            .iter()
-            .take(6)
-            .map(|b| format!("{b:02x}"))
-            .collect()
+        hex_prefix(&h.finalize(), 6)
     };
     let runtime = options.build_dir.join(format!("runtime-{runtime_key}"));
     let obj = tmp.path().join("obj");
