@@ -18,9 +18,10 @@ echo "images: out/spheres/exact.png out/spheres/model.png out/spheres/rtl.png (i
 echo "        heat-map out/spheres/error_model_vs_exact.png, the design out/spheres/rtl/,"
 echo "        summary out/spheres/summary.json, width strip out/strip/strip.png"
 echo
-echo "== RTL: generated Verilog, bit-exact cycle-accurate co-simulation on Verilator (every c code, W=16)"
-$BIN gen --bits 16 --out out/rtl16
-$BIN cosim --bits 16 --exhaustive --n 1,2,1000,1023
+echo "== RTL: generated Verilog, bit-exact cycle-accurate co-simulation on Verilator (every c code, W=16),"
+echo "   the pipeline cut for the ECP5's clock (--target ecp5, --pipeline auto)"
+$BIN gen --bits 16 --target ecp5 --out out/rtl16
+$BIN cosim --bits 16 --target ecp5 --exhaustive --n 1,2,1000,1023
 echo
 echo "== where it would be built: W=16 on an ECP5-85F (hard multipliers) beside the pipelined divide"
 $BIN synth --design unit --target ecp5 --bits 16
