@@ -289,3 +289,45 @@ fn trace_dumps_the_failing_window() {
         "a VCD of the design"
     );
 }
+
+#[test]
+fn every_targets_schedule_and_the_fewest_stages_match_the_model() {
+    use schlick_rtl::eda::target::Target;
+    use schlick_rtl::graph::Pipeline;
+    let mut schedules: Vec<(Target, Pipeline)> =
+        Target::ALL.iter().map(|&t| (t, Pipeline::Auto)).collect();
+    schedules.push((Target::Hx8k, Pipeline::Min));
+    schedules.push((Target::Ecp5, Pipeline::Clock { khz: 50_000 }));
+    for (bits, form) in [(8, Form::Printed), (16, Form::Integral)] {
+        let base = dp(bits, form);
+        for &(target, pipeline) in &schedules {
+            let d = Datapath::new(&base.config.clone().scheduled(target, pipeline)).unwrap();
+            let mut inputs = contract::hard_cases(&d);
+            inputs.extend(contract::random_inputs(&d, 2000, 7));
+            let sim = if target == Target::Gates {
+                Simulator::Icarus
+            } else {
+                Simulator::Verilator
+            };
+            let o = CosimOptions {
+                simulator: sim,
+                ..opts()
+            };
+            let report = run(&d, &RtlOptions::default(), &inputs, &o);
+            assert_all_pass(
+                &d,
+                &report,
+                &format!(
+                    "W={bits} {form:?} {} {}",
+                    target.name(),
+                    pipeline.describe()
+                ),
+            );
+            // Every register of the schedule has its column: the checks cover them all.
+            assert_eq!(
+                vectors::columns(&d).len(),
+                3 + rtl::registers(&d.graph).len()
+            );
+        }
+    }
+}
