@@ -157,6 +157,9 @@ impl Step {
     }
 }
 
+/// Items per column of the batch evaluations (a batch's columns stay in the L2 cache).
+const BATCH: usize = 256;
+
 /// A graph compiled for interpretation.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Plan {
@@ -349,7 +352,7 @@ impl Plan {
 
     /// Evaluates the codes c ∈ [lo, hi) for one n and coefficient, column by column: each
     /// step runs over the whole batch, so its dispatch is paid once per batch. Calls `each`
-    /// with every c and its slot values' named signals in order.
+    /// with every c and its named signals, in order.
     pub fn run_codes(
         &self,
         lo: u64,
@@ -358,38 +361,38 @@ impl Plan {
         coef: u64,
         mut each: impl FnMut(u64, &Trace),
     ) {
-        const BATCH: usize = 256;
-        let mut cols = vec![0u128; self.slots * BATCH];
-        let mut start = lo;
-        while start < hi {
-            let len = ((hi - start) as usize).min(BATCH);
-            self.run_columns(&mut cols, BATCH, len, start, n, coef);
-            let mut values = vec![0u128; self.slots];
+        self.in_batches(lo, hi, n, coef, |start, len, cols| {
             for i in 0..len {
-                for &(_, slot) in &self.tags {
-                    values[slot] = cols[slot * BATCH + i];
-                }
-                if let Some((x, _)) = self.saturate {
-                    values[x] = cols[x * BATCH + i];
-                }
-                if let Some((x, _)) = self.exponent {
-                    values[x] = cols[x * BATCH + i];
-                }
-                each(start + i as u64, &self.trace(&values));
+                each(
+                    start + i as u64,
+                    &self.trace_with(|slot| cols[slot * BATCH + i]),
+                );
             }
-            start += len as u64;
-        }
+        });
     }
 
     /// The output codes of c ∈ [lo, hi) for one n and coefficient (see [`Plan::run_codes`]).
     pub fn output_codes(&self, lo: u64, hi: u64, n: u64, coef: u64, out: &mut Vec<u128>) {
-        const BATCH: usize = 256;
+        self.in_batches(lo, hi, n, coef, |_, len, cols| {
+            out.extend_from_slice(&cols[self.output * BATCH..self.output * BATCH + len]);
+        });
+    }
+
+    /// Runs c ∈ [lo, hi) in batches of [`BATCH`]; `done(first c, count, columns)` reads each.
+    fn in_batches(
+        &self,
+        lo: u64,
+        hi: u64,
+        n: u64,
+        coef: u64,
+        mut done: impl FnMut(u64, usize, &[u128]),
+    ) {
         let mut cols = vec![0u128; self.slots * BATCH];
         let mut start = lo;
         while start < hi {
             let len = ((hi - start) as usize).min(BATCH);
             self.run_columns(&mut cols, BATCH, len, start, n, coef);
-            out.extend_from_slice(&cols[self.output * BATCH..self.output * BATCH + len]);
+            done(start, len, &cols);
             start += len as u64;
         }
     }
@@ -485,14 +488,19 @@ impl Plan {
 
     /// The named signals of an evaluated slot vector.
     pub fn trace(&self, values: &[u128]) -> Trace {
+        self.trace_with(|slot| values[slot])
+    }
+
+    /// The named signals, reading each slot's value through `value`.
+    fn trace_with(&self, value: impl Fn(usize) -> u128) -> Trace {
         let mut trace = Trace::default();
         for &(signal, slot) in &self.tags {
-            trace.set(signal, values[slot]);
+            trace.set(signal, value(slot));
         }
         if let Some((lz, max)) = self.exponent {
-            trace.e = max - values[lz] as u32;
+            trace.e = max - value(lz) as u32;
         }
-        trace.saturated = self.saturate.is_some_and(|(x, max)| values[x] > max);
+        trace.saturated = self.saturate.is_some_and(|(x, max)| value(x) > max);
         trace
     }
 
@@ -503,7 +511,6 @@ impl Plan {
 
     /// The output codes of many inputs (c, n, coef), evaluated column by column in batches.
     pub fn outputs(&self, inputs: &[(u64, u64, u64)]) -> Vec<u128> {
-        const BATCH: usize = 256;
         let mut cols = vec![0u128; self.slots * BATCH];
         let mut out = Vec::with_capacity(inputs.len());
         for chunk in inputs.chunks(BATCH) {

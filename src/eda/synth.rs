@@ -286,7 +286,8 @@ pub fn parse_ports(json: &str, top: &str) -> Result<Vec<Port>, String> {
         .collect())
 }
 
-fn join_paths(paths: &[PathBuf]) -> String {
+/// The file names of paths (the tools run in the files' folder).
+pub fn file_names(paths: &[PathBuf]) -> Vec<String> {
     paths
         .iter()
         .map(|p| {
@@ -295,8 +296,11 @@ fn join_paths(paths: &[PathBuf]) -> String {
                 .to_string_lossy()
                 .into_owned()
         })
-        .collect::<Vec<_>>()
-        .join(" ")
+        .collect()
+}
+
+fn join_paths(paths: &[PathBuf]) -> String {
+    file_names(paths).join(" ")
 }
 
 /// Name of the wrapper module.

@@ -732,14 +732,14 @@ fn build_with(
     };
     b.tag(out, Signal::Out);
 
-    let nodes = b.nodes;
+    let (nodes, budget) = (b.nodes, b.budget);
     let mut graph = Graph {
         nodes,
         output: out,
         schedule: Schedule::default(),
         variant,
     };
-    graph.schedule = schedule::schedule(&graph, model, pipeline);
+    graph.schedule = schedule::schedule(&graph, model, pipeline, budget);
     graph
 }
 

@@ -327,8 +327,9 @@ impl Schedule {
 /// Places every node as early as its operands allow without a stage exceeding the budget;
 /// an operation slower than the budget by itself gets a stage of its own. The output is
 /// registered at the last level; a table in block RAM ends its stage.
-pub fn schedule(graph: &Graph, model: &DelayModel, pipeline: Pipeline) -> Schedule {
-    let budget = model.budget(graph_bits(graph), pipeline);
+/// `budget` is [`DelayModel::budget`] of the width and `pipeline`, the one the builder tiled
+/// the products for.
+pub fn schedule(graph: &Graph, model: &DelayModel, pipeline: Pipeline, budget: f64) -> Schedule {
     let min = pipeline == Pipeline::Min;
     let n = graph.nodes.len();
     let mut stage = vec![0u32; n];
@@ -409,13 +410,4 @@ pub fn schedule(graph: &Graph, model: &DelayModel, pipeline: Pipeline) -> Schedu
         target: Some(model.target),
         pipeline,
     }
-}
-
-/// W, read off the graph's input c (UQ1.W).
-fn graph_bits(graph: &Graph) -> u32 {
-    graph
-        .nodes
-        .iter()
-        .find(|n| n.op == Op::Input(super::Port::C))
-        .map_or(16, |n| n.format.frac_bits)
 }

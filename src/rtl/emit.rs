@@ -3,7 +3,6 @@
 //! gives it, and every value read in a later stage travels through registers
 //! `p<level>_<name>` derived from the graph's edges.
 
-use crate::datapath::Format;
 use crate::graph::{Graph, NodeId, Op, Port, RoundMode};
 
 /// A declared wire or register.
@@ -490,9 +489,4 @@ pub fn input_ports(graph: &Graph) -> Vec<(String, Port, u32)> {
             )
         })
         .collect()
-}
-
-/// The format a node is held in.
-pub fn format_of(graph: &Graph, id: NodeId) -> Format {
-    graph.nodes[id].format
 }

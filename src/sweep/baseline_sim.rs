@@ -93,16 +93,8 @@ pub fn run_with_outputs(
     .render()
     .expect("testbench renders");
     std::fs::write(dir.join("baseline_tb.v"), bench).map_err(|e| e.to_string())?;
-    let names: Vec<String> = sources
-        .iter()
-        .map(|p| {
-            p.file_name()
-                .unwrap_or_default()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .chain(["baseline_tb.v".to_string()])
-        .collect();
+    let mut names = crate::eda::synth::file_names(&sources);
+    names.push("baseline_tb.v".to_string());
     let output = match sim {
         Simulator::Verilator => {
             let build = crate::eda::tools::tool_command("verilator")
