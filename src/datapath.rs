@@ -16,6 +16,7 @@ use crate::error::InputError;
 use crate::graph::{self, DelayModel, Graph, Pipeline, Variant};
 use crate::math::reference::{self, Form};
 use crate::model::Plan;
+use crate::output::{Encoding, FloatLayout, OutputFormat, Reciprocal};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -155,6 +156,16 @@ pub struct Config {
     /// How the pipeline is cut.
     #[serde(default)]
     pub pipeline: Pipeline,
+    /// How the reciprocal unit forms 1/m (left out of the hash when the default).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub reciprocal: Reciprocal,
+    /// The output's number format (left out of the hash when the default).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub output: OutputFormat,
+}
+
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
 }
 
 impl Config {
@@ -162,6 +173,13 @@ impl Config {
     pub fn scheduled(mut self, target: Target, pipeline: Pipeline) -> Self {
         self.target = target;
         self.pipeline = pipeline;
+        self
+    }
+
+    /// The same configuration with another reciprocal method and output format.
+    pub fn with_unit(mut self, reciprocal: Reciprocal, output: OutputFormat) -> Self {
+        self.reciprocal = reciprocal;
+        self.output = output;
         self
     }
 
@@ -189,6 +207,8 @@ impl Config {
             overrides,
             target: Target::default(),
             pipeline: Pipeline::default(),
+            reciprocal: Reciprocal::default(),
+            output: OutputFormat::default(),
         };
         config.validate()?;
         Ok(config)
@@ -424,6 +444,10 @@ pub struct Datapath {
     pub f: Format,
     /// Output.
     pub out: Format,
+    /// How the output's raw code is read (left out of the hash when fixed point, as `out`
+    /// says it all).
+    #[serde(skip_serializing_if = "Encoding::is_fixed")]
+    pub encoding: Encoding,
     /// Index bits of the table.
     pub table_bits: u32,
     /// Table contents: y0 raw codes, indexed by the top `table_bits` fraction bits of m.
@@ -700,6 +724,7 @@ impl Datapath {
             r,
             f,
             out,
+            encoding: Encoding::Fixed(out),
             table_bits,
             table,
             newton_steps,

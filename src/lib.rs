@@ -30,6 +30,7 @@ pub mod fsutil;
 pub mod graph;
 pub mod math;
 pub mod model;
+pub mod output;
 pub mod rtl;
 pub mod scene;
 pub mod sweep;

@@ -5,6 +5,7 @@ use crate::eda::target::Target;
 use crate::error::InputError;
 use crate::graph::Pipeline;
 use crate::math::reference::Form;
+use crate::output::{OutputFormat, Reciprocal};
 use clap::Args;
 
 /// The configuration flags every subcommand that builds a datapath shares, besides the
@@ -35,6 +36,14 @@ pub struct ConfigArgs {
     /// Cut the pipeline for this clock in MHz on the target instead (overrides --pipeline).
     #[arg(long, value_name = "MHZ")]
     pub target_mhz: Option<f64>,
+    /// How the one reciprocal unit forms 1/d: newton (table + Newton-Raphson), table (a table
+    /// alone) or digit (radix-2 digit recurrence); `sweep` takes a list [default: newton].
+    #[arg(long, value_name = "METHOD")]
+    pub reciprocal: Option<String>,
+    /// The output's number format: fixed (UQk.W), float (W-bit fraction and a wide enough
+    /// exponent), binary16 or binary32 (IEEE 754); `sweep` takes a list [default: fixed].
+    #[arg(long, value_name = "FORMAT")]
+    pub output: Option<String>,
 }
 
 impl ConfigArgs {
@@ -71,6 +80,14 @@ impl ConfigArgs {
             (None, None) => base.pipeline,
             (mode, mhz) => Pipeline::parse(mode.as_deref().unwrap_or("auto"), mhz)?,
         };
+        let reciprocal = match self.reciprocals()? {
+            Some(list) => list[0],
+            None => base.reciprocal,
+        };
+        let output = match self.outputs()? {
+            Some(list) => list[0],
+            None => base.output,
+        };
         Ok(Config::build(
             bits,
             self.form.unwrap_or(base.form),
@@ -78,7 +95,24 @@ impl ConfigArgs {
             self.n_frac_bits.unwrap_or(base.n_frac),
             overrides,
         )?
-        .scheduled(target, pipeline))
+        .scheduled(target, pipeline)
+        .with_unit(reciprocal, output))
+    }
+
+    /// The reciprocal methods given with `--reciprocal` (a comma list), if any.
+    pub fn reciprocals(&self) -> Result<Option<Vec<Reciprocal>>, InputError> {
+        self.reciprocal
+            .as_deref()
+            .map(Reciprocal::parse_list)
+            .transpose()
+    }
+
+    /// The output formats given with `--output` (a comma list), if any.
+    pub fn outputs(&self) -> Result<Option<Vec<OutputFormat>>, InputError> {
+        self.output
+            .as_deref()
+            .map(OutputFormat::parse_list)
+            .transpose()
     }
 
     /// The targets given with `--target` (a comma list), if any.

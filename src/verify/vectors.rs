@@ -155,7 +155,7 @@ pub fn header(dp: &Datapath, count: usize) -> String {
         .map(|c| format!("{}:{}", c.name, c.format.notation()))
         .collect();
     format!(
-        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} target={} pipeline={} variant={} latency={} count={} columns={}",
+        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} target={} pipeline={} reciprocal={} output={} variant={} latency={} count={} columns={}",
         dp.hash,
         cfg.bits,
         cfg.form.name(),
@@ -165,6 +165,8 @@ pub fn header(dp: &Datapath, count: usize) -> String {
         ov,
         cfg.target.name(),
         cfg.pipeline.token(),
+        cfg.reciprocal.name(),
+        cfg.output.name(),
         dp.graph.variant.token(),
         dp.latency(),
         count,
@@ -373,6 +375,14 @@ impl Header {
                 pipeline: match get("pipeline") {
                     Ok(p) => crate::graph::Pipeline::from_token(p)
                         .ok_or_else(|| format!("header pipeline={p} is not auto, min or <F>MHz"))?,
+                    Err(_) => Default::default(),
+                },
+                reciprocal: match get("reciprocal") {
+                    Ok(r) => crate::output::Reciprocal::parse(r).map_err(|e| e.to_string())?,
+                    Err(_) => Default::default(),
+                },
+                output: match get("output") {
+                    Ok(o) => crate::output::OutputFormat::parse(o).map_err(|e| e.to_string())?,
                     Err(_) => Default::default(),
                 },
             },
