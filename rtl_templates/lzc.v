@@ -1,7 +1,6 @@
 {%- include "header.v" %}
 //
-// Leading-zero count of d's integer part ({{ in_width }} bits). d >= 1 for every legal input, so
-// the all-zero input (default row) never occurs; it maps to the largest count.
+// Leading-zero count of {{ what }}
 
 `default_nettype none
 

@@ -131,6 +131,12 @@ enum Step {
     /// Leading zeros of x >> frac within `int_bits`, at most int_bits − 1.
     LeadingZeros(usize, u32, u32),
     ShlBy(usize, usize, u128),
+    ShrBy(usize, usize, u128),
+    Ge(usize, usize),
+    NonZero(usize),
+    Select(usize, usize, usize, u128),
+    /// (hi << k) | lo.
+    Concat(usize, usize, u32, u128),
     Table(usize, usize),
 }
 
@@ -145,7 +151,12 @@ impl Step {
             | Step::Sub(a, b, _)
             | Step::AddShifted(a, _, b, _, _)
             | Step::SubShifted(a, _, b, _, _)
-            | Step::ShlBy(a, b, _) => vec![a, b],
+            | Step::ShlBy(a, b, _)
+            | Step::ShrBy(a, b, _)
+            | Step::Ge(a, b)
+            | Step::Concat(a, b, ..) => vec![a, b],
+            Step::Select(s, y, n, _) => vec![s, y, n],
+            Step::NonZero(x) => vec![x],
             Step::Shl(x, ..)
             | Step::Xor(x, ..)
             | Step::Shr(x, ..)
@@ -273,10 +284,18 @@ impl Plan {
                     Some(Step::Saturate(x, node.format.max_raw()))
                 }
                 &Op::LeadingZeros(x) => {
-                    plan.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
+                    // The exponent e of d; other normalizations count zeros of their own.
+                    if graph.nodes[x].signal == Some(Signal::D) {
+                        plan.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
+                    }
                     Some(Step::LeadingZeros(x, f(x).frac_bits, f(x).int_bits))
                 }
                 &Op::ShlBy { x, amount, .. } => Some(Step::ShlBy(x, amount, m)),
+                &Op::ShrBy { x, amount, .. } => Some(Step::ShrBy(x, amount, m)),
+                &Op::Ge(a, b) => Some(Step::Ge(a, b)),
+                &Op::NonZero(x) => Some(Step::NonZero(x)),
+                &Op::Select { sel, yes, no } => Some(Step::Select(sel, yes, no, m)),
+                &Op::Concat(hi, lo) => Some(Step::Concat(hi, lo, f(lo).width(), m)),
                 Op::Table { index, entries } => {
                     plan.tables.push(entries.clone());
                     Some(Step::Table(*index, plan.tables.len() - 1))
@@ -341,6 +360,17 @@ impl Plan {
                     lz.min(int_bits.saturating_sub(1)) as u128
                 }
                 Step::ShlBy(x, amount, m) => (get(values, x) << get(values, amount)) & m,
+                Step::ShrBy(x, amount, m) => (get(values, x) >> get(values, amount)) & m,
+                Step::Ge(a, b) => u128::from(get(values, a) >= get(values, b)),
+                Step::NonZero(x) => u128::from(get(values, x) != 0),
+                Step::Select(sel, yes, no, m) => {
+                    (if get(values, sel) != 0 {
+                        get(values, yes)
+                    } else {
+                        get(values, no)
+                    }) & m
+                }
+                Step::Concat(hi, lo, k, m) => ((get(values, hi) << k) | get(values, lo)) & m,
                 Step::Table(index, table) => {
                     self.tables[table][get(values, index) as usize] as u128
                 }
@@ -478,6 +508,17 @@ impl Plan {
                     lz.min(int_bits.saturating_sub(1)) as u128
                 }),
                 Step::ShlBy(x, amount, m) => map2!(x, amount, |v, k| (v << k) & m),
+                Step::ShrBy(x, amount, m) => map2!(x, amount, |v, k| (v >> k) & m),
+                Step::Ge(a, b) => map2!(a, b, |x, y| u128::from(x >= y)),
+                Step::NonZero(x) => map1!(x, |v| u128::from(v != 0)),
+                Step::Select(sel, yes, no, m) => {
+                    for (((o, &s), &y), &n) in
+                        out.iter_mut().zip(col(sel)).zip(col(yes)).zip(col(no))
+                    {
+                        *o = (if s != 0 { y } else { n }) & m;
+                    }
+                }
+                Step::Concat(hi, lo, k, m) => map2!(hi, lo, |h, l| ((h << k) | l) & m),
                 Step::Table(index, table) => {
                     let t = &self.tables[table];
                     map1!(index, |v| t[v as usize] as u128)

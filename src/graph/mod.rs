@@ -95,6 +95,30 @@ pub enum Op {
         /// Largest amount (from the range analysis).
         max: u32,
     },
+    /// x shifted right by the value of `amount` (a barrel shifter); `max` bounds the amount.
+    ShrBy {
+        /// The value shifted.
+        x: NodeId,
+        /// The shift amount.
+        amount: NodeId,
+        /// Largest amount.
+        max: u32,
+    },
+    /// 1 when a ≥ b (raw codes), else 0: a comparator.
+    Ge(NodeId, NodeId),
+    /// 1 when x ≠ 0, else 0: a wide OR.
+    NonZero(NodeId),
+    /// `yes` when the 1-bit `sel` is 1, else `no`: a multiplexer.
+    Select {
+        /// The 1-bit condition.
+        sel: NodeId,
+        /// The value when it is 1.
+        yes: NodeId,
+        /// The value when it is 0.
+        no: NodeId,
+    },
+    /// hi·2^width(lo) + lo: two fields side by side, wires only.
+    Concat(NodeId, NodeId),
     /// `entries[index]`: the reciprocal seed table.
     Table {
         /// The index node.
@@ -121,6 +145,11 @@ impl Op {
             Op::Saturate(_) => "saturate",
             Op::LeadingZeros(_) => "leading_zeros",
             Op::ShlBy { .. } => "shl_by",
+            Op::ShrBy { .. } => "shr_by",
+            Op::Ge(..) => "ge",
+            Op::NonZero(_) => "non_zero",
+            Op::Select { .. } => "select",
+            Op::Concat(..) => "concat",
             Op::Table { .. } => "table",
         }
     }
@@ -129,7 +158,12 @@ impl Op {
     pub fn operands(&self) -> Vec<NodeId> {
         match *self {
             Op::Input(_) | Op::Const(_) => vec![],
-            Op::Mul(a, b) | Op::Add(a, b) | Op::Sub(a, b) => vec![a, b],
+            Op::Mul(a, b) | Op::Add(a, b) | Op::Sub(a, b) | Op::Ge(a, b) | Op::Concat(a, b) => {
+                vec![a, b]
+            }
+            Op::NonZero(x) => vec![x],
+            Op::ShrBy { x, amount, .. } => vec![x, amount],
+            Op::Select { sel, yes, no } => vec![sel, yes, no],
             Op::Shl(x, _)
             | Op::Xor(x, _)
             | Op::Slice(x, _)
@@ -251,6 +285,10 @@ impl Graph {
                 }
             }
             Op::ShlBy { x, max, .. } => w(x) + max,
+            Op::ShrBy { x, .. } => w(x),
+            Op::Ge(..) | Op::NonZero(_) => 1,
+            Op::Select { yes, no, .. } => w(yes).max(w(no)),
+            Op::Concat(hi, lo) => w(hi) + w(lo),
         }
     }
 

@@ -267,7 +267,13 @@ impl DelayModel {
                 let bits = graph.nodes[*x].format.int_bits.max(2);
                 self.lut * (bits as f64).log(4.0).ceil().max(1.0) * 1.5
             }
-            Op::ShlBy { max, .. } => self.lut * ((*max + 1) as f64).log2().ceil().max(1.0),
+            Op::ShlBy { max, .. } | Op::ShrBy { max, .. } => {
+                self.lut * ((*max + 1) as f64).log2().ceil().max(1.0)
+            }
+            Op::Ge(a, b) => self.add(w(*a).max(w(*b))),
+            Op::NonZero(x) => self.lut * (w(*x).max(2) as f64).log(4.0).ceil().max(1.0),
+            Op::Select { .. } => self.lut,
+            Op::Concat(..) => 0.0,
             Op::Table { entries, .. } => {
                 if self.in_bram(graph, id) {
                     self.lut // address routing into the RAM

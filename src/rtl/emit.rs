@@ -95,6 +95,17 @@ fn zext(expr: &str, width: u32, to: u32) -> String {
     }
 }
 
+/// The leading-zero counter module of an `LeadingZeros` node: `base` for d's (the exponent),
+/// `<base>_<node>` for every other normalization.
+pub(crate) fn lzc_module(graph: &Graph, id: NodeId, base: &str) -> String {
+    match graph.nodes[id].op {
+        Op::LeadingZeros(x) if graph.nodes[x].signal != Some(crate::datapath::Signal::D) => {
+            format!("{base}_{}", graph.nodes[id].name)
+        }
+        _ => base.to_string(),
+    }
+}
+
 /// The register holding node `id` at register level `level` (inputs: the port at level 0).
 pub fn register_name(graph: &Graph, id: NodeId, level: u32) -> String {
     let node = &graph.nodes[id];
@@ -367,7 +378,7 @@ fn node_lines(
             );
             push(
                 Line::Instance {
-                    module: lzc.into(),
+                    module: lzc_module(graph, id, lzc),
                     instance: format!("{name}_lzc"),
                     in_port: "x".into(),
                     input: int.name,
@@ -382,6 +393,29 @@ fn node_lines(
             format!("{} << {}", zext(&read(x), w(x), natural), read(amount)),
             0,
         ),
+        Op::ShrBy { x, amount, .. } => (format!("{} >> {}", read(x), read(amount)), 0),
+        Op::Ge(a, b) => {
+            let both = w(a).max(w(b));
+            (
+                format!(
+                    "{} >= {}",
+                    zext(&read(a), w(a), both),
+                    zext(&read(b), w(b), both)
+                ),
+                0,
+            )
+        }
+        Op::NonZero(x) => (format!("|{}", read(x)), 0),
+        Op::Select { sel, yes, no } => (
+            format!(
+                "{} ? {} : {}",
+                read(sel),
+                zext(&read(yes), w(yes), natural),
+                zext(&read(no), w(no), natural)
+            ),
+            0,
+        ),
+        Op::Concat(hi, lo) => (format!("{{{}, {}}}", read(hi), read(lo)), 0),
         Op::Table { index, .. } => {
             push(
                 Line::Instance {

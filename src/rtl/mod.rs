@@ -16,8 +16,8 @@
 
 pub mod emit;
 
-use crate::datapath::{Datapath, Format};
-use crate::graph::{CoefSource, Graph, NodeId, Variant};
+use crate::datapath::{Datapath, Format, Signal};
+use crate::graph::{CoefSource, Graph, NodeId, Op, Variant};
 use askama::Template;
 use emit::{Line, StageView, lit, range};
 use serde_json::json;
@@ -230,7 +230,7 @@ struct TopTemplate<'a> {
 struct LzcTemplate<'a> {
     header: &'a [String],
     module: &'a str,
-    in_width: u32,
+    what: &'a str,
     in_range: String,
     out_range: String,
     rows: Vec<(String, String)>,
@@ -371,38 +371,66 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     .expect("top template renders")
         + "\n";
 
-    // Leading-zero counter over d's integer part.
-    let iw = dp.d.int_bits;
-    let rows = (0..iw)
-        .map(|j| {
-            let pattern: String = (0..iw)
-                .map(|bit| match bit.cmp(&j) {
-                    std::cmp::Ordering::Less => '0',
-                    std::cmp::Ordering::Equal => '1',
-                    std::cmp::Ordering::Greater => '?',
-                })
-                .collect();
-            (format!("{iw}'b{pattern}"), lit(j as u128, dp.e_bits))
-        })
-        .collect();
-    let lzc_header = header_lines(
-        dp,
-        graph,
-        options,
-        &format!("{lzc_module}: leading-zero count of d's integer part"),
-    );
-    let lzc_text = LzcTemplate {
-        header: &lzc_header[..6],
-        module: &lzc_module,
-        in_width: iw,
-        in_range: range(iw),
-        out_range: range(dp.e_bits),
-        rows,
-        default: lit(dp.max_exponent as u128, dp.e_bits),
+    // One leading-zero counter per normalization (d's, and the float output's).
+    let mut lzc_files = Vec::new();
+    for (id, node) in graph.nodes.iter().enumerate() {
+        let Op::LeadingZeros(x) = node.op else {
+            continue;
+        };
+        let module = emit::lzc_module(graph, id, &lzc_module);
+        if lzc_files.iter().any(|(name, _)| *name == format!("{module}.v")) {
+            continue;
+        }
+        let iw = graph.nodes[x].format.int_bits;
+        let count_bits = node.format.width();
+        let rows = (0..iw)
+            .map(|j| {
+                let pattern: String = (0..iw)
+                    .map(|bit| match bit.cmp(&j) {
+                        std::cmp::Ordering::Less => '0',
+                        std::cmp::Ordering::Equal => '1',
+                        std::cmp::Ordering::Greater => '?',
+                    })
+                    .collect();
+                (format!("{iw}'b{pattern}"), lit(j as u128, count_bits))
+            })
+            .collect();
+        let is_d = graph.nodes[x].signal == Some(Signal::D);
+        let what = if is_d {
+            format!(
+                "d's integer part ({iw} bits). d >= 1 for every legal input, so\n// the all-zero input (default row) never occurs; it maps to the largest count."
+            )
+        } else {
+            format!(
+                "{} ({iw} bits). Its all-zero input (default row) maps to the largest\n// count; the datapath selects zero for it.",
+                graph.nodes[x].name
+            )
+        };
+        let subject = if is_d {
+            "d's integer part".to_string()
+        } else {
+            graph.nodes[x].name.clone()
+        };
+        let lzc_header = header_lines(
+            dp,
+            graph,
+            options,
+            &format!("{module}: leading-zero count of {subject}"),
+        );
+        let text = LzcTemplate {
+            header: &lzc_header[..6],
+            module: &module,
+            what: &what,
+            in_range: range(iw),
+            out_range: range(count_bits),
+            rows,
+            default: lit(iw.saturating_sub(1) as u128, count_bits),
+        }
+        .render()
+        .expect("lzc template renders")
+            + "\n";
+        lzc_files.push((format!("{module}.v"), text));
     }
-    .render()
-    .expect("lzc template renders")
-        + "\n";
 
     let t = dp.table_bits;
     let entries = dp
@@ -440,11 +468,15 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     .expect("rom template renders")
         + "\n";
 
-    let mut files = vec![
-        (format!("{lzc_module}.v"), lzc_text),
-        (format!("{rom_module}.v"), rom_text),
-        (format!("{core}.v"), top_text),
-    ];
+    let has_table = graph
+        .nodes
+        .iter()
+        .any(|node| matches!(node.op, Op::Table { .. }));
+    let mut files = lzc_files;
+    if has_table {
+        files.push((format!("{rom_module}.v"), rom_text));
+    }
+    files.push((format!("{core}.v"), top_text));
     let ports = match options.interface {
         Interface::Pipeline => ports,
         Interface::Axis => {
