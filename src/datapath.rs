@@ -367,6 +367,30 @@ impl Signal {
     }
 }
 
+/// The widths of a floating output (docs/math.md §8): s is normalized by c's leading zeros,
+/// multiplied by the reciprocal's y (not shifted by d's exponent), then by the coefficient;
+/// the product is normalized, its exponent formed from the three shift counts, and the
+/// exponent and fraction rounded together so the rounding's carry moves into the exponent.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct FloatPath {
+    /// The output's bit layout.
+    pub layout: FloatLayout,
+    /// Fraction bits of the normalized s and of t = s·y (p + 5: each truncation within
+    /// 2^−(p+5) relative).
+    pub work_frac: u32,
+    /// Bits kept below the output's fraction before the final rounding.
+    pub guard: u32,
+    /// Added to the biased exponent so the subtraction forming it never wraps for a legal
+    /// nonzero input (the subnormal range of binary16 lies below it).
+    pub offset: u32,
+    /// Binades of the smallest nonzero and the largest output (floor(log2 x)).
+    pub binades: (i32, i32),
+    /// Width of the offset biased exponent before it is fitted into the field.
+    pub sum_bits: u32,
+    /// Whether some legal outputs fall below the smallest normal (binary16's subnormals).
+    pub subnormal_path: bool,
+}
+
 /// Bounds from the range analysis (exact values over all legal inputs, before headroom).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Ranges {
@@ -448,6 +472,12 @@ pub struct Datapath {
     /// says it all).
     #[serde(skip_serializing_if = "Encoding::is_fixed")]
     pub encoding: Encoding,
+    /// The floating output's path, for the float formats.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub float: Option<FloatPath>,
+    /// Quotient bits of the digit-recurrence reciprocal (0 for the other methods).
+    #[serde(skip_serializing_if = "is_default")]
+    pub digit_bits: u32,
     /// Index bits of the table.
     pub table_bits: u32,
     /// Table contents: y0 raw codes, indexed by the top `table_bits` fraction bits of m.
@@ -589,34 +619,62 @@ impl Datapath {
         let out_max = coef_max * f_max;
         let out = Format::new(ov.out_int.unwrap_or_else(|| int_bits_for(out_max)), w);
 
-        // ---- error budget: each approximation held to 1/8 ulp ------------------------------
+        // ---- error budget ----------------------------------------------------------------
+        // Fixed point: each approximation held to 1/8 ulp of 2^−W. A float output of p
+        // fraction bits: each held to 2^−(p+5) relative (docs/math.md §8), so with the final
+        // rounding the output is one of the two floats bracketing the exact value.
+        let float_out = config.output.is_float();
+        let p = match config.output {
+            OutputFormat::Fixed | OutputFormat::Float => w,
+            OutputFormat::Binary16 => 10,
+            OutputFormat::Binary32 => 23,
+        };
         let eighth_ulp_log2 = -(w as i64) - 3;
         // d = κ·b with κ = 1.25 (integral) or 1 (printed, whose n/4 is exact): an error δa in a
-        // moves the output by at most coef·s·κ·δa/d² ≤ coef_max·κ·δa/d_min².
+        // moves the output by at most coef·s·κ·δa/d² ≤ coef_max·κ·δa/d_min², and d by κ·δa.
         let kappa = match form {
             Form::Integral => 1.25,
             Form::Printed => 1.0,
         };
+        let rel_log2 = -(p as i64) - 5;
         let scale_frac = ov.scale_frac.unwrap_or_else(|| {
-            let need = -eighth_ulp_log2 - 1 + ceil_log2(coef_max * kappa / (d_min * d_min));
+            let need = if float_out {
+                -rel_log2 - 1 + ceil_log2(kappa / d_min)
+            } else {
+                -eighth_ulp_log2 - 1 + ceil_log2(coef_max * kappa / (d_min * d_min))
+            };
             (need.max(w as i64 + 2)) as u32
         });
         let product_frac = ov
             .product_frac
             .unwrap_or_else(|| (-eighth_ulp_log2 - 1 + ceil_log2(coef_max)).max(1) as u32);
-        // Reciprocal: out_max·ε_r ≤ 1/8 ulp.
-        let recip_target = (eighth_ulp_log2 as f64).exp2() / out_max;
+        // Reciprocal: out_max·ε_r ≤ 1/8 ulp, or ε_r ≤ 2^−(p+5) for a float.
+        let recip_target = if float_out {
+            (rel_log2 as f64).exp2()
+        } else {
+            (eighth_ulp_log2 as f64).exp2() / out_max
+        };
         let newton_frac_base = ((-recip_target.log2()).ceil() as u32) + 3;
-        let (table_bits, entry_frac, newton_steps, newton_frac) =
-            choose_reciprocal(ov, newton_frac_base, recip_target)?;
-        if newton_frac <= table_bits {
+        let method = choose_method(config.reciprocal, ov, newton_frac_base, recip_target, w, p)?;
+        let Method {
+            table_bits,
+            entry_frac,
+            newton_steps,
+            newton_frac,
+            digit_bits,
+        } = method;
+        if config.reciprocal == Reciprocal::Newton && newton_frac <= table_bits {
             return Err(InputError::new(
                 "--override newton_frac",
                 newton_frac,
                 format!("more than table_bits ({table_bits})"),
             ));
         }
-        let table = reciprocal_table(table_bits, entry_frac);
+        let table = if table_bits == 0 {
+            Vec::new()
+        } else {
+            reciprocal_table(table_bits, entry_frac)
+        };
         // y0 < 1 must fit UQ0.entry_frac (a coarse entry can round the first interval up to 1),
         // and the table is held in u64.
         let fits = |e: u32| {
@@ -624,7 +682,7 @@ impl Datapath {
                 .iter()
                 .all(|&y| y < 1u64 << e)
         };
-        if !(1..=MAX_ENTRY_FRAC).contains(&entry_frac) || !fits(entry_frac) {
+        if table_bits > 0 && (!(1..=MAX_ENTRY_FRAC).contains(&entry_frac) || !fits(entry_frac)) {
             let least = (1..=MAX_ENTRY_FRAC)
                 .find(|&e| fits(e))
                 .unwrap_or(MAX_ENTRY_FRAC);
@@ -636,8 +694,12 @@ impl Datapath {
                 ),
             ));
         }
-        let table_error = table_rel_error(&table, table_bits, entry_frac);
-        let recip_error = reciprocal_bound(table_error, newton_steps, newton_frac);
+        let (table_error, recip_error) = if digit_bits > 0 {
+            (0.0, digit_bound(digit_bits, newton_frac))
+        } else {
+            let err = table_rel_error(&table, table_bits, entry_frac);
+            (err, reciprocal_bound(err, newton_steps, newton_frac))
+        };
         let newton_offset_bits = newton_offsets(table_error, newton_steps, newton_frac);
 
         // ---- formats --------------------------------------------------------------------
@@ -656,18 +718,36 @@ impl Datapath {
         let max_exponent = d.int_bits - 1;
         let e_bits = int_bits_for(max_exponent as f64).max(1);
         let m = Format::new(1, newton_frac);
-        let y0 = Format::new(0, entry_frac);
+        // The reciprocal's estimate: a table entry below 1, or a quotient that is 1 at m = 1.
+        let y0 = if digit_bits > 0 {
+            Format::new(1, digit_bits)
+        } else {
+            Format::new(0, entry_frac)
+        };
         let q = Format::new(1, newton_frac);
         // y can round up to exactly 1 when m is a power of two: one integer bit.
         let y = Format::new(1, newton_frac);
-        let final_frac = if newton_steps == 0 {
-            entry_frac
-        } else {
-            newton_frac
-        };
+        let final_estimate = if newton_steps == 0 { y0 } else { y };
         // r = y·2^−e < 1 because d ≥ 1.25 keeps r ≤ 0.8; the shift is exact.
-        let r = Format::new(0, final_frac + max_exponent);
+        let r = Format::new(0, final_estimate.frac_bits + max_exponent);
         let f = Format::new(0, product_frac);
+
+        // The float output's layout and widths.
+        let float = if float_out {
+            Some(float_path(
+                config,
+                p,
+                coef,
+                out_max,
+                reference::lobe(form, (-(w as f64)).exp2(), n_max),
+            )?)
+        } else {
+            None
+        };
+        let encoding = match float {
+            Some(path) => Encoding::Float(path.layout),
+            None => Encoding::Fixed(out),
+        };
 
         // Every intermediate product must fit the model's 128-bit words.
         let products = [
@@ -687,15 +767,34 @@ impl Datapath {
             }
         }
 
-        let out_ulp = (-(w as f64)).exp2();
-        let budget = ErrorBudget {
-            scale_ulps: coef_max * kappa * 0.5 * scale_ulp / (d_min * d_min) / out_ulp,
-            reciprocal_ulps: out_max * recip_error / out_ulp,
-            product_ulps: coef_max * 0.5 * (-(product_frac as f64)).exp2() / out_ulp,
-            output_ulps: 0.5,
-            reciprocal_rel_error: recip_error,
-            table_rel_error: table_error,
-            total_ulps: 0.0,
+        let budget = if let Some(path) = float {
+            // In units of 2^−p relative to the exact value: δa, the reciprocal, truncating
+            // s (≥ 1) and t (≥ 1/2) at work_frac bits, the fraction kept below the output's,
+            // then the final rounding.
+            let unit = (-(p as f64)).exp2();
+            let work = (-(path.work_frac as f64)).exp2();
+            let scale = kappa * 0.5 * scale_ulp / d_min / unit;
+            let product = (work + 2.0 * work) / unit + (-(path.guard as f64)).exp2();
+            ErrorBudget {
+                scale_ulps: scale,
+                reciprocal_ulps: recip_error / unit,
+                product_ulps: product,
+                output_ulps: 0.5,
+                reciprocal_rel_error: recip_error,
+                table_rel_error: table_error,
+                total_ulps: 0.0,
+            }
+        } else {
+            let out_ulp = (-(w as f64)).exp2();
+            ErrorBudget {
+                scale_ulps: coef_max * kappa * 0.5 * scale_ulp / (d_min * d_min) / out_ulp,
+                reciprocal_ulps: out_max * recip_error / out_ulp,
+                product_ulps: coef_max * 0.5 * (-(product_frac as f64)).exp2() / out_ulp,
+                output_ulps: 0.5,
+                reciprocal_rel_error: recip_error,
+                table_rel_error: table_error,
+                total_ulps: 0.0,
+            }
         };
         let budget = ErrorBudget {
             total_ulps: budget.scale_ulps
@@ -724,7 +823,9 @@ impl Datapath {
             r,
             f,
             out,
-            encoding: Encoding::Fixed(out),
+            encoding,
+            float,
+            digit_bits,
             table_bits,
             table,
             newton_steps,
@@ -817,6 +918,157 @@ impl Datapath {
             Signal::Y(self.newton_steps as u8)
         }
     }
+}
+
+/// Widest table the `table` method may use alone (2^14 entries: 14 of an ECP5's 208 block
+/// RAMs at 18 bits, more than an iCE40 has).
+pub const MAX_TABLE_ALONE_BITS: u32 = 14;
+
+/// The reciprocal's parameters as chosen for a method.
+struct Method {
+    table_bits: u32,
+    entry_frac: u32,
+    newton_steps: u32,
+    /// Fraction bits of m (and of the Newton iterates).
+    newton_frac: u32,
+    digit_bits: u32,
+}
+
+/// Picks the reciprocal's widths for `method` to meet `target` (relative error).
+fn choose_method(
+    method: Reciprocal,
+    ov: &Overrides,
+    newton_frac_base: u32,
+    target: f64,
+    w: u32,
+    p: u32,
+) -> Result<Method, InputError> {
+    match method {
+        Reciprocal::Newton => {
+            let (table_bits, entry_frac, newton_steps, newton_frac) =
+                choose_reciprocal(ov, newton_frac_base, target)?;
+            Ok(Method {
+                table_bits,
+                entry_frac,
+                newton_steps,
+                newton_frac,
+                digit_bits: 0,
+            })
+        }
+        Reciprocal::Table => {
+            // m needs only the index bits: its truncation picks the same interval, whose
+            // worst error the table's bound already covers.
+            for t in 3..=MAX_TABLE_ALONE_BITS {
+                for extra in [3, 4, 5] {
+                    let entry = t + extra;
+                    let err = table_rel_error(&reciprocal_table(t, entry), t, entry);
+                    if err * (1.0 + 1e-9) <= target {
+                        return Ok(Method {
+                            table_bits: t,
+                            entry_frac: entry,
+                            newton_steps: 0,
+                            newton_frac: t,
+                            digit_bits: 0,
+                        });
+                    }
+                }
+            }
+            Err(InputError::new(
+                "--reciprocal",
+                "table",
+                format!(
+                    "newton or digit at W = {w} with {p} output fraction bits: a table alone \
+                     would need more than 2^{MAX_TABLE_ALONE_BITS} entries"
+                ),
+            ))
+        }
+        Reciprocal::Digit => {
+            let bits = (-target.log2()).ceil() as u32 + 2;
+            Ok(Method {
+                table_bits: 0,
+                entry_frac: 0,
+                newton_steps: 0,
+                newton_frac: bits,
+                digit_bits: bits,
+            })
+        }
+    }
+}
+
+/// Bound on the digit recurrence's relative error: the quotient truncated at `bits` fraction
+/// bits (y ≥ 1/2) and m truncated at `m_frac`.
+fn digit_bound(bits: u32, m_frac: u32) -> f64 {
+    (1.0 - (bits as f64)).exp2() + (-(m_frac as f64)).exp2()
+}
+
+/// The float output's layout and widths: the exponent covers every legal output, from c one
+/// code above 0 at n = n_max with the smallest coefficient code (`f_small` is that lobe
+/// value) to the largest output.
+fn float_path(
+    config: &Config,
+    p: u32,
+    coef: Format,
+    out_max: f64,
+    f_small: f64,
+) -> Result<FloatPath, InputError> {
+    let smallest = coef.value(1) * f_small;
+    let binades = (smallest.log2().floor() as i32, out_max.log2().floor() as i32);
+    // One binade of margin each way: the computed value may sit just across a boundary.
+    let (lowest, highest) = (binades.0 - 1, binades.1 + 1);
+    let layout = match config.output {
+        OutputFormat::Float => {
+            let bias = 1 - lowest;
+            FloatLayout {
+                frac_bits: p,
+                exp_bits: int_bits_for((highest + bias) as f64),
+                bias,
+                sign_bit: false,
+                subnormals: false,
+            }
+        }
+        OutputFormat::Binary16 => FloatLayout {
+            frac_bits: 10,
+            exp_bits: 5,
+            bias: 15,
+            sign_bit: true,
+            subnormals: true,
+        },
+        OutputFormat::Binary32 => FloatLayout {
+            frac_bits: 23,
+            exp_bits: 8,
+            bias: 127,
+            sign_bit: true,
+            subnormals: true,
+        },
+        OutputFormat::Fixed => unreachable!("fixed point has no float path"),
+    };
+    let top_field = (1i64 << layout.exp_bits) - 2;
+    if i64::from(highest + layout.bias) > top_field {
+        return Err(InputError::new(
+            "--output",
+            config.output.name(),
+            format!(
+                "fixed, float or binary32 here: outputs up to {out_max:.1} (n_max = {}) exceed its largest finite value",
+                config.n_max
+            ),
+        ));
+    }
+    let subnormal_path = lowest < layout.min_exponent();
+    let offset = if subnormal_path {
+        (layout.min_exponent() - lowest) as u32 + 1
+    } else {
+        0
+    };
+    let sum_bits = int_bits_for((highest + layout.bias) as f64 + f64::from(offset)).max(1);
+    Ok(FloatPath {
+        layout,
+        work_frac: p + 5,
+        guard: 5,
+        offset,
+        binades,
+        sum_bits,
+        subnormal_path,
+    })
 }
 
 /// Picks (table index bits, entry fraction bits, Newton steps, working fraction bits): the

@@ -280,7 +280,10 @@ impl Plan {
                     })
                 }
                 &Op::Saturate(x) => {
-                    plan.saturate = Some((x, node.format.max_raw()));
+                    // The output's saturation (a float's subnormal shift clamps too).
+                    if node.signal == Some(Signal::Out) {
+                        plan.saturate = Some((x, node.format.max_raw()));
+                    }
                     Some(Step::Saturate(x, node.format.max_raw()))
                 }
                 &Op::LeadingZeros(x) => {

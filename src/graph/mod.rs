@@ -614,73 +614,84 @@ fn build_with(
     );
     b.tag(m, Signal::M);
 
-    // The table seed y0 ≈ 1/m, indexed by m's top fraction bits.
-    let index = b.push(
-        "table_index",
-        Op::Slice(m, dp.m.frac_bits - dp.table_bits),
-        Format::new(dp.table_bits, 0),
-        "top fraction bits of m",
-    );
-    let y0 = b.push(
-        "y0",
-        Op::Table {
-            index,
-            entries: dp.table.clone(),
-        },
-        dp.y0,
-        "y0 = table[m]",
-    );
-    b.tag(y0, Signal::Y0);
+    // The reciprocal y ≈ 1/m: a digit recurrence, or a table (refined by Newton steps).
+    let y = if dp.digit_bits > 0 {
+        digit_recurrence(&mut b, m, dp.digit_bits, dp.y0)
+    } else {
+        // The table seed y0 ≈ 1/m, indexed by m's top fraction bits.
+        let index = b.push(
+            "table_index",
+            Op::Slice(m, dp.m.frac_bits - dp.table_bits),
+            Format::new(dp.table_bits, 0),
+            "top fraction bits of m",
+        );
+        let y0 = b.push(
+            "y0",
+            Op::Table {
+                index,
+                entries: dp.table.clone(),
+            },
+            dp.y0,
+            "y0 = table[m]",
+        );
+        b.tag(y0, Signal::Y0);
 
-    // Newton–Raphson: q = m·y, y ← y·(2 − q), both truncated to p fraction bits.
-    let p = dp.q.frac_bits;
-    let mut y = y0;
-    for k in 1..=dp.newton_steps {
-        let yf = b.format(y);
-        let prev = b.nodes[y].name.clone();
-        let mq = b.mul(
-            &format!("mq{k}"),
-            m,
-            y,
-            Format::new(2, p + yf.frac_bits),
-            &format!("m*{prev}, exact"),
-        );
-        let q = b.round(
-            &format!("q{k}"),
-            mq,
-            RoundMode::Truncate,
-            dp.q,
-            &format!("q{k} = m*{prev}, truncated"),
-        );
-        b.tag(q, Signal::Q(k as u8));
-        let prod_format = Format::new(yf.int_bits + 2, yf.frac_bits + p);
-        let prod = match dp.newton_offset_bits[k as usize - 1] {
-            Some(bits) => newton_offset_update(&mut b, k, y, q, p, bits, prod_format),
-            None => {
-                let two = b.konst(&format!("two{k}"), 2u128 << p, Format::new(2, p));
-                let tmq = b.push(
-                    &format!("two_minus_q{k}"),
-                    Op::Sub(two, q),
-                    Format::new(2, p),
-                    &format!("2 - q{k}"),
-                );
-                b.mul(
-                    &format!("yq{k}"),
-                    y,
-                    tmq,
-                    prod_format,
-                    &format!("{prev}*(2 - q{k}), exact"),
-                )
-            }
-        };
-        y = b.round(
-            &format!("y{k}"),
-            prod,
-            RoundMode::Truncate,
-            dp.y,
-            &format!("y{k} = {prev}*(2 - q{k}), truncated"),
-        );
-        b.tag(y, Signal::Y(k as u8));
+        // Newton–Raphson: q = m·y, y ← y·(2 − q), both truncated to p fraction bits.
+        let p = dp.q.frac_bits;
+        let mut y = y0;
+        for k in 1..=dp.newton_steps {
+            let yf = b.format(y);
+            let prev = b.nodes[y].name.clone();
+            let mq = b.mul(
+                &format!("mq{k}"),
+                m,
+                y,
+                Format::new(2, p + yf.frac_bits),
+                &format!("m*{prev}, exact"),
+            );
+            let q = b.round(
+                &format!("q{k}"),
+                mq,
+                RoundMode::Truncate,
+                dp.q,
+                &format!("q{k} = m*{prev}, truncated"),
+            );
+            b.tag(q, Signal::Q(k as u8));
+            let prod_format = Format::new(yf.int_bits + 2, yf.frac_bits + p);
+            let prod = match dp.newton_offset_bits[k as usize - 1] {
+                Some(bits) => newton_offset_update(&mut b, k, y, q, p, bits, prod_format),
+                None => {
+                    let two = b.konst(&format!("two{k}"), 2u128 << p, Format::new(2, p));
+                    let tmq = b.push(
+                        &format!("two_minus_q{k}"),
+                        Op::Sub(two, q),
+                        Format::new(2, p),
+                        &format!("2 - q{k}"),
+                    );
+                    b.mul(
+                        &format!("yq{k}"),
+                        y,
+                        tmq,
+                        prod_format,
+                        &format!("{prev}*(2 - q{k}), exact"),
+                    )
+                }
+            };
+            y = b.round(
+                &format!("y{k}"),
+                prod,
+                RoundMode::Truncate,
+                dp.y,
+                &format!("y{k} = {prev}*(2 - q{k}), truncated"),
+            );
+            b.tag(y, Signal::Y(k as u8));
+        }
+        y
+    };
+
+    if let Some(path) = dp.float {
+        let out = float_output(&mut b, dp, path, variant, c, s, y, lz);
+        return finish(b, out, variant, model, pipeline);
     }
 
     // r = y·2^−e: an exact shift into r's wider fraction.
@@ -768,8 +779,18 @@ fn build_with(
             "out, rounded (cannot exceed its format)",
         )
     };
-    b.tag(out, Signal::Out);
+    finish(b, out, variant, model, pipeline)
+}
 
+/// Tags the output and schedules the graph.
+fn finish(
+    mut b: Builder,
+    out: NodeId,
+    variant: Variant,
+    model: &DelayModel,
+    pipeline: Pipeline,
+) -> Graph {
+    b.tag(out, Signal::Out);
     let (nodes, budget) = (b.nodes, b.budget);
     let mut graph = Graph {
         nodes,
@@ -779,6 +800,316 @@ fn build_with(
     };
     graph.schedule = schedule::schedule(&graph, model, pipeline, budget);
     graph
+}
+
+/// y = 1/m to `bits` fraction bits by radix-2 restoring division of 1 by m: one quotient bit
+/// per compare-and-subtract, the remainder (below m, so 2·rem < 4) carried in m's raw scale.
+fn digit_recurrence(b: &mut Builder, m: NodeId, bits: u32, format: Format) -> NodeId {
+    let mf = b.format(m);
+    let rem_format = Format::new(2, mf.frac_bits);
+    let one = b.konst("rem0", 1u128 << mf.frac_bits, rem_format);
+    // q0 = 1 only at m = 1 (then every later bit is 0).
+    let q0 = b.push(
+        "qd0",
+        Op::Ge(one, m),
+        Format::new(1, 0),
+        "quotient bit 0: 1 >= m",
+    );
+    let diff = b.push(
+        "remd0_sub",
+        Op::Sub(one, m),
+        rem_format,
+        "1 - m (used when 1 >= m)",
+    );
+    let mut rem = b.push(
+        "remd0",
+        Op::Select {
+            sel: q0,
+            yes: diff,
+            no: one,
+        },
+        rem_format,
+        "remainder after bit 0",
+    );
+    let mut acc = q0;
+    for i in 1..=bits {
+        let two = b.push(
+            &format!("remd{i}_x2"),
+            Op::Shl(rem, 1),
+            rem_format,
+            &format!("2 * remainder {}", i - 1),
+        );
+        let q = b.push(
+            &format!("qd{i}"),
+            Op::Ge(two, m),
+            Format::new(1, 0),
+            &format!("quotient bit {i}: 2*rem >= m"),
+        );
+        acc = b.push(
+            &format!("yd{i}"),
+            Op::Concat(acc, q),
+            Format::new(1, i),
+            &format!("quotient bits 0..{i}"),
+        );
+        if i < bits {
+            let sub = b.push(
+                &format!("remd{i}_sub"),
+                Op::Sub(two, m),
+                rem_format,
+                "2*rem - m (used when 2*rem >= m)",
+            );
+            rem = b.push(
+                &format!("remd{i}"),
+                Op::Select {
+                    sel: q,
+                    yes: sub,
+                    no: two,
+                },
+                rem_format,
+                &format!("remainder after bit {i}"),
+            );
+        }
+    }
+    debug_assert_eq!(b.format(acc), format);
+    let y = b.push(
+        "y0",
+        Op::Slice(acc, 0),
+        format,
+        "y0 = 1/m by digit recurrence, truncated",
+    );
+    b.tag(y, Signal::Y0)
+}
+
+/// The float output (docs/math.md §8): s normalized by c's leading zeros, times y, times the
+/// coefficient, normalized again; the exponent is formed from the three counts and packed
+/// above the fraction, and one rounding of the packed word carries into the exponent.
+#[allow(clippy::too_many_arguments)]
+fn float_output(
+    b: &mut Builder,
+    dp: &Datapath,
+    path: crate::datapath::FloatPath,
+    variant: Variant,
+    c: NodeId,
+    s: NodeId,
+    y: NodeId,
+    lz: NodeId,
+) -> NodeId {
+    let w = dp.config.bits;
+    let layout = path.layout;
+    let (p, g, work) = (layout.frac_bits, path.guard, path.work_frac);
+    let count = |bits: u32| Format::new(crate::datapath::int_bits_for(bits as f64).max(1), 0);
+
+    // s·2^(2·cz) ∈ [1, 4) for c ≠ 0, cz = leading zeros of c.
+    let c_raw = b.push(
+        "c_raw",
+        Op::Slice(c, 0),
+        Format::new(w + 1, 0),
+        "c's raw code",
+    );
+    let cz = b.push(
+        "cz",
+        Op::LeadingZeros(c_raw),
+        count(w),
+        "leading zeros of c (c = 0 counts as c = 2^-W)",
+    );
+    let cz_format = b.format(cz);
+    let cz2 = b.push(
+        "cz2",
+        Op::Shl(cz, 1),
+        Format::new(cz_format.width() + 1, 0),
+        "2 * cz: s's shift",
+    );
+    let sn = b.push(
+        "sn",
+        Op::ShlBy {
+            x: s,
+            amount: cz2,
+            max: 2 * w,
+        },
+        Format::new(2, 2 * w),
+        "s << 2cz, in [1, 4)",
+    );
+    let st = b.round(
+        "st",
+        sn,
+        RoundMode::Truncate,
+        Format::new(2, work),
+        "normalized s, truncated",
+    );
+    let yf = b.format(y);
+    let t = b.mul(
+        "t",
+        st,
+        y,
+        Format::new(2 + yf.int_bits, work + yf.frac_bits),
+        "t = st * y, exact",
+    );
+    let tt = b.round(
+        "tt",
+        t,
+        RoundMode::Truncate,
+        Format::new(2, work),
+        "t in (1/2, 4), truncated",
+    );
+    b.tag(tt, Signal::F);
+    let ct = match variant.coef {
+        CoefSource::One => tt,
+        source => {
+            let coef = match source {
+                CoefSource::Constant(raw) => b.konst("coef_const", raw as u128, dp.coef),
+                _ => b.push("coef", Op::Input(Port::Coef), dp.coef, "input coef"),
+            };
+            b.mul(
+                "ct",
+                coef,
+                tt,
+                Format::new(dp.coef.int_bits + 2, dp.coef.frac_bits + work),
+                "coef * tt, exact",
+            )
+        }
+    };
+    let ctf = b.format(ct);
+    let wct = ctf.width();
+    let ct_raw = b.push(
+        "ct_raw",
+        Op::Slice(ct, 0),
+        Format::new(wct, 0),
+        "ct's raw code",
+    );
+    let lz2 = b.push(
+        "lz2",
+        Op::LeadingZeros(ct_raw),
+        count(wct - 1),
+        "leading zeros of ct",
+    );
+    let mant = b.push(
+        "mant",
+        Op::ShlBy {
+            x: ct_raw,
+            amount: lz2,
+            max: wct - 1,
+        },
+        Format::new(wct, 0),
+        "ct << lz2: its leading one at the top bit",
+    );
+    // F ≈ ct·2^−(2cz + e): the biased exponent is K + lz − lz2 − 2cz with
+    // K = (integer bits of ct − 1) − max_exponent + bias.
+    let k = ctf.int_bits as i64 - 1 - dp.max_exponent as i64
+        + layout.bias as i64
+        + path.offset as i64;
+    assert!(k >= 0, "the exponent's constant is non-negative");
+    let sum = Format::new(path.sum_bits, 0);
+    let kc = b.konst("exp_base", k as u128, sum);
+    let up = b.add("exp_up", kc, lz, sum, "K + lz");
+    let down = b.add(
+        "exp_down",
+        lz2,
+        cz2,
+        Format::new(b.format(lz2).width().max(b.format(cz2).width()) + 1, 0),
+        "lz2 + 2cz",
+    );
+    let eo = b.push(
+        "exp_biased",
+        Op::Sub(up, down),
+        sum,
+        "biased exponent (plus the subnormal offset)",
+    );
+    let frac = b.push(
+        "frac_g",
+        Op::Slice(mant, wct - 1 - (p + g)),
+        Format::new(p + g, 0),
+        "fraction below the leading one, with guard bits",
+    );
+    let field = Format::new(layout.exp_bits, 0);
+    let packed_format = Format::new(layout.exp_bits + p, g);
+    let pre = if path.subnormal_path {
+        let off = b.konst("exp_offset", path.offset as u128, sum);
+        let sub = b.push(
+            "subnormal",
+            Op::Ge(off, eo),
+            Format::new(1, 0),
+            "the exponent is below the smallest normal",
+        );
+        let e_field = b.push("exp_field", Op::Sub(eo, off), field, "exponent field");
+        let normal = b.push(
+            "packed_normal",
+            Op::Concat(e_field, frac),
+            packed_format,
+            "exponent and fraction",
+        );
+        let off1 = b.konst("exp_offset1", path.offset as u128 + 1, sum);
+        let shift = b.push(
+            "sub_shift_raw",
+            Op::Sub(off1, eo),
+            sum,
+            "1 - biased exponent",
+        );
+        let shift_bits = crate::datapath::int_bits_for((p + g + 1) as f64);
+        let shift = b.push(
+            "sub_shift",
+            Op::Saturate(shift),
+            Format::new(shift_bits, 0),
+            "clamped: beyond p+g+1 the fraction is 0",
+        );
+        let hidden = b.push(
+            "mant_h",
+            Op::Slice(mant, wct - 1 - (p + g)),
+            Format::new(p + g + 1, 0),
+            "significand with its leading one",
+        );
+        let shifted = b.push(
+            "mant_sub",
+            Op::ShrBy {
+                x: hidden,
+                amount: shift,
+                max: (1 << shift_bits) - 1,
+            },
+            Format::new(p + g + 1, 0),
+            "the subnormal's significand",
+        );
+        b.push(
+            "packed",
+            Op::Select {
+                sel: sub,
+                yes: shifted,
+                no: normal,
+            },
+            packed_format,
+            "subnormal (exponent field 0) or normal",
+        )
+    } else {
+        let e_field = b.push("exp_field", Op::Slice(eo, 0), field, "exponent field");
+        b.push(
+            "packed",
+            Op::Concat(e_field, frac),
+            packed_format,
+            "exponent and fraction",
+        )
+    };
+    let word = Format::new(layout.width(), 0);
+    let rounded = b.push(
+        "rounded",
+        Op::Round(pre, RoundMode::Nearest),
+        word,
+        "rounded to nearest; the carry moves into the exponent",
+    );
+    let nonzero = b.push(
+        "nonzero",
+        Op::NonZero(ct),
+        Format::new(1, 0),
+        "ct = 0 only when c = 0 or coef = 0",
+    );
+    let zero = b.konst("zero", 0, word);
+    b.push(
+        "out",
+        Op::Select {
+            sel: nonzero,
+            yes: rounded,
+            no: zero,
+        },
+        word,
+        "out: exact zero, or the rounded float",
+    )
 }
 
 /// n·u for a constant n: shifted copies of u summed by a balanced tree of adders.

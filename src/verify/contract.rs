@@ -29,11 +29,12 @@ pub fn exact_output(dp: &Datapath, input: Input) -> f64 {
     dp.coef.value(input.coef as u128) * reference::lobe(dp.config.form, c, n)
 }
 
-/// |model − exact| in output ulps for one input.
+/// |model − exact| in units of the output format's faithful bound for one input: ulps of
+/// 2^−W in fixed point, ulps of the exact value's binade for a float
+/// ([`crate::output::Encoding::unit`]).
 pub fn error_ulps(dp: &Datapath, input: Input, trace: &Trace) -> f64 {
-    let model = dp.out.value(trace.out);
-    let exact = exact_output(dp, input);
-    (model - exact).abs() * (dp.out.frac_bits as f64).exp2()
+    dp.encoding
+        .error_units(trace.out, exact_output(dp, input))
 }
 
 /// The worst input found.
@@ -75,7 +76,7 @@ impl ErrorStats {
         let err = error_ulps(dp, input, trace);
         self.inputs += 1;
         self.sum_sq_ulps += err * err;
-        if err > 1.0 {
+        if !dp.encoding.faithful(err) {
             self.failures += 1;
         }
         if trace.saturated {
@@ -87,7 +88,7 @@ impl ErrorStats {
                 input,
                 c: dp.c.value(input.c as u128),
                 n: dp.n.value(input.n as u128),
-                model: dp.out.value(trace.out),
+                model: dp.encoding.decode(trace.out),
                 exact: exact_output(dp, input),
                 error_ulps: err,
             });

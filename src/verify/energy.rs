@@ -87,8 +87,35 @@ fn to_reflectance(dp: &Datapath, sum: u128, frac: u32) -> f64 {
     2.0 * PI * (sum as f64) * (-(2.0 * w + 3.0 + frac as f64)).exp2()
 }
 
-/// ρ_q(n) for the unit with coefficient code `coef` loaded (`n` as a raw code).
+/// Σ decoded output(k)·weight(k) for a float output, in f64: each term is exact (a float
+/// times a small integer), the chunks' sums are added in a fixed order so the result does
+/// not depend on the thread count.
+fn weighted_sum_decoded(dp: &Datapath, n: u64, coef: u64) -> f64 {
+    let codes = 1u64 << dp.config.bits;
+    let chunks = codes / CHUNK + 1;
+    let sums: Vec<f64> = (0..chunks)
+        .into_par_iter()
+        .map(|chunk| {
+            let start = chunk * CHUNK;
+            let end = (start + CHUNK).min(codes + 1);
+            let mut outs = Vec::with_capacity((end - start) as usize);
+            dp.fast.output_codes(start, end, n, coef, &mut outs);
+            (start..end)
+                .zip(outs)
+                .map(|(k, v)| dp.encoding.decode(v) * weight(k, codes) as f64)
+                .sum::<f64>()
+        })
+        .collect();
+    sums.iter().sum()
+}
+
+/// ρ_q(n) for the unit with coefficient code `coef` loaded (`n` as a raw code), summed over
+/// the decoded outputs.
 pub fn rho_q(dp: &Datapath, n: u64, coef: u64) -> f64 {
+    if dp.float.is_some() {
+        let w = dp.config.bits as f64;
+        return 2.0 * PI * weighted_sum_decoded(dp, n, coef) * (-(2.0 * w + 3.0)).exp2();
+    }
     let sum = weighted_sum(dp, n, Some(coef));
     to_reflectance(dp, sum, dp.out.frac_bits)
 }
@@ -111,7 +138,13 @@ pub fn unit_coefficient(dp: &Datapath, n: u64) -> UnitCoefficient {
     let scale = (dp.coef.frac_bits as f64).exp2();
     let to_code = |v: f64| ((v * scale).floor().max(0.0) as u64).min(max_raw);
     let mut passes = 1;
-    let start = to_code(1.0 / rho_of_f(dp, n));
+    // A float output's path has no f to sum: it starts from the continuous coefficient.
+    let start = if dp.float.is_some() {
+        passes = 0;
+        to_code(coef_exact)
+    } else {
+        to_code(1.0 / rho_of_f(dp, n))
+    };
 
     let mut rho_at = |raw: u64| {
         passes += 1;
