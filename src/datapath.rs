@@ -375,8 +375,8 @@ impl Signal {
 pub struct FloatPath {
     /// The output's bit layout.
     pub layout: FloatLayout,
-    /// Fraction bits of the normalized s and of t = s·y (p + 5: each truncation within
-    /// 2^−(p+5) relative).
+    /// Fraction bits of the normalized s and of t = s·y (p + 5, or p + 7 beside a table
+    /// alone: each truncation within 2^−(p+5) or 2^−(p+7) relative).
     pub work_frac: u32,
     /// Bits kept below the output's fraction before the final rounding.
     pub guard: u32,
@@ -636,7 +636,9 @@ impl Datapath {
             Form::Integral => 1.25,
             Form::Printed => 1.0,
         };
-        let rel_log2 = -(p as i64) - 5;
+        // A table alone is the costly term: it gets 0.2 of the 0.25 ulp and the others 2^−(p+7).
+        let table_alone = float_out && config.reciprocal == Reciprocal::Table;
+        let rel_log2 = -(p as i64) - if table_alone { 7 } else { 5 };
         let scale_frac = ov.scale_frac.unwrap_or_else(|| {
             let need = if float_out {
                 -rel_log2 - 1 + ceil_log2(kappa / d_min)
@@ -649,7 +651,9 @@ impl Datapath {
             .product_frac
             .unwrap_or_else(|| (-eighth_ulp_log2 - 1 + ceil_log2(coef_max)).max(1) as u32);
         // Reciprocal: out_max·ε_r ≤ 1/8 ulp, or ε_r ≤ 2^−(p+5) for a float.
-        let recip_target = if float_out {
+        let recip_target = if table_alone {
+            0.2 * (-(p as f64)).exp2()
+        } else if float_out {
             (rel_log2 as f64).exp2()
         } else {
             (eighth_ulp_log2 as f64).exp2() / out_max
@@ -737,6 +741,7 @@ impl Datapath {
             Some(float_path(
                 config,
                 p,
+                (-rel_log2) as u32 - p,
                 coef,
                 out_max,
                 reference::lobe(form, (-(w as f64)).exp2(), n_max),
@@ -744,9 +749,13 @@ impl Datapath {
         } else {
             None
         };
-        let encoding = match float {
-            Some(path) => Encoding::Float(path.layout),
-            None => Encoding::Fixed(out),
+        // A float's raw word is the output port: `out` holds its width (as an integer code).
+        let (out, encoding) = match float {
+            Some(path) => (
+                Format::new(path.layout.width(), 0),
+                Encoding::Float(path.layout),
+            ),
+            None => (out, Encoding::Fixed(out)),
         };
 
         // Every intermediate product must fit the model's 128-bit words.
@@ -1007,6 +1016,7 @@ fn digit_bound(bits: u32, m_frac: u32) -> f64 {
 fn float_path(
     config: &Config,
     p: u32,
+    extra: u32,
     coef: Format,
     out_max: f64,
     f_small: f64,
@@ -1062,8 +1072,8 @@ fn float_path(
     let sum_bits = int_bits_for((highest + layout.bias) as f64 + f64::from(offset)).max(1);
     Ok(FloatPath {
         layout,
-        work_frac: p + 5,
-        guard: 5,
+        work_frac: p + extra,
+        guard: extra,
         offset,
         binades,
         sum_bits,

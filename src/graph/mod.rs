@@ -1032,7 +1032,7 @@ fn float_output(
         );
         let e_field = b.push("exp_field", Op::Sub(eo, off), field, "exponent field");
         let normal = b.push(
-            "packed_normal",
+            "word_normal",
             Op::Concat(e_field, frac),
             packed_format,
             "exponent and fraction",
@@ -1068,7 +1068,7 @@ fn float_output(
             "the subnormal's significand",
         );
         b.push(
-            "packed",
+            "word",
             Op::Select {
                 sel: sub,
                 yes: shifted,
@@ -1080,7 +1080,7 @@ fn float_output(
     } else {
         let e_field = b.push("exp_field", Op::Slice(eo, 0), field, "exponent field");
         b.push(
-            "packed",
+            "word",
             Op::Concat(e_field, frac),
             packed_format,
             "exponent and fraction",
