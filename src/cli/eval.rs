@@ -55,7 +55,13 @@ struct Report {
     coef_kind: &'static str,
     f_exact: f64,
     out_exact: f64,
+    /// The decoded output.
     out_model: f64,
+    /// The output format (`--output`).
+    output: &'static str,
+    /// The reciprocal method (`--reciprocal`).
+    reciprocal: &'static str,
+    /// The raw output bits.
     out_hex: String,
     error_ulps: f64,
     saturated: bool,
@@ -130,7 +136,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         coef_kind,
         f_exact: reference::lobe(dp.config.form, c_value, n_value),
         out_exact: exact_output(&dp, input),
-        out_model: dp.out.value(trace.out),
+        out_model: dp.encoding.decode(trace.out),
+        output: dp.config.output.name(),
+        reciprocal: dp.config.reciprocal.name(),
         out_hex: format!("{:x}", trace.out),
         error_ulps: error_ulps(&dp, input, &trace),
         saturated: trace.saturated,

@@ -237,6 +237,9 @@ impl UnitSetup {
         let dp = &self.dp;
         if self.spec.normalize {
             evaluate(dp, input.c, input.n, input.coef).out
+        } else if dp.float.is_some() {
+            // A float's normalization gives coef = 1.0 exactly the coefficient-free output.
+            evaluate(dp, input.c, input.n, 1u64 << dp.coef.frac_bits).out
         } else {
             // No coefficient multiplier: f rounded straight into the output format.
             let f = evaluate(dp, input.c, input.n, 0).f;
@@ -246,7 +249,7 @@ impl UnitSetup {
 
     /// The value of an output code.
     pub fn out_value(&self, out: u128) -> f64 {
-        self.dp.out.value(out)
+        self.dp.encoding.decode(out)
     }
 
     /// |model − exact| in output ulps on quantized inputs (the contract's measure).
@@ -260,7 +263,7 @@ impl UnitSetup {
             1.0
         };
         let exact = coef * reference::lobe(dp.config.form, c, n);
-        (dp.out.value(out) - exact).abs() * (dp.out.frac_bits as f64).exp2()
+        dp.encoding.error_units(out, exact)
     }
 }
 

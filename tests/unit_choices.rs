@@ -1,0 +1,136 @@
+//! Every reciprocal method × output format (docs/math.md §8): the exhaustive contract at small
+//! widths, the IEEE layouts read as the hardware's users read them, the checks failing on a
+//! corrupted float output, and the RTL equal to the model in both simulators.
+
+mod common;
+
+use common::skip_without;
+use schlick_rtl::datapath::{Config, Datapath};
+use schlick_rtl::math::reference::Form;
+use schlick_rtl::model::{Trace, evaluate};
+use schlick_rtl::output::{OutputFormat, Reciprocal};
+use schlick_rtl::rtl::RtlOptions;
+use schlick_rtl::verify::contract::{self, Input};
+use schlick_rtl::verify::cosim::{self, CosimOptions, Simulator};
+use schlick_rtl::verify::vectors::{self, Selection};
+use std::path::PathBuf;
+
+fn unit(bits: u32, reciprocal: Reciprocal, output: OutputFormat) -> Result<Datapath, String> {
+    let config = Config::new(bits, Form::Integral)
+        .unwrap()
+        .with_unit(reciprocal, output);
+    Datapath::new(&config).map_err(|e| e.to_string())
+}
+
+/// Every combination that builds at `bits`; the refused ones name `--reciprocal`.
+fn built(bits: u32) -> Vec<Datapath> {
+    let mut out = Vec::new();
+    for r in Reciprocal::ALL {
+        for o in OutputFormat::ALL {
+            match unit(bits, r, o) {
+                Ok(dp) => out.push(dp),
+                Err(e) => {
+                    assert_eq!(r, Reciprocal::Table, "{} {}: {e}", r.name(), o.name());
+                    assert!(e.contains("--reciprocal"), "{e}");
+                }
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_method_and_format_is_faithful_exhaustively_at_small_widths() {
+    for bits in [6, 8, 10] {
+        let units = built(bits);
+        // Newton and digit always build; a table alone builds for some float formats.
+        assert!(units.len() >= 9, "W={bits}: {} built", units.len());
+        for dp in units {
+            let report = contract::check_exhaustive(&dp, &contract::Model);
+            let cfg = &dp.config;
+            assert!(
+                report.passed,
+                "W={bits} {} {}: {:?}",
+                cfg.reciprocal.name(),
+                cfg.output.name(),
+                report.errors
+            );
+            assert!(report.errors.inputs > 0);
+        }
+    }
+}
+
+#[test]
+fn ieee_outputs_decode_as_the_standard_types() {
+    let dp = unit(12, Reciprocal::Newton, OutputFormat::Binary32).unwrap();
+    let coef = 1u64 << dp.coef.frac_bits;
+    for c in (0..=(1u64 << 12)).step_by(37) {
+        for n in [1u64, 7, 300, 1023] {
+            let raw = evaluate(&dp, c, n, coef * 3).out;
+            assert!(raw < 1 << 31, "sign bit clear");
+            assert_eq!(f64::from(f32::from_bits(raw as u32)), dp.encoding.decode(raw));
+        }
+    }
+    // binary16 below its smallest normal 2^-14: subnormal codes, and zero only for c = 0.
+    let dp = unit(12, Reciprocal::Digit, OutputFormat::Binary16).unwrap();
+    let small = evaluate(&dp, 3, 1023, 1u64 << dp.coef.frac_bits).out;
+    assert!(small < 0x0400, "subnormal: {small:#x}");
+    assert_eq!(evaluate(&dp, 0, 5, 1u64 << dp.coef.frac_bits).out, 0);
+}
+
+#[test]
+fn contract_fails_on_a_float_two_ulps_off() {
+    let dp = unit(8, Reciprocal::Newton, OutputFormat::Float).unwrap();
+    let corrupted = |dp: &Datapath, input: Input| -> Trace {
+        let mut t = evaluate(dp, input.c, input.n, input.coef);
+        if input.c == 200 && t.out != 0 {
+            t.out += 2;
+        }
+        t
+    };
+    let report = contract::check_exhaustive(&dp, &corrupted);
+    assert!(!report.passed);
+    assert!(report.errors.failures > 0);
+}
+
+#[test]
+fn rtl_equals_the_model_for_every_method_and_format() {
+    if skip_without(&["verilator", "iverilog"], "unit-choice co-simulation") {
+        return;
+    }
+    let options = |simulator| CosimOptions {
+        simulator,
+        build_dir: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("build/cosim"),
+        ..CosimOptions::default()
+    };
+    for dp in built(8) {
+        let mut inputs = contract::hard_cases(&dp);
+        inputs.extend(vectors::inputs(&dp, &Selection::Exhaustive { ns: vec![2, 1023] }).unwrap());
+        let what = format!("{} {}", dp.config.reciprocal.name(), dp.config.output.name());
+        for sim in [Simulator::Verilator, Simulator::Icarus] {
+            let report =
+                cosim::cosim_inputs(&dp, &RtlOptions::default(), &inputs, &options(sim), false)
+                    .unwrap();
+            assert!(report.ok(), "{what} {sim:?}: {}", report.lines.join("\n"));
+        }
+    }
+}
+
+#[test]
+fn vectors_of_a_float_unit_name_their_choices_and_check_back() {
+    let dp = unit(8, Reciprocal::Digit, OutputFormat::Binary16).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("v.txt");
+    let inputs = contract::hard_cases(&dp);
+    vectors::write_file(&dp, &inputs, &path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("# schlick-rtl-vectors v1"));
+    assert!(text.lines().next().unwrap().contains("reciprocal=digit output=binary16"));
+    let (_, back) = vectors::check_file(&path).unwrap();
+    assert_eq!(back.hash, dp.hash);
+    // The default unit's hash leaves the choices out.
+    let default = unit(8, Reciprocal::Newton, OutputFormat::Fixed).unwrap();
+    let plain = Datapath::new(&Config::new(8, Form::Integral).unwrap()).unwrap();
+    assert_eq!(default.hash, plain.hash);
+    assert_ne!(dp.hash, default.hash);
+}
