@@ -117,6 +117,33 @@ fn rtl_equals_the_model_for_every_method_and_format() {
 }
 
 #[test]
+fn thin_tiles_in_luts_keep_the_model_on_a_dsp_target() {
+    if skip_without(&["verilator"], "thin-tile co-simulation") {
+        return;
+    }
+    let options = CosimOptions {
+        simulator: Simulator::Verilator,
+        build_dir: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("build/cosim"),
+        ..CosimOptions::default()
+    };
+    for reciprocal in [Reciprocal::Newton, Reciprocal::Digit] {
+        let config = Config::new(16, Form::Integral)
+            .unwrap()
+            .scheduled(schlick_rtl::eda::target::Target::Ecp5, Default::default())
+            .with_unit(reciprocal, OutputFormat::Float);
+        let dp = Datapath::new(&config).unwrap();
+        // Some tile is built from LUTs (no product node), and the design still equals the
+        // model at every register.
+        assert!(dp.graph.nodes.iter().any(|n| n.name.contains("_row1")));
+        let mut inputs = contract::hard_cases(&dp);
+        inputs.extend(contract::random_inputs(&dp, 3000, 5));
+        let report =
+            cosim::cosim_inputs(&dp, &RtlOptions::default(), &inputs, &options, false).unwrap();
+        assert!(report.ok(), "{reciprocal:?}: {}", report.lines.join("\n"));
+    }
+}
+
+#[test]
 fn vectors_of_a_float_unit_name_their_choices_and_check_back() {
     let dp = unit(8, Reciprocal::Digit, OutputFormat::Binary16).unwrap();
     let dir = tempfile::tempdir().unwrap();

@@ -335,7 +335,14 @@ pub struct Builder<'a> {
     model: &'a DelayModel,
     budget: f64,
     tiles: bool,
+    /// Cut products into whole hard-multiplier tiles and build the thin remainder strips
+    /// (at most [`THIN_TILE_BITS`] wide) from LUTs, instead of equal pieces that each take a
+    /// block: the float outputs' products are a few bits wider than one block.
+    thin_in_luts: bool,
 }
+
+/// Widest operand piece a tile product is built from LUTs for ([`Builder`]'s `thin_in_luts`).
+pub const THIN_TILE_BITS: u32 = 7;
 
 impl Builder<'_> {
     fn push(&mut self, name: &str, op: Op, format: Format, note: &str) -> NodeId {
@@ -418,10 +425,16 @@ impl Builder<'_> {
         if !self.tiles || (ta >= wa && tb >= wb) {
             return self.push(name, Op::Mul(a, b), format, note);
         }
+        let thin = self.thin_in_luts;
         let pieces = |this: &mut Self, x: NodeId, width: u32, tile: u32, tag: &str| {
             let count = width.div_ceil(tile);
-            // Equal pieces (the last one no wider than the others).
-            let size = width.div_ceil(count);
+            // Equal pieces (the last one no wider than the others), or whole tiles and a thin
+            // remainder.
+            let size = if thin && width - (count - 1) * tile <= THIN_TILE_BITS {
+                tile
+            } else {
+                width.div_ceil(count)
+            };
             (0..count)
                 .map(|i| {
                     let lo = i * size;
@@ -444,15 +457,21 @@ impl Builder<'_> {
             for &(pb, lb) in &b_pieces {
                 let w = self.format(pa).width() + self.format(pb).width();
                 let tile = format!("{}_t", self.nodes[pa].name);
-                let id = self.push(
-                    &format!(
-                        "{tile}{}",
-                        self.nodes[pb].name.rsplit('_').next().unwrap_or("")
-                    ),
-                    Op::Mul(pa, pb),
-                    Format::new(w, 0),
-                    "partial product (one tile)",
+                let tile_name = format!(
+                    "{tile}{}",
+                    self.nodes[pb].name.rsplit('_').next().unwrap_or("")
                 );
+                let narrow = self.format(pa).width().min(self.format(pb).width());
+                let id = if self.thin_in_luts && narrow <= THIN_TILE_BITS {
+                    self.lut_product(&tile_name, pa, pb)
+                } else {
+                    self.push(
+                        &tile_name,
+                        Op::Mul(pa, pb),
+                        Format::new(w, 0),
+                        "partial product (one tile)",
+                    )
+                };
                 terms.push((id, la + lb));
             }
         }
@@ -494,6 +513,79 @@ impl Builder<'_> {
     }
 }
 
+impl Builder<'_> {
+    /// a·b of raw integer codes from LUTs: the wider operand selected by each bit of the
+    /// narrower one, shifted, and summed by a tree of adders (no multiplier cell, so the
+    /// synthesis keeps it out of the hard multipliers).
+    fn lut_product(&mut self, name: &str, a: NodeId, b: NodeId) -> NodeId {
+        let (wide, thin) = if self.format(a).width() >= self.format(b).width() {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        let (ww, tw) = (self.format(wide).width(), self.format(thin).width());
+        let zero = self.konst(&format!("{name}_zero"), 0, Format::new(ww, 0));
+        let mut level: Vec<NodeId> = (0..tw)
+            .map(|i| {
+                let bit = self.push(
+                    &format!("{name}_bit{i}"),
+                    Op::Slice(thin, i),
+                    Format::new(1, 0),
+                    &format!("bit {i} of {}", self.nodes[thin].name),
+                );
+                let row = self.push(
+                    &format!("{name}_row{i}"),
+                    Op::Select {
+                        sel: bit,
+                        yes: wide,
+                        no: zero,
+                    },
+                    Format::new(ww, 0),
+                    "one row of the LUT product",
+                );
+                if i == 0 {
+                    row
+                } else {
+                    self.push(
+                        &format!("{name}_row{i}_sh"),
+                        Op::Shl(row, i),
+                        Format::new(ww + i, 0),
+                        "the row at its weight",
+                    )
+                }
+            })
+            .collect();
+        let full = ww + tw;
+        let mut round = 0;
+        while level.len() > 1 {
+            level = level
+                .chunks(2)
+                .map(|pair| match *pair {
+                    [x, y] => {
+                        let w = (self.format(x).width().max(self.format(y).width()) + 1).min(full);
+                        self.add(
+                            &format!("{name}_rows{round}"),
+                            x,
+                            y,
+                            Format::new(w, 0),
+                            "sum of rows",
+                        )
+                    }
+                    [x] => x,
+                    _ => unreachable!(),
+                })
+                .collect();
+            round += 1;
+        }
+        self.push(
+            name,
+            Op::Slice(level[0], 0),
+            Format::new(full, 0),
+            "partial product from LUTs (a thin tile)",
+        )
+    }
+}
+
 /// Builds the graph of a datapath for one variant, with products tiled and stages cut by
 /// `model` under `pipeline`.
 pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipeline) -> Graph {
@@ -520,6 +612,7 @@ fn build_with(
         model,
         budget: model.budget(w, pipeline),
         tiles,
+        thin_in_luts: dp.float.is_some() && model.dsp_tile.is_some(),
     };
     let c = b.push("c", Op::Input(Port::C), dp.c, "input c");
     let n = match variant.constant_n {
