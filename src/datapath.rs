@@ -1022,7 +1022,10 @@ fn float_path(
     f_small: f64,
 ) -> Result<FloatPath, InputError> {
     let smallest = coef.value(1) * f_small;
-    let binades = (smallest.log2().floor() as i32, out_max.log2().floor() as i32);
+    let binades = (
+        smallest.log2().floor() as i32,
+        out_max.log2().floor() as i32,
+    );
     // One binade of margin each way: the computed value may sit just across a boundary.
     let (lowest, highest) = (binades.0 - 1, binades.1 + 1);
     let layout = match config.output {

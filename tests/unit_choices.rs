@@ -68,7 +68,10 @@ fn ieee_outputs_decode_as_the_standard_types() {
         for n in [1u64, 7, 300, 1023] {
             let raw = evaluate(&dp, c, n, coef * 3).out;
             assert!(raw < 1 << 31, "sign bit clear");
-            assert_eq!(f64::from(f32::from_bits(raw as u32)), dp.encoding.decode(raw));
+            assert_eq!(
+                f64::from(f32::from_bits(raw as u32)),
+                dp.encoding.decode(raw)
+            );
         }
     }
     // binary16 below its smallest normal 2^-14: subnormal codes, and zero only for c = 0.
@@ -106,7 +109,11 @@ fn rtl_equals_the_model_for_every_method_and_format() {
     for dp in built(8) {
         let mut inputs = contract::hard_cases(&dp);
         inputs.extend(vectors::inputs(&dp, &Selection::Exhaustive { ns: vec![2, 1023] }).unwrap());
-        let what = format!("{} {}", dp.config.reciprocal.name(), dp.config.output.name());
+        let what = format!(
+            "{} {}",
+            dp.config.reciprocal.name(),
+            dp.config.output.name()
+        );
         for sim in [Simulator::Verilator, Simulator::Icarus] {
             let report =
                 cosim::cosim_inputs(&dp, &RtlOptions::default(), &inputs, &options(sim), false)
@@ -152,7 +159,12 @@ fn vectors_of_a_float_unit_name_their_choices_and_check_back() {
     vectors::write_file(&dp, &inputs, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.starts_with("# schlick-rtl-vectors v1"));
-    assert!(text.lines().next().unwrap().contains("reciprocal=digit output=binary16"));
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .contains("reciprocal=digit output=binary16")
+    );
     let (_, back) = vectors::check_file(&path).unwrap();
     assert_eq!(back.hash, dp.hash);
     // The default unit's hash leaves the choices out.

@@ -157,6 +157,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         unit.overrides,
         unit.target,
         unit.pipeline,
+        unit.reciprocal,
+        unit.output,
     ) = (
         merged.form,
         merged.n_max,
@@ -164,6 +166,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         merged.overrides,
         merged.target,
         merged.pipeline,
+        merged.reciprocal,
+        merged.output,
     );
     let rendered = scene::render(&scene, &name, &options).map_err(|e| match e {
         RenderError::Input(e) => Failure::Input(e),

@@ -1087,9 +1087,8 @@ fn float_output(
     );
     // F ≈ ct·2^−(2cz + e): the biased exponent is K + lz − lz2 − 2cz with
     // K = (integer bits of ct − 1) − max_exponent + bias.
-    let k = ctf.int_bits as i64 - 1 - dp.max_exponent as i64
-        + layout.bias as i64
-        + path.offset as i64;
+    let k =
+        ctf.int_bits as i64 - 1 - dp.max_exponent as i64 + layout.bias as i64 + path.offset as i64;
     assert!(k >= 0, "the exponent's constant is non-negative");
     let sum = Format::new(path.sum_bits, 0);
     let kc = b.konst("exp_base", k as u128, sum);

@@ -17,8 +17,8 @@
 pub mod emit;
 
 use crate::datapath::{Datapath, Format, Signal};
-use crate::output::{Encoding, Reciprocal};
 use crate::graph::{CoefSource, Graph, NodeId, Op, Variant};
+use crate::output::{Encoding, Reciprocal};
 use askama::Template;
 use emit::{Line, StageView, lit, range};
 use serde_json::json;
@@ -402,7 +402,10 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
             continue;
         };
         let module = emit::lzc_module(graph, id, &lzc_module);
-        if lzc_files.iter().any(|(name, _)| *name == format!("{module}.v")) {
+        if lzc_files
+            .iter()
+            .any(|(name, _)| *name == format!("{module}.v"))
+        {
             continue;
         }
         let iw = graph.nodes[x].format.int_bits;

@@ -111,6 +111,12 @@ pub struct Unit {
     /// How the pipeline is cut (from the command line).
     #[serde(skip)]
     pub pipeline: crate::graph::Pipeline,
+    /// The reciprocal method (`newton`, `table`, `digit`).
+    #[serde(default)]
+    pub reciprocal: crate::output::Reciprocal,
+    /// The output format (`fixed`, `float`, `binary16`, `binary32`).
+    #[serde(default)]
+    pub output: crate::output::OutputFormat,
 }
 
 impl Default for Unit {
@@ -123,6 +129,8 @@ impl Default for Unit {
             overrides: Overrides::default(),
             target: Default::default(),
             pipeline: Default::default(),
+            reciprocal: Default::default(),
+            output: Default::default(),
         }
     }
 }
@@ -137,7 +145,8 @@ impl Unit {
             self.n_frac,
             self.overrides.clone(),
         )?
-        .scheduled(self.target, self.pipeline))
+        .scheduled(self.target, self.pipeline)
+        .with_unit(self.reciprocal, self.output))
     }
 }
 

@@ -33,8 +33,7 @@ pub fn exact_output(dp: &Datapath, input: Input) -> f64 {
 /// 2^−W in fixed point, ulps of the exact value's binade for a float
 /// ([`crate::output::Encoding::unit`]).
 pub fn error_ulps(dp: &Datapath, input: Input, trace: &Trace) -> f64 {
-    dp.encoding
-        .error_units(trace.out, exact_output(dp, input))
+    dp.encoding.error_units(trace.out, exact_output(dp, input))
 }
 
 /// The worst input found.
