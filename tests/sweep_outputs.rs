@@ -182,3 +182,130 @@ fn bad_widths_are_refused_with_their_range() {
     assert!(stderr.contains("--bits"));
     assert!(!dir.path().join("sweep.csv").exists());
 }
+
+#[test]
+fn every_unit_configuration_gets_a_row_built_or_not() {
+    use schlick_rtl::output::{OutputFormat, Reciprocal};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path();
+    let mut o = SweepOptions::new(vec![6], out);
+    o.progress = false;
+    // No Newton step: the datapath's reciprocal is then a table alone, so `table` builds
+    // whatever else the datapath supports; the float output shows a configuration refused.
+    o.overrides.set("newton_steps=0").unwrap();
+    o.reciprocals = vec![Reciprocal::Newton, Reciprocal::Table];
+    o.outputs = vec![OutputFormat::Fixed, OutputFormat::Float];
+    let summary = sweep::run(&o).unwrap();
+    let units: Vec<_> = summary.rows.iter().filter(|r| r.design == "unit").collect();
+    let configs: Vec<String> = units
+        .iter()
+        .map(|r| {
+            format!(
+                "{}/{}",
+                r.reciprocal.as_deref().unwrap(),
+                r.output.as_deref().unwrap()
+            )
+        })
+        .collect();
+    assert_eq!(
+        configs,
+        ["newton/fixed", "newton/float", "table/fixed", "table/float"]
+    );
+    assert_eq!(
+        summary.rows.len(),
+        4 + 4,
+        "the baselines once, not per configuration"
+    );
+    for r in summary.rows.iter().filter(|r| r.design != "unit") {
+        assert_eq!(
+            (r.reciprocal.as_deref(), r.output.as_deref()),
+            (None, Some("fixed"))
+        );
+    }
+    for r in &units {
+        match &r.not_built {
+            Some(why) => {
+                assert!(
+                    r.note.starts_with("not built: ") && !why.is_empty(),
+                    "{r:?}"
+                );
+                assert!(r.failures.is_none() && r.luts.is_none());
+            }
+            None => {
+                assert_eq!(r.failures, Some(0), "a built unit is faithful: {r:?}");
+                assert_eq!(r.accuracy_mode.as_deref(), Some("exhaustive"));
+            }
+        }
+    }
+    let built_other: Vec<_> = units
+        .iter()
+        .filter(|r| r.not_built.is_none() && r.reciprocal.as_deref() != Some("newton"))
+        .collect();
+    assert!(
+        !built_other.is_empty(),
+        "table/fixed builds at W = 6 without a Newton step"
+    );
+    // Each configuration other than the default is measured on its own datapath, once.
+    let others = units
+        .iter()
+        .filter(|r| r.not_built.is_none())
+        .filter(|r| {
+            (r.reciprocal.as_deref(), r.output.as_deref()) != (Some("newton"), Some("fixed"))
+        })
+        .count();
+    assert_eq!(summary.units.len(), others);
+    assert_eq!(summary.computed, 1 + others);
+    for a in &summary.units {
+        let row = units
+            .iter()
+            .find(|r| r.reciprocal.as_deref() == Some(a.reciprocal.name()))
+            .unwrap();
+        assert_eq!(row.config_hash, a.config_hash);
+        assert_eq!(row.max_err_ulps, Some(a.unit.max_ulps));
+    }
+
+    // The CSV and the report carry the configuration; refused ones are listed with a reason.
+    let (header, rows) = csv_rows(out);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert!(rows.iter().any(|r| r[col("reciprocal")] == "table"));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for section in [
+        "## Best per target",
+        "## Pareto front of the unit configurations",
+        "## Unit configurations not built",
+        "baselines (naive and pipelined divide, naive square, multiplier) are fixed point",
+    ] {
+        assert!(report.contains(section), "{section}");
+    }
+    for r in units.iter().filter(|r| r.not_built.is_some()) {
+        let line = format!(
+            "| 6 | hx8k | {} | {} | {} |",
+            r.reciprocal.as_deref().unwrap(),
+            r.output.as_deref().unwrap(),
+            r.not_built.as_deref().unwrap()
+        );
+        assert!(report.contains(&line), "{line}");
+    }
+
+    // Resuming: nothing is recomputed, and the plan lists nothing.
+    let again = sweep::run(&o).unwrap();
+    assert_eq!(again.computed, 0);
+    assert!(sweep::plan(&o).unwrap().is_empty());
+
+    // A farm computes one configuration's accuracy alone from its plan line's options.
+    let farm = tempfile::tempdir().unwrap();
+    let mut f = o.clone();
+    f.cache = Some(farm.path().to_path_buf());
+    let jobs = sweep::plan(&f).unwrap();
+    let unit_job = jobs
+        .iter()
+        .find(|j| j.design.as_deref() == Some("unit"))
+        .expect("an accuracy job of a configuration alone");
+    let mut one = f.clone();
+    one.designs = vec!["unit".into()];
+    one.reciprocals = vec![unit_job.unit.reciprocal];
+    one.outputs = vec![unit_job.unit.output];
+    let path = sweep::run_job(&one, "accuracy", Some(&unit_job.file)).unwrap();
+    assert!(path.ends_with(&unit_job.file) && path.exists());
+    assert_eq!(sweep::plan(&f).unwrap().len(), jobs.len() - 1);
+}

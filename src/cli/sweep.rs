@@ -79,6 +79,16 @@ impl SweepConfig {
             .config
             .targets()?
             .unwrap_or_else(|| vec![crate::eda::target::Target::Hx8k]);
+        // The unit is measured in every (reciprocal, output) pair; a pair a width cannot build
+        // becomes a "not built" row, so only the default configuration is checked below.
+        let reciprocals = self
+            .config
+            .reciprocals()?
+            .unwrap_or_else(|| vec![crate::output::Reciprocal::default()]);
+        let outputs = self
+            .config
+            .outputs()?
+            .unwrap_or_else(|| vec![crate::output::OutputFormat::default()]);
         let (yosys, booth) = self.yosys.choice()?;
         if self.no_pnr && !synth {
             return Err(InputError::new(
@@ -100,9 +110,12 @@ impl SweepConfig {
         options.sim_cycles = self.sim_cycles;
         options.tool_limit = std::time::Duration::from_secs(self.tool_limit);
         options.targets = targets;
+        options.reciprocals = reciprocals;
+        options.outputs = outputs;
         options.yosys = yosys;
         options.booth = booth;
         options.cache = self.cache_dir.clone();
+        // The baselines take the default configuration's formats at every width.
         for &w in &options.bits {
             crate::datapath::Datapath::new(&options.config(w)?)?;
         }
@@ -296,11 +309,12 @@ pub struct JobArgs {
     /// W: the one width of this job.
     #[arg(long, value_name = "W")]
     bits: u32,
-    /// What to compute: accuracy (one width), synth (one design on one target) or sim (one
-    /// design's Verilator run).
+    /// What to compute: accuracy (one width, or with --design unit one --reciprocal/--output
+    /// pair other than the default), synth (one design on one target) or sim (one design's
+    /// Verilator run).
     #[arg(long, value_name = "JOB", value_parser = ["accuracy", "synth", "sim"])]
     job: String,
-    /// The design (synth and sim jobs).
+    /// The design (synth and sim jobs; `unit` for the accuracy of one unit configuration).
     #[arg(long, value_name = "DESIGN", required_if_eq_any = [("job", "synth"), ("job", "sim")])]
     design: Option<String>,
     #[command(flatten)]

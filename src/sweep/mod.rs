@@ -7,6 +7,10 @@
 //!   [`SweepOptions::exhaustive_max_bits`] (each n with the unit's coefficient,
 //!   [`energy::unit_coefficient`]); above, the hard cases of docs/math.md §6 plus
 //!   [`SweepOptions::random_inputs`] random inputs. The baselines see exactly the same inputs.
+//!   The unit is measured in every (reciprocal, output) pair of [`SweepOptions::units`], its
+//!   error in units of its own encoding's faithful bound ([`encoded`]); the baselines are
+//!   fixed point and measured once per width. A pair the datapath refuses gives a "not built"
+//!   row; [`best`] picks the cheapest faithful pair per width and target.
 //! * ρ_q over n ∈ [1, 1000] with the unit's coefficient and with the article's fit
 //!   ([`reference::coef_fit`] rounded toward zero). The unit's coefficient costs 2^W model
 //!   evaluations per bisection pass per n, so above the exhaustive limit n is sampled (see
@@ -21,6 +25,8 @@
 
 pub mod baseline_sim;
 pub mod baselines;
+pub mod best;
+pub mod encoded;
 pub mod plots;
 pub mod row;
 
@@ -32,7 +38,9 @@ use crate::error::InputError;
 use crate::fsutil::write_atomic;
 use crate::math::reference::{self, Form};
 use crate::model::Trace;
+use crate::output::{Encoding, OutputFormat, Reciprocal};
 use crate::sweep::baselines::Baseline;
+use crate::sweep::encoded::UnitStats;
 use crate::sweep::row::{COLUMNS, DESIGNS, Row};
 use crate::verify::contract::{
     self, ErrorStats, Input, Worst, check_codes, check_inputs, model_eval,
@@ -100,6 +108,10 @@ pub struct SweepOptions {
     pub booth: bool,
     /// Where results are cached (default `OUT/cache`).
     pub cache: Option<PathBuf>,
+    /// The unit's reciprocal methods swept (each with every output format).
+    pub reciprocals: Vec<Reciprocal>,
+    /// The unit's output formats swept.
+    pub outputs: Vec<OutputFormat>,
 }
 
 impl SweepOptions {
@@ -126,7 +138,27 @@ impl SweepOptions {
             yosys: Yosys::System,
             booth: false,
             cache: None,
+            reciprocals: vec![Reciprocal::default()],
+            outputs: vec![OutputFormat::default()],
         }
+    }
+
+    /// Every (reciprocal, output) pair of the unit, reciprocal-major.
+    pub fn units(&self) -> Vec<UnitChoice> {
+        self.reciprocals
+            .iter()
+            .flat_map(|&reciprocal| {
+                self.outputs
+                    .iter()
+                    .map(move |&output| UnitChoice { reciprocal, output })
+            })
+            .collect()
+    }
+
+    /// Whether the sweep measures the unit in more than its default configuration (reports
+    /// and plots then name each configuration).
+    pub fn several_units(&self) -> bool {
+        self.units() != [UnitChoice::default()]
     }
 
     /// The selected designs, in report order.
@@ -163,6 +195,72 @@ impl SweepOptions {
             self.n_frac,
             self.overrides.clone(),
         )
+    }
+}
+
+/// One configuration of the unit a sweep computes: how it forms 1/m and its output format.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct UnitChoice {
+    /// The reciprocal method.
+    pub reciprocal: Reciprocal,
+    /// The output's number format.
+    pub output: OutputFormat,
+}
+
+impl UnitChoice {
+    /// `reciprocal/output`, e.g. `newton/fixed`.
+    pub fn name(self) -> String {
+        format!("{}/{}", self.reciprocal.name(), self.output.name())
+    }
+
+    /// Whether this is the default (newton/fixed), whose datapaths, cache keys and file names
+    /// are those of sweeps from before the choice existed.
+    pub fn is_default(self) -> bool {
+        self == UnitChoice::default()
+    }
+
+    /// Whether `dp`, built for this choice, implements it: its output encoding is the format's
+    /// and its reciprocal has the method's shape (a table alone has no Newton step; the digit
+    /// recurrence has neither a step nor a table). A datapath that does not is refused rather
+    /// than measured under a name it does not deserve.
+    pub fn check(self, dp: &Datapath) -> Result<(), String> {
+        let encoding_ok = match (self.output, &dp.encoding) {
+            (OutputFormat::Fixed, Encoding::Fixed(_)) => true,
+            (OutputFormat::Float, Encoding::Float(l)) => !l.sign_bit,
+            (OutputFormat::Binary16, Encoding::Float(l)) => {
+                l.sign_bit && (l.exp_bits, l.frac_bits) == (5, 10)
+            }
+            (OutputFormat::Binary32, Encoding::Float(l)) => {
+                l.sign_bit && (l.exp_bits, l.frac_bits) == (8, 23)
+            }
+            _ => false,
+        };
+        if !encoding_ok {
+            return Err(format!(
+                "the datapath does not implement output {}: its output is {}",
+                self.output.name(),
+                dp.encoding.describe()
+            ));
+        }
+        let has_table = dp
+            .graph
+            .nodes
+            .iter()
+            .any(|n| matches!(n.op, crate::graph::Op::Table { .. }));
+        let shape_ok = match self.reciprocal {
+            Reciprocal::Newton => true,
+            Reciprocal::Table => dp.newton_steps == 0,
+            Reciprocal::Digit => dp.newton_steps == 0 && !has_table,
+        };
+        if !shape_ok {
+            return Err(format!(
+                "the datapath does not implement reciprocal {}: it has {} Newton step(s){}",
+                self.reciprocal.name(),
+                dp.newton_steps,
+                if has_table { " and a seed table" } else { "" }
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -204,13 +302,14 @@ pub struct Accuracy {
     pub mode: String,
     /// Inputs checked.
     pub inputs: u64,
-    /// Inputs with an error above 1 ulp.
+    /// Inputs whose output is not faithful (fixed point: error above 1 ulp).
     pub failures: u64,
     /// Outputs clamped at the maximum.
     pub saturated: u64,
-    /// Largest error in output ulps.
+    /// Largest error in units of the faithful bound (output ulps in fixed point; for the
+    /// unit in a float format one ulp of the exact value's binade).
     pub max_ulps: f64,
-    /// RMS error in output ulps.
+    /// RMS error in the same units.
     pub rms_ulps: f64,
     /// Largest absolute error.
     pub max_abs: f64,
@@ -309,6 +408,30 @@ pub struct WidthAccuracy {
     pub seconds: f64,
 }
 
+/// What the accuracy side measured for one unit configuration other than the default at one
+/// width (the default's is [`WidthAccuracy::unit`]; the baselines do not depend on it).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct UnitAccuracy {
+    /// W.
+    pub bits: u32,
+    /// The reciprocal method.
+    pub reciprocal: Reciprocal,
+    /// The output format.
+    pub output: OutputFormat,
+    /// The measured datapath's configuration hash.
+    pub config_hash: String,
+    /// The output encoding in words ([`Encoding::describe`]).
+    pub encoding: String,
+    /// The unit's accuracy, in units of its encoding's faithful bound.
+    pub unit: Accuracy,
+    /// ρ_q (None above [`ENERGY_MAX_BITS`]).
+    pub energy: Option<EnergyRecord>,
+    /// Model evaluations per second on one core.
+    pub evals_per_second: f64,
+    /// Seconds it took.
+    pub seconds: f64,
+}
+
 /// The exponents at which ρ_q is computed at width `bits`, and whether that is a sample:
 /// every n ∈ [1, min(1000, n_max)] up to the exhaustive limit; 24 log-spaced n (1, 2 and 1000
 /// included) up to W = 20; six (1, 2, 10, 100, 500, 1000) up to [`ENERGY_MAX_BITS`]; none above.
@@ -344,6 +467,7 @@ fn worst_input(dp: &Datapath, w: &Worst) -> WorstInput {
     }
 }
 
+/// A baseline's accuracy (fixed point: its ulps are 2^−W).
 fn to_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> Accuracy {
     let ulp = (-(dp.out.frac_bits as f64)).exp2();
     Accuracy {
@@ -361,15 +485,47 @@ fn to_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> A
     }
 }
 
-/// Relative error at c = 1 for one exponent and coefficient.
-fn peak_rel(dp: &Datapath, n: u64, coef: u64, eval: &impl Fn(&Datapath, Input) -> Trace) -> f64 {
+/// The unit's accuracy in units of its own encoding's faithful bound.
+fn unit_accuracy(dp: &Datapath, mode: &str, s: &UnitStats, peak: (f64, f64)) -> Accuracy {
+    Accuracy {
+        mode: mode.into(),
+        inputs: s.inputs,
+        failures: s.failures,
+        saturated: s.saturated,
+        max_ulps: s.max_units,
+        rms_ulps: s.rms_units(),
+        max_abs: s.max_abs,
+        rms_abs: s.rms_abs(),
+        peak_rel: peak.0,
+        peak_rel_n: peak.1,
+        worst: s.worst.map(|w| WorstInput {
+            c: dp.c.value(w.input.c as u128),
+            n: dp.n.value(w.input.n as u128),
+            coef: dp.coef.value(w.input.coef as u128),
+            c_code: w.input.c,
+            model: w.model,
+            exact: w.exact,
+            error_ulps: w.units,
+        }),
+    }
+}
+
+/// Relative error at c = 1 for one exponent and coefficient; `decode` reads the evaluator's
+/// output code (the unit's encoding, or the baselines' fixed point).
+fn peak_rel(
+    dp: &Datapath,
+    n: u64,
+    coef: u64,
+    eval: &impl Fn(&Datapath, Input) -> Trace,
+    decode: impl Fn(u128) -> f64,
+) -> f64 {
     let input = Input {
         c: 1u64 << dp.config.bits,
         n,
         coef,
     };
     let exact = contract::exact_output(dp, input);
-    let model = dp.out.value(eval(dp, input).out);
+    let model = decode(eval(dp, input).out);
     if exact > 0.0 {
         (model - exact).abs() / exact
     } else {
@@ -396,8 +552,32 @@ fn evals_per_second(
     count as f64 / start.elapsed().as_secs_f64()
 }
 
-/// Measures the accuracy side of one width (see the module documentation).
+/// Measures the accuracy side of one width (see the module documentation): the unit of `dp`
+/// and the baselines at its formats.
 pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy {
+    measure(dp, options, true)
+}
+
+/// Measures one unit configuration alone, on the same inputs as [`measure_accuracy`] (the
+/// baselines do not depend on the unit's reciprocal or output format).
+pub fn measure_unit_accuracy(dp: &Datapath, options: &SweepOptions) -> UnitAccuracy {
+    let m = measure(dp, options, false);
+    UnitAccuracy {
+        bits: m.bits,
+        reciprocal: dp.config.reciprocal,
+        output: dp.config.output,
+        config_hash: m.config_hash,
+        encoding: dp.encoding.describe(),
+        unit: m.unit,
+        energy: m.energy,
+        evals_per_second: m.evals_per_second[0],
+        seconds: m.seconds,
+    }
+}
+
+/// The unit's accuracy (in its encoding's units) and, with `baselines`, the baselines' at the
+/// same inputs; without, the baseline fields stay empty (see [`measure_unit_accuracy`]).
+fn measure(dp: &Datapath, options: &SweepOptions, baselines: bool) -> WidthAccuracy {
     let start = Instant::now();
     let w = dp.config.bits;
     let divide = baselines::evaluator(dp, Baseline::NaiveDivide);
@@ -405,7 +585,9 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
     let long = baselines::evaluator(dp, Baseline::PipelinedDivide);
     let exhaustive = w <= options.exhaustive_max_bits;
     let plan = energy_plan(w, options.exhaustive_max_bits, dp.config.n_max);
-    let mut stats = [ErrorStats::default(); 4];
+    let mut unit = UnitStats::default();
+    // The baselines: naive divide, naive square, pipelined divide.
+    let mut stats = [ErrorStats::default(); 3];
     let mut peaks = [(0.0f64, 0.0f64); 4];
     let mut rho_unit = Vec::new();
     let mut rho_fit = Vec::new();
@@ -417,12 +599,17 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
         .filter(|&n| n <= dp.config.n_max)
         .collect();
     let record_peak = |peaks: &mut [(f64, f64); 4], n: u64, coef: u64| {
-        let values = [
-            peak_rel(dp, n, coef, &model_eval),
-            peak_rel(dp, n, coef, &divide),
-            peak_rel(dp, n, coef, &square),
-            peak_rel(dp, n, coef, &long),
-        ];
+        let fixed = |raw: u128| dp.out.value(raw);
+        let mut values = vec![peak_rel(dp, n, coef, &model_eval, |raw| {
+            dp.encoding.decode(raw)
+        })];
+        if baselines {
+            values.extend([
+                peak_rel(dp, n, coef, &divide, fixed),
+                peak_rel(dp, n, coef, &square, fixed),
+                peak_rel(dp, n, coef, &long, fixed),
+            ]);
+        }
         for (p, v) in peaks.iter_mut().zip(values) {
             if v > p.0 {
                 *p = (v, n as f64);
@@ -445,34 +632,39 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
             } else {
                 energy::unit_coefficient(dp, n as u64).unit.raw
             };
-            let per = [
-                check_codes(dp, n as u64, coef, &contract::Model),
-                check_codes(dp, n as u64, coef, &divide),
-                check_codes(dp, n as u64, coef, &square),
-                check_codes(dp, n as u64, coef, &long),
-            ];
+            let mine = encoded::check_codes(dp, n as u64, coef);
+            let per: Vec<ErrorStats> = if baselines {
+                vec![
+                    check_codes(dp, n as u64, coef, &divide),
+                    check_codes(dp, n as u64, coef, &square),
+                    check_codes(dp, n as u64, coef, &long),
+                ]
+            } else {
+                Vec::new()
+            };
             record_peak(&mut peaks, n as u64, coef);
-            if lost_ns.contains(&n) {
-                lost.push(lost_bits_row(dp, n, coef, &per));
+            if baselines && lost_ns.contains(&n) {
+                lost.push(lost_bits_row(dp, n, coef, mine.max_units, &per));
             }
+            unit = unit.merge(mine);
             for (s, p) in stats.iter_mut().zip(per) {
                 *s = s.merge(p);
             }
         }
     } else {
         let mut inputs = contract::hard_cases(dp);
-        let hard = inputs.len();
         inputs.extend(contract::random_inputs(
             dp,
             options.random_inputs,
             options.seed,
         ));
-        let _ = hard;
         for chunk in inputs.chunks(1 << 20) {
-            stats[0] = stats[0].merge(check_inputs(dp, chunk, &model_eval));
-            stats[1] = stats[1].merge(check_inputs(dp, chunk, &divide));
-            stats[2] = stats[2].merge(check_inputs(dp, chunk, &square));
-            stats[3] = stats[3].merge(check_inputs(dp, chunk, &long));
+            unit = unit.merge(encoded::check_inputs(dp, chunk));
+            if baselines {
+                stats[0] = stats[0].merge(check_inputs(dp, chunk, &divide));
+                stats[1] = stats[1].merge(check_inputs(dp, chunk, &square));
+                stats[2] = stats[2].merge(check_inputs(dp, chunk, &long));
+            }
         }
         for &n in &energy_ns {
             let coef = energy_at(n);
@@ -484,6 +676,9 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
             let coef = energy::coef_code(dp, reference::coef_exact(dp.config.form, n as f64));
             if energy_ns.is_empty() {
                 record_peak(&mut peaks, n as u64, coef);
+            }
+            if !baselines {
+                continue;
             }
             let mut codes: Vec<Input> = (0..4096u64.min(one))
                 .map(|k| Input {
@@ -502,46 +697,70 @@ pub fn measure_accuracy(dp: &Datapath, options: &SweepOptions) -> WidthAccuracy 
                     }),
             );
             let per = [
-                check_inputs(dp, &codes, &model_eval),
                 check_inputs(dp, &codes, &divide),
                 check_inputs(dp, &codes, &square),
                 check_inputs(dp, &codes, &long),
             ];
-            lost.push(lost_bits_row(dp, n, coef, &per));
+            let mine = encoded::check_inputs(dp, &codes);
+            lost.push(lost_bits_row(dp, n, coef, mine.max_units, &per));
         }
     }
     let mode = if exhaustive { "exhaustive" } else { "sampled" };
     let energy = plan
         .map(|(ns, sampled)| summarize_energy(ns.len(), sampled, &rho_unit, &rho_fit, &rho_cont));
     let bench_inputs = contract::random_inputs(dp, 4096, options.seed.wrapping_add(7));
+    let baseline = |i: usize| {
+        if baselines {
+            to_accuracy(dp, mode, &stats[i], peaks[i + 1])
+        } else {
+            Accuracy::default()
+        }
+    };
     WidthAccuracy {
         bits: w,
         config_hash: dp.hash.clone(),
-        unit: to_accuracy(dp, mode, &stats[0], peaks[0]),
-        naive_divide: to_accuracy(dp, mode, &stats[1], peaks[1]),
-        naive_square: to_accuracy(dp, mode, &stats[2], peaks[2]),
-        pipelined_divide: to_accuracy(dp, mode, &stats[3], peaks[3]),
+        unit: unit_accuracy(dp, mode, &unit, peaks[0]),
+        naive_divide: baseline(0),
+        naive_square: baseline(1),
+        pipelined_divide: baseline(2),
         energy,
         lost_bits: lost,
-        evals_per_second: [
-            evals_per_second(dp, &bench_inputs, &model_eval),
-            evals_per_second(dp, &bench_inputs, &divide),
-            evals_per_second(dp, &bench_inputs, &square),
-            evals_per_second(dp, &bench_inputs, &long),
-        ],
+        evals_per_second: if baselines {
+            [
+                evals_per_second(dp, &bench_inputs, &model_eval),
+                evals_per_second(dp, &bench_inputs, &divide),
+                evals_per_second(dp, &bench_inputs, &square),
+                evals_per_second(dp, &bench_inputs, &long),
+            ]
+        } else {
+            [
+                evals_per_second(dp, &bench_inputs, &model_eval),
+                0.0,
+                0.0,
+                0.0,
+            ]
+        },
         seconds: start.elapsed().as_secs_f64(),
     }
 }
 
-fn lost_bits_row(dp: &Datapath, n: u32, coef: u64, per: &[ErrorStats]) -> LostBits {
+/// The lost-bits row at exponent n: the unit's largest error (its encoding's units) and the
+/// baselines' (`per`: naive divide, naive square, pipelined divide).
+fn lost_bits_row(
+    dp: &Datapath,
+    n: u32,
+    coef: u64,
+    unit_units: f64,
+    per: &[ErrorStats],
+) -> LostBits {
     let (_, model_lost_bits) =
         baselines::lost_bits_model(dp, n as f64, dp.coef.value(coef as u128));
     LostBits {
         n,
-        unit_ulps: per[0].max_ulps,
-        divide_ulps: per[1].max_ulps,
-        square_ulps: per[2].max_ulps,
-        square_lost_bits: per[2].max_ulps.max(1.0).log2(),
+        unit_ulps: unit_units,
+        divide_ulps: per[0].max_ulps,
+        square_ulps: per[1].max_ulps,
+        square_lost_bits: per[1].max_ulps.max(1.0).log2(),
         model_lost_bits,
     }
 }
@@ -707,8 +926,10 @@ pub struct SweepSummary {
     pub rows: Vec<Row>,
     /// Whether each row came from the cache (same order as `rows`).
     pub from_cache: Vec<bool>,
-    /// Per-width accuracy details.
+    /// Per-width accuracy details (the default unit and the baselines).
     pub widths: Vec<WidthAccuracy>,
+    /// The accuracy of every other unit configuration measured.
+    pub units: Vec<UnitAccuracy>,
     /// Results computed in this run.
     pub computed: usize,
     /// Results loaded from the cache.
@@ -724,10 +945,16 @@ enum Job {
     Sim,
 }
 
+/// What a tool job's result is filed under: width, design, the unit's configuration (the
+/// default for the baselines) and the job.
+type DoneKey = (u32, String, UnitChoice, Job);
+
 struct CostTask {
     limit: Duration,
     bits: u32,
     design: String,
+    /// The unit's configuration (the default for a baseline).
+    unit: UnitChoice,
     job: Job,
     source: Design,
     path: PathBuf,
@@ -796,9 +1023,10 @@ fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
                 return None;
             };
             let name = flow.name();
+            let design = design_stem(&t.design, t.unit);
             known
                 .iter()
-                .filter(|k| k.0 == t.design && k.2 == name)
+                .filter(|k| k.0 == design && k.2 == name)
                 .min_by_key(|k| k.1.abs_diff(t.bits))
                 .map(|(_, w, _, s)| {
                     // A job stops at the time limit of each of its two tools.
@@ -861,25 +1089,120 @@ pub fn estimate_plan(options: &SweepOptions) -> Result<PlanEstimate, String> {
         if s > e.longest_seconds {
             e.longest_seconds = s;
             if let Job::Synth(f) = t.job {
-                e.longest_job = format!("{} W={} {}", t.design, t.bits, f.name());
+                e.longest_job = format!(
+                    "{} W={} {}",
+                    design_stem(&t.design, t.unit),
+                    t.bits,
+                    f.name()
+                );
             }
         }
     }
     Ok(e)
 }
 
+/// The file-name stem of a design in one unit configuration: the design's name, and
+/// `unit-{reciprocal}-{output}` for a unit configuration other than the default (which keeps
+/// the names, and so the cache entries, of sweeps from before the choice existed).
+fn design_stem(design: &str, unit: UnitChoice) -> String {
+    if design == "unit" && !unit.is_default() {
+        format!("unit-{}-{}", unit.reciprocal.name(), unit.output.name())
+    } else {
+        design.to_string()
+    }
+}
+
+/// One unit configuration at one width: the datapaths it was built into, or why not.
+struct UnitBuild {
+    choice: UnitChoice,
+    /// The datapath its accuracy is measured on: scheduled for the width's own target, like
+    /// the default's, else for the first swept target where it builds; or why it built nowhere.
+    measured: Result<Datapath, String>,
+    /// Per flow (the order of [`State::flows`]): scheduled for the flow's target, or why it was
+    /// refused there (a table too large for that device's block RAM, say).
+    per_flow: Vec<Result<Datapath, String>>,
+}
+
+impl UnitBuild {
+    fn new(options: &SweepOptions, base: &Datapath, choice: UnitChoice, flows: &[Flow]) -> Self {
+        let build = |target: Target| -> Result<Datapath, String> {
+            if choice.is_default() {
+                return Ok(for_target(base, target));
+            }
+            let config = options
+                .config(base.config.bits)
+                .map_err(|e| e.to_string())?
+                .scheduled(target, base.config.pipeline)
+                .with_unit(choice.reciprocal, choice.output);
+            let dp = Datapath::new(&config).map_err(|e| e.to_string())?;
+            choice.check(&dp)?;
+            Ok(dp)
+        };
+        let home = build(base.config.target);
+        let per_flow: Vec<Result<Datapath, String>> = flows
+            .iter()
+            .map(|f| {
+                if f.target == base.config.target {
+                    home.clone()
+                } else {
+                    build(f.target)
+                }
+            })
+            .collect();
+        let measured = match home {
+            Ok(dp) => Ok(dp),
+            Err(e) => per_flow
+                .iter()
+                .find_map(|p| p.as_ref().ok().cloned())
+                .ok_or(e),
+        };
+        UnitBuild {
+            choice,
+            measured,
+            per_flow,
+        }
+    }
+}
+
+/// A row's datapaths, measured and scheduled for its target, or why they were not built.
+type Built<'a> = Result<(&'a Datapath, &'a Datapath), &'a String>;
+
+/// A measured accuracy: a width's (the default unit and the baselines), or one other unit
+/// configuration's alone.
+#[derive(Clone, Debug)]
+enum Measured {
+    Width(Box<WidthAccuracy>),
+    Unit(Box<UnitAccuracy>),
+}
+
+/// One accuracy job and what the cache holds for it.
+struct AccuracyJob {
+    /// `None`: the width's job; `Some`: that unit configuration alone.
+    unit: Option<UnitChoice>,
+    /// The datapath measured.
+    dp: Datapath,
+    /// The cached result, or the path it goes to.
+    result: Result<Measured, PathBuf>,
+    /// Computed in this run (its rows are not from the cache).
+    fresh: bool,
+}
+
 /// What the cache holds and what is missing for a sweep's options.
 struct State {
+    /// The width's own datapath (the default unit configuration): the baselines' formats.
     datapaths: Vec<Datapath>,
+    /// Per width (the order of `datapaths`): every unit configuration swept (none without the
+    /// unit design).
+    units: Vec<Vec<UnitBuild>>,
     flows: Vec<Flow>,
     flow_versions: Vec<Vec<String>>,
     verilator_version: String,
-    /// Per width: the cached accuracy, or the path it goes to.
-    accuracy: Vec<Result<WidthAccuracy, PathBuf>>,
+    /// Every accuracy job, cached or not.
+    accuracy: Vec<AccuracyJob>,
     /// Missing tool jobs.
     tasks: Vec<CostTask>,
     /// Finished tool jobs: (result, loaded from the cache).
-    done: HashMap<(u32, String, Job), (Done, bool)>,
+    done: HashMap<DoneKey, (Done, bool)>,
 }
 
 impl State {
@@ -909,41 +1232,103 @@ impl State {
         } else {
             String::new()
         };
-        let accuracy = datapaths
+        let with_unit = options.selected_designs().any(|d| d == "unit");
+        let units: Vec<Vec<UnitBuild>> = datapaths
             .iter()
             .map(|dp| {
-                let w = dp.config.bits;
-                let key = hash_key(&[
-                    SCHEMA,
-                    &dp.hash,
-                    Baseline::NaiveDivide.version(),
-                    &options.exhaustive_max_bits.to_string(),
-                    &options.random_inputs.to_string(),
-                    &options.seed.to_string(),
-                    &format!(
-                        "{:?}",
-                        energy_plan(w, options.exhaustive_max_bits, dp.config.n_max)
-                    ),
-                ]);
-                let path = cache.join(format!("accuracy-w{w}-{key}.json"));
-                load_cached::<WidthAccuracy>(&path).ok_or(path)
+                if !with_unit {
+                    return Vec::new();
+                }
+                options
+                    .units()
+                    .into_iter()
+                    .map(|c| UnitBuild::new(options, dp, c, &flows))
+                    .collect()
             })
             .collect();
+        // The width's job holds the default unit and the baselines that compute the lobe.
+        let width_job = (with_unit && options.units().contains(&UnitChoice::default()))
+            || options
+                .selected_designs()
+                .any(|d| Baseline::parse(d).is_some_and(Baseline::computes_lobe));
+        let accuracy_key = |dp: &Datapath, tag: &str| {
+            hash_key(&[
+                SCHEMA,
+                &dp.hash,
+                tag,
+                &options.exhaustive_max_bits.to_string(),
+                &options.random_inputs.to_string(),
+                &options.seed.to_string(),
+                &format!(
+                    "{:?}",
+                    energy_plan(dp.config.bits, options.exhaustive_max_bits, dp.config.n_max)
+                ),
+            ])
+        };
+        let mut accuracy = Vec::new();
+        for (dp, builds) in datapaths.iter().zip(&units) {
+            let w = dp.config.bits;
+            if width_job {
+                let key = accuracy_key(dp, Baseline::NaiveDivide.version());
+                let path = cache.join(format!("accuracy-w{w}-{key}.json"));
+                accuracy.push(AccuracyJob {
+                    unit: None,
+                    dp: dp.clone(),
+                    result: load_cached::<WidthAccuracy>(&path)
+                        .map(|a| Measured::Width(Box::new(a)))
+                        .ok_or(path),
+                    fresh: false,
+                });
+            }
+            for b in builds.iter().filter(|b| !b.choice.is_default()) {
+                let Ok(m) = &b.measured else { continue };
+                let key = accuracy_key(m, "unit alone");
+                let stem = design_stem("unit", b.choice);
+                let path = cache.join(format!("accuracy-{stem}-w{w}-{key}.json"));
+                accuracy.push(AccuracyJob {
+                    unit: Some(b.choice),
+                    dp: m.clone(),
+                    result: load_cached::<UnitAccuracy>(&path)
+                        .map(|a| Measured::Unit(Box::new(a)))
+                        .ok_or(path),
+                    fresh: false,
+                });
+            }
+        }
         let mut tasks = Vec::new();
         let mut done = HashMap::new();
         if options.synth {
-            for dp in &datapaths {
+            for (dp, builds) in datapaths.iter().zip(&units) {
                 let w = dp.config.bits;
                 for design in options.selected_designs() {
-                    let source = design_source(dp, design).expect("known design");
-                    let digest = source.digest();
-                    // The unit is scheduled for each flow's target; the baselines are not.
-                    let mut jobs: Vec<(Job, String, PathBuf, Design)> = flows
-                        .iter()
-                        .zip(&flow_versions)
-                        .map(|(flow, versions)| {
-                            let source = design_source(&for_target(dp, flow.target), design)
-                                .expect("known design");
+                    // (configuration, datapath of the Verilator run, datapath per flow).
+                    let variants: Vec<(UnitChoice, Datapath, Vec<Option<Datapath>>)> =
+                        if design == "unit" {
+                            builds
+                                .iter()
+                                .filter_map(|b| {
+                                    let m = b.measured.as_ref().ok()?.clone();
+                                    let per = b.per_flow.iter().map(|p| p.clone().ok()).collect();
+                                    Some((b.choice, m, per))
+                                })
+                                .collect()
+                        } else {
+                            // The baselines are not scheduled, but their sources are taken as
+                            // before so that their cache keys stay.
+                            let per = flows
+                                .iter()
+                                .map(|f| Some(for_target(dp, f.target)))
+                                .collect();
+                            vec![(UnitChoice::default(), dp.clone(), per)]
+                        };
+                    for (unit, sim_dp, per_flow) in variants {
+                        let stem = design_stem(design, unit);
+                        let mut jobs: Vec<(Job, String, PathBuf, Design)> = Vec::new();
+                        for ((flow, versions), fdp) in
+                            flows.iter().zip(&flow_versions).zip(&per_flow)
+                        {
+                            let Some(fdp) = fdp else { continue };
+                            let source = design_source(fdp, design).expect("known design");
                             let key = hash_key(&[
                                 SCHEMA,
                                 synth::FLOW_VERSION,
@@ -952,59 +1337,61 @@ impl State {
                                 &versions.join(" | "),
                                 &options.place_and_route.to_string(),
                             ]);
-                            (
+                            jobs.push((
                                 Job::Synth(*flow),
-                                format!("cost-{design}-w{w}-{}-{key}.json", flow.name()),
+                                format!("cost-{stem}-w{w}-{}-{key}.json", flow.name()),
                                 out.join("work")
-                                    .join(format!("{design}-w{w}-{}", flow.name())),
+                                    .join(format!("{stem}-w{w}-{}", flow.name())),
                                 source,
-                            )
-                        })
-                        .collect();
-                    if verilator {
-                        let key = hash_key(&[
-                            SCHEMA,
-                            &digest,
-                            &verilator_version,
-                            &options.sim_cycles.to_string(),
-                        ]);
-                        jobs.push((
-                            Job::Sim,
-                            format!("sim-{design}-w{w}-{key}.json"),
-                            out.join("work").join(format!("{design}-w{w}-sim")),
-                            source.clone(),
-                        ));
-                    }
-                    for (job, file, dir, source) in jobs {
-                        let path = cache.join(file);
-                        let cached = match job {
-                            Job::Synth(_) => load_cached::<Cost>(&path)
-                                .filter(|c| {
-                                    let pnr_timeout = c
-                                        .synth
-                                        .as_ref()
-                                        .and_then(|s| s.timing.as_ref())
-                                        .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
-                                    usable(&c.synth_error, pnr_timeout, c.tool_limit_s, limit)
-                                })
-                                .map(|c| Done::Synth(Box::new(c))),
-                            Job::Sim => load_cached::<SimCost>(&path)
-                                .filter(|c| usable(&c.sim_error, false, c.tool_limit_s, limit))
-                                .map(Done::Sim),
-                        };
-                        match cached {
-                            Some(d) => {
-                                done.insert((w, design.to_string(), job), (d, true));
+                            ));
+                        }
+                        if verilator {
+                            let source = design_source(&sim_dp, design).expect("known design");
+                            let key = hash_key(&[
+                                SCHEMA,
+                                &source.digest(),
+                                &verilator_version,
+                                &options.sim_cycles.to_string(),
+                            ]);
+                            jobs.push((
+                                Job::Sim,
+                                format!("sim-{stem}-w{w}-{key}.json"),
+                                out.join("work").join(format!("{stem}-w{w}-sim")),
+                                source,
+                            ));
+                        }
+                        for (job, file, dir, source) in jobs {
+                            let path = cache.join(file);
+                            let cached = match job {
+                                Job::Synth(_) => load_cached::<Cost>(&path)
+                                    .filter(|c| {
+                                        let pnr_timeout = c
+                                            .synth
+                                            .as_ref()
+                                            .and_then(|s| s.timing.as_ref())
+                                            .is_some_and(|t| t.note.contains(synth::TIMED_OUT));
+                                        usable(&c.synth_error, pnr_timeout, c.tool_limit_s, limit)
+                                    })
+                                    .map(|c| Done::Synth(Box::new(c))),
+                                Job::Sim => load_cached::<SimCost>(&path)
+                                    .filter(|c| usable(&c.sim_error, false, c.tool_limit_s, limit))
+                                    .map(Done::Sim),
+                            };
+                            match cached {
+                                Some(d) => {
+                                    done.insert((w, design.to_string(), unit, job), (d, true));
+                                }
+                                None => tasks.push(CostTask {
+                                    limit: options.tool_limit,
+                                    bits: w,
+                                    design: design.to_string(),
+                                    unit,
+                                    job,
+                                    source,
+                                    path,
+                                    dir,
+                                }),
                             }
-                            None => tasks.push(CostTask {
-                                limit: options.tool_limit,
-                                bits: w,
-                                design: design.to_string(),
-                                job,
-                                source,
-                                path,
-                                dir,
-                            }),
                         }
                     }
                 }
@@ -1015,6 +1402,7 @@ impl State {
         tasks.sort_by_key(|t| (t.bits != 16, t.bits));
         Ok(State {
             datapaths,
+            units,
             flows,
             flow_versions,
             verilator_version,
@@ -1024,15 +1412,46 @@ impl State {
         })
     }
 
-    /// Computes the accuracy of width index `i` and caches it.
+    /// Computes accuracy job `i` and caches it.
     fn compute_accuracy(&mut self, i: usize, options: &SweepOptions) -> Result<(), String> {
-        if let Err(path) = &self.accuracy[i] {
-            let a = measure_accuracy(&self.datapaths[i], options);
-            let text = serde_json::to_vec_pretty(&a).map_err(|e| e.to_string())?;
+        let job = &mut self.accuracy[i];
+        if let Err(path) = &job.result {
+            let (measured, text) = match job.unit {
+                None => {
+                    let a = measure_accuracy(&job.dp, options);
+                    let text = serde_json::to_vec_pretty(&a);
+                    (Measured::Width(Box::new(a)), text)
+                }
+                Some(_) => {
+                    let a = measure_unit_accuracy(&job.dp, options);
+                    let text = serde_json::to_vec_pretty(&a);
+                    (Measured::Unit(Box::new(a)), text)
+                }
+            };
+            let text = text.map_err(|e| e.to_string())?;
             write_atomic(path, &text).map_err(|e| format!("{}: {e}", path.display()))?;
-            self.accuracy[i] = Ok(a);
+            job.result = Ok(measured);
+            job.fresh = true;
         }
         Ok(())
+    }
+
+    /// The width's accuracy job (the default unit and the baselines).
+    fn width_accuracy(&self, bits: u32) -> Option<(&WidthAccuracy, bool)> {
+        self.accuracy.iter().find_map(|j| match &j.result {
+            Ok(Measured::Width(a)) if j.dp.config.bits == bits => Some((&**a, j.fresh)),
+            _ => None,
+        })
+    }
+
+    /// The accuracy of one unit configuration other than the default.
+    fn unit_accuracy(&self, bits: u32, unit: UnitChoice) -> Option<(&UnitAccuracy, bool)> {
+        self.accuracy.iter().find_map(|j| match &j.result {
+            Ok(Measured::Unit(a)) if j.dp.config.bits == bits && j.unit == Some(unit) => {
+                Some((&**a, j.fresh))
+            }
+            _ => None,
+        })
     }
 
     /// Every job still missing, accuracy first.
@@ -1040,13 +1459,13 @@ impl State {
         let mut jobs: Vec<JobSpec> = self
             .accuracy
             .iter()
-            .zip(&self.datapaths)
-            .filter_map(|(a, dp)| {
-                let path = a.as_ref().err()?;
+            .filter_map(|j| {
+                let path = j.result.as_ref().err()?;
                 Some(JobSpec {
-                    bits: dp.config.bits,
-                    design: None,
+                    bits: j.dp.config.bits,
+                    design: j.unit.map(|_| "unit".to_string()),
                     job: None,
+                    unit: j.unit.unwrap_or_default(),
                     file: path.file_name()?.to_string_lossy().into_owned(),
                 })
             })
@@ -1056,6 +1475,7 @@ impl State {
                 bits: t.bits,
                 design: Some(t.design.clone()),
                 job: Some(t.job),
+                unit: t.unit,
                 file: t
                     .path
                     .file_name()
@@ -1068,48 +1488,97 @@ impl State {
     }
 
     /// The rows, the summary and the output files from what is in hand.
-    /// `fresh[i]`: width i's accuracy was computed in this run (its rows are not from the cache).
-    fn assemble(
-        self,
-        options: &SweepOptions,
-        computed: usize,
-        fresh: &[bool],
-    ) -> Result<SweepSummary, String> {
+    fn assemble(self, options: &SweepOptions, computed: usize) -> Result<SweepSummary, String> {
         let mut rows = Vec::new();
         let mut from_cache = Vec::new();
         let mut longest: Vec<(f64, String)> = Vec::new();
-        let mut cached = self.accuracy.iter().filter(|a| a.is_ok()).count()
-            - fresh.iter().filter(|&&f| f).count();
+        let mut cached = self
+            .accuracy
+            .iter()
+            .filter(|j| j.result.is_ok() && !j.fresh)
+            .count();
         for (i, dp) in self.datapaths.iter().enumerate() {
             let w = dp.config.bits;
-            let acc = self.accuracy[i].as_ref().ok();
-            for flow in &self.flows {
+            let width = self.width_accuracy(w);
+            for (fi, flow) in self.flows.iter().enumerate() {
                 for design in options.selected_designs() {
-                    let cost = self.done.get(&(w, design.to_string(), Job::Synth(*flow)));
-                    let sim = self.done.get(&(w, design.to_string(), Job::Sim));
-                    let cost_ref = cost.and_then(|(d, _)| match d {
-                        Done::Synth(c) => Some(&**c),
-                        Done::Sim(_) => None,
-                    });
-                    let sim_ref = sim.and_then(|(d, _)| match d {
-                        Done::Sim(c) => Some(c),
-                        Done::Synth(_) => None,
-                    });
-                    let row = make_row(dp, design, *flow, acc, cost_ref, sim_ref, options);
-                    for (s, what) in [(row.yosys_s, "yosys"), (row.pnr_s, "nextpnr")] {
-                        if let Some(s) = s {
-                            longest.push((s, format!("{what} {design} W={w} {}", flow.name())));
+                    // (configuration, measured and scheduled datapaths, or why not built).
+                    let variants: Vec<(UnitChoice, Built)> = if design == "unit" {
+                        self.units[i]
+                            .iter()
+                            .map(|b| {
+                                let built = match (&b.measured, &b.per_flow[fi]) {
+                                    (Ok(m), Ok(s)) => Ok((m, s)),
+                                    (_, Err(e)) | (Err(e), _) => Err(e),
+                                };
+                                (b.choice, built)
+                            })
+                            .collect()
+                    } else {
+                        vec![(UnitChoice::default(), Ok((dp, dp)))]
+                    };
+                    for (unit, built) in variants {
+                        let (measured, scheduled) = match built {
+                            Ok(pair) => pair,
+                            Err(reason) => {
+                                rows.push(not_built_row(dp, unit, *flow, reason));
+                                from_cache.push(false);
+                                continue;
+                            }
+                        };
+                        let (acc, fresh) = match (design, unit.is_default()) {
+                            ("unit", false) => match self.unit_accuracy(w, unit) {
+                                Some((a, f)) => {
+                                    (Some((&a.unit, a.energy.as_ref(), a.evals_per_second)), f)
+                                }
+                                None => (None, false),
+                            },
+                            _ => match width {
+                                Some((a, f)) => (width_part(a, design), f),
+                                None => (None, false),
+                            },
+                        };
+                        let key = (w, design.to_string(), unit, Job::Synth(*flow));
+                        let cost = self.done.get(&key);
+                        let sim = self.done.get(&(w, design.to_string(), unit, Job::Sim));
+                        let cost_ref = cost.and_then(|(d, _)| match d {
+                            Done::Synth(c) => Some(&**c),
+                            Done::Sim(_) => None,
+                        });
+                        let sim_ref = sim.and_then(|(d, _)| match d {
+                            Done::Sim(c) => Some(c),
+                            Done::Synth(_) => None,
+                        });
+                        let row = make_row(
+                            &RowSource {
+                                measured,
+                                scheduled,
+                                design,
+                                unit,
+                                flow: *flow,
+                                accuracy: acc,
+                                cost: cost_ref,
+                                sim: sim_ref,
+                            },
+                            options,
+                        );
+                        let what = if design == "unit" && options.several_units() {
+                            format!("unit {}", unit.name())
+                        } else {
+                            design.to_string()
+                        };
+                        for (s, tool) in [(row.yosys_s, "yosys"), (row.pnr_s, "nextpnr")] {
+                            if let Some(s) = s {
+                                longest.push((s, format!("{tool} {what} W={w} {}", flow.name())));
+                            }
                         }
+                        if cost.is_some_and(|c| c.1) {
+                            cached += 1;
+                        }
+                        from_cache
+                            .push(!fresh && cost.is_none_or(|c| c.1) && sim.is_none_or(|s| s.1));
+                        rows.push(row);
                     }
-                    if cost.is_some_and(|c| c.1) {
-                        cached += 1;
-                    }
-                    from_cache.push(
-                        !fresh.get(i).copied().unwrap_or(false)
-                            && cost.is_none_or(|c| c.1)
-                            && sim.is_none_or(|s| s.1),
-                    );
-                    rows.push(row);
                 }
             }
         }
@@ -1124,10 +1593,20 @@ impl State {
             .map(|(f, v)| format!("{}: {}", f.name(), v.join(", ")))
             .chain((!self.verilator_version.is_empty()).then(|| self.verilator_version.clone()))
             .collect();
+        let mut widths = Vec::new();
+        let mut units = Vec::new();
+        for j in self.accuracy {
+            match j.result {
+                Ok(Measured::Width(a)) => widths.push(*a),
+                Ok(Measured::Unit(a)) => units.push(*a),
+                Err(_) => {}
+            }
+        }
         let summary = SweepSummary {
             rows,
             from_cache,
-            widths: self.accuracy.into_iter().filter_map(Result::ok).collect(),
+            widths,
+            units,
             computed,
             cached,
             longest,
@@ -1139,27 +1618,54 @@ impl State {
     }
 }
 
-/// One job of a plan: a width's accuracy (`design` and `job` empty), a synthesis on one
-/// target, or a Verilator run; `file` is its cache entry's name (its key).
+/// A design's part of a width's accuracy: (accuracy, energy, model evaluations per second);
+/// `None` for the multiplier, which computes no lobe.
+fn width_part<'a>(
+    a: &'a WidthAccuracy,
+    design: &str,
+) -> Option<(&'a Accuracy, Option<&'a EnergyRecord>, f64)> {
+    match design {
+        "unit" => Some((&a.unit, a.energy.as_ref(), a.evals_per_second[0])),
+        "naive_divide" => Some((&a.naive_divide, None, a.evals_per_second[1])),
+        "naive_square" => Some((&a.naive_square, None, a.evals_per_second[2])),
+        "pipelined_divide" => Some((&a.pipelined_divide, None, a.evals_per_second[3])),
+        _ => None,
+    }
+}
+
+/// One job of a plan: an accuracy (`job` empty: the width's with `design` empty, or one unit
+/// configuration's alone with `design` = unit), a synthesis on one target, or a Verilator run;
+/// `file` is its cache entry's name (its key).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct JobSpec {
     /// W.
     pub bits: u32,
-    /// The design (tool jobs).
+    /// The design (tool jobs, and the accuracy of a unit configuration alone).
     pub design: Option<String>,
     /// The tool job.
     job: Option<Job>,
+    /// The unit's configuration (the default for the baselines and the width's accuracy).
+    pub unit: UnitChoice,
     /// The cache entry's file name.
     pub file: String,
 }
 
 impl JobSpec {
-    /// A short description: `accuracy W=16`, `synth unit W=16 ecp5`, `sim unit W=16`.
+    /// A short description: `accuracy W=16`, `synth unit W=16 ecp5`, `sim unit W=16`, with
+    /// the unit's configuration after `unit` when it is not the default
+    /// (`synth unit table/fixed W=16 ecp5`).
     pub fn describe(&self) -> String {
-        match (&self.design, self.job) {
-            (Some(d), Some(Job::Synth(f))) => format!("synth {d} W={} {}", self.bits, f.name()),
-            (Some(d), _) => format!("sim {d} W={}", self.bits),
-            _ => format!("accuracy W={}", self.bits),
+        let what = match &self.design {
+            Some(d) if d == "unit" && !self.unit.is_default() => {
+                format!(" unit {}", self.unit.name())
+            }
+            Some(d) => format!(" {d}"),
+            None => String::new(),
+        };
+        match self.job {
+            Some(Job::Synth(f)) => format!("synth{what} W={} {}", self.bits, f.name()),
+            Some(Job::Sim) => format!("sim{what} W={}", self.bits),
+            None => format!("accuracy{what} W={}", self.bits),
         }
     }
 
@@ -1178,6 +1684,14 @@ impl JobSpec {
         ];
         for o in options.overrides.specs() {
             a.extend(["--override".into(), o]);
+        }
+        if !self.unit.is_default() {
+            a.extend([
+                "--reciprocal".into(),
+                self.unit.reciprocal.name().into(),
+                "--output".into(),
+                self.unit.output.name().into(),
+            ]);
         }
         match (&self.design, self.job) {
             (Some(d), Some(job)) => {
@@ -1212,7 +1726,10 @@ impl JobSpec {
                     options.tool_limit.as_secs().to_string(),
                 ]);
             }
-            _ => {
+            (design, _) => {
+                if let Some(d) = design {
+                    a.extend(["--design".into(), d.clone()]);
+                }
                 a.extend(["--job".into(), "accuracy".into()]);
                 a.extend([
                     "--exhaustive-max-bits".into(),
@@ -1258,7 +1775,7 @@ pub fn plan(options: &SweepOptions) -> Result<Vec<JobSpec>, String> {
 pub fn collect(options: &SweepOptions) -> Result<(SweepSummary, Vec<JobSpec>), String> {
     let state = State::load(options)?;
     let missing = state.missing();
-    Ok((state.assemble(options, 0, &[])?, missing))
+    Ok((state.assemble(options, 0)?, missing))
 }
 
 /// Computes exactly one job of `options` (one width; for tool jobs one design and one
@@ -1305,7 +1822,16 @@ pub fn run_job(options: &SweepOptions, job: &str, key: Option<&str>) -> Result<P
     let spec = want.remove(0);
     match spec.job {
         None => {
-            state.compute_accuracy(0, options)?;
+            let i = state
+                .accuracy
+                .iter()
+                .position(|j| {
+                    j.result
+                        .as_ref()
+                        .is_err_and(|p| p.file_name().is_some_and(|f| f == spec.file.as_str()))
+                })
+                .expect("planned accuracy job");
+            state.compute_accuracy(i, options)?;
         }
         Some(_) => {
             let task = state
@@ -1380,9 +1906,10 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     let mut state = State::load(options)?;
     if options.progress && options.synth {
         eprintln!(
-            "sweep: {} widths x {} designs x {} targets: {} tool runs to compute, {} from the cache{}",
+            "sweep: {} widths x {} designs ({} unit configurations) x {} targets: {} tool runs to compute, {} from the cache{}",
             state.datapaths.len(),
             options.selected_designs().count(),
+            options.units().len(),
             state.flows.len(),
             state.tasks.len(),
             state.done.len(),
@@ -1399,7 +1926,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     let started = Instant::now();
     let terminal = options.progress && std::io::stderr().is_terminal();
     let bar = if terminal {
-        let bar = indicatif::ProgressBar::new((state.datapaths.len() + state.tasks.len()) as u64);
+        let bar = indicatif::ProgressBar::new((state.accuracy.len() + state.tasks.len()) as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{elapsed_precise} [{bar:40}] {pos}/{len} {msg}",
@@ -1413,21 +1940,23 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     };
     let mut computed = 0usize;
 
-    // Accuracy, one width at a time (each uses every core).
-    let mut fresh_accuracy = vec![false; state.datapaths.len()];
-    for (i, fresh) in fresh_accuracy.iter_mut().enumerate() {
-        bar.set_message(format!("accuracy W={}", state.datapaths[i].config.bits));
-        if state.accuracy[i].is_err() {
+    // Accuracy, one job at a time (each uses every core).
+    for i in 0..state.accuracy.len() {
+        let job = &state.accuracy[i];
+        bar.set_message(match job.unit {
+            Some(u) => format!("accuracy unit {} W={}", u.name(), job.dp.config.bits),
+            None => format!("accuracy W={}", job.dp.config.bits),
+        });
+        if job.result.is_err() {
             state.compute_accuracy(i, options)?;
             computed += 1;
-            *fresh = true;
         }
         bar.inc(1);
     }
 
     // Synthesis, place and route, simulation: `jobs` at a time.
     let tasks = std::mem::take(&mut state.tasks);
-    let results: Mutex<Vec<(u32, String, Job, Done)>> = Mutex::new(Vec::new());
+    let results: Mutex<Vec<(DoneKey, Done)>> = Mutex::new(Vec::new());
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
     let jobs = options.jobs.max(1).min(tasks.len().max(1));
@@ -1437,16 +1966,20 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
                 loop {
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     let Some(task) = tasks.get(i) else { break };
+                    let design = design_stem(&task.design, task.unit);
                     let what = match task.job {
-                        Job::Synth(f) => format!("{} W={} {}", task.design, task.bits, f.name()),
-                        Job::Sim => format!("{} W={} verilator", task.design, task.bits),
+                        Job::Synth(f) => format!("{design} W={} {}", task.bits, f.name()),
+                        Job::Sim => format!("{design} W={} verilator", task.bits),
                     };
                     bar.set_message(what.clone());
                     let result = execute(task, options);
                     results
                         .lock()
                         .expect("no panic while holding the lock")
-                        .push((task.bits, task.design.clone(), task.job, result));
+                        .push((
+                            (task.bits, task.design.clone(), task.unit, task.job),
+                            result,
+                        ));
                     bar.inc(1);
                     let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
                     if !terminal && options.progress {
@@ -1464,42 +1997,71 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
         }
     });
     computed += tasks.len();
-    for (bits, design, job, result) in results.into_inner().expect("threads joined") {
-        state.done.insert((bits, design, job), (result, false));
+    for (key, result) in results.into_inner().expect("threads joined") {
+        state.done.insert(key, (result, false));
     }
     bar.finish_and_clear();
-    state.assemble(options, computed, &fresh_accuracy)
+    state.assemble(options, computed)
 }
 
-fn make_row(
-    dp: &Datapath,
-    design: &str,
+/// What one row is made from.
+struct RowSource<'a> {
+    /// The datapath the row's accuracy was measured on (its hash is the row's).
+    measured: &'a Datapath,
+    /// The same scheduled for the row's target (the unit's latency and table).
+    scheduled: &'a Datapath,
+    design: &'a str,
+    unit: UnitChoice,
     flow: Flow,
-    acc: Option<&WidthAccuracy>,
-    cost: Option<&Cost>,
-    sim: Option<&SimCost>,
-    options: &SweepOptions,
-) -> Row {
+    /// (accuracy, ρ_q, model evaluations per second), when measured.
+    accuracy: Option<(&'a Accuracy, Option<&'a EnergyRecord>, f64)>,
+    cost: Option<&'a Cost>,
+    sim: Option<&'a SimCost>,
+}
+
+/// The row of a unit configuration that was not built at this width on this target.
+fn not_built_row(dp: &Datapath, unit: UnitChoice, flow: Flow, reason: &str) -> Row {
+    Row {
+        bits: dp.config.bits,
+        design: "unit".into(),
+        target: flow.target.name().into(),
+        flow: flow.name(),
+        form: dp.config.form.name().into(),
+        reciprocal: Some(unit.reciprocal.name().into()),
+        output: Some(unit.output.name().into()),
+        not_built: Some(reason.to_string()),
+        note: format!("not built: {reason}"),
+        ..Row::default()
+    }
+}
+
+fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
+    let (dp, design, flow, cost, sim) = (src.measured, src.design, src.flow, src.cost, src.sim);
     let mut notes: Vec<String> = Vec::new();
-    let (accuracy, evals) = match (design, acc) {
-        ("unit", Some(acc)) => (Some(&acc.unit), Some(acc.evals_per_second[0])),
-        ("naive_divide", Some(acc)) => (Some(&acc.naive_divide), Some(acc.evals_per_second[1])),
-        ("naive_square", Some(acc)) => (Some(&acc.naive_square), Some(acc.evals_per_second[2])),
-        ("pipelined_divide", Some(acc)) => {
-            (Some(&acc.pipelined_divide), Some(acc.evals_per_second[3]))
-        }
-        _ => (None, None),
-    };
-    if acc.is_none() {
+    let accuracy = src.accuracy.map(|a| a.0);
+    let evals = src.accuracy.map(|a| a.2);
+    let lobe = Baseline::parse(design).is_none_or(Baseline::computes_lobe);
+    if lobe && accuracy.is_none() {
         notes.push("accuracy missing: its job has not run (see --plan)".into());
     }
-    let latency = design_latency(&for_target(dp, flow.target), design);
+    let latency = design_latency(src.scheduled, design);
+    let unit = design == "unit";
     let mut row = Row {
         bits: dp.config.bits,
         design: design.into(),
         target: flow.target.name().into(),
         flow: flow.name(),
         form: dp.config.form.name().into(),
+        reciprocal: unit.then(|| src.unit.reciprocal.name().into()),
+        output: Some(
+            if unit {
+                src.unit.output
+            } else {
+                OutputFormat::Fixed
+            }
+            .name()
+            .into(),
+        ),
         config_hash: dp.hash.clone(),
         latency_cycles: latency,
         model_evals_per_s: evals,
@@ -1525,9 +2087,10 @@ fn make_row(
             row.worst_coef = Some(wi.coef);
         }
     }
-    if design == "unit" {
-        row.table_rom_bits = Some((dp.table.len() as u64) * u64::from(dp.y0.width()));
-        match acc.and_then(|a| a.energy.as_ref()) {
+    if unit {
+        let table = src.scheduled;
+        row.table_rom_bits = Some((table.table.len() as u64) * u64::from(table.y0.width()));
+        match src.accuracy.and_then(|a| a.1) {
             Some(e) => {
                 row.rho_n_count = Some(e.n_count);
                 row.rho_n_sampled = Some(e.sampled);
@@ -1538,7 +2101,7 @@ fn make_row(
                 row.rho_fit_max_n = Some(e.fit_max.1);
                 row.rho_continuous_max = Some(e.continuous_max.0);
             }
-            None if acc.is_some() => notes.push(format!(
+            None if accuracy.is_some() => notes.push(format!(
                 "rho_q not computed above W={ENERGY_MAX_BITS} (2^W evaluations per pass per n)"
             )),
             None => {}
@@ -1669,11 +2232,14 @@ fn write_outputs(
             "seed": options.seed,
             "sim_cycles": options.sim_cycles,
             "energy_max_bits": ENERGY_MAX_BITS,
+            "reciprocals": options.reciprocals,
+            "outputs": options.outputs,
         },
         "flow": synth::FLOW_VERSION,
         "tools": tool_versions,
         "rows": rows,
         "widths": summary.widths,
+        "unit_accuracy": summary.units,
     });
     let text = serde_json::to_vec_pretty(&json).map_err(|e| e.to_string())?;
     write_atomic(&out.join("sweep.json"), &text).map_err(err)?;
@@ -1722,6 +2288,15 @@ pub fn report_markdown(
             format!("Tools: {tool_versions}.")
         }
     );
+    md += &format!(
+        "Unit configurations (reciprocal/output): {}. Errors are in units of each output format's faithful bound (fixed point: 2^−W; a float: one ulp of the exact value's binade). The baselines (naive and pipelined divide, naive square, multiplier) are fixed point and divide or multiply without a reciprocal unit: they are the same in every configuration.\n\n",
+        options
+            .units()
+            .iter()
+            .map(|u| format!("`{}`", u.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let head = options
         .bits
         .iter()
@@ -1734,14 +2309,29 @@ pub fn report_markdown(
             md += &headline(rows, hw, &flow.name());
         }
     }
+    if options.selected_designs().any(|d| d == "unit") {
+        md += &best::markdown(rows);
+    }
     for flow in options.flows() {
         let name = flow.name();
         md += &format!("## The generated unit on `{name}`, per width\n\n");
-        md += "| W | latency | max err (ulp) | RMS (ulp) | correct bits | ρ_q unit [min, max] | ρ_q fit max (n) | LUTs | FFs | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns | critical path |\n";
-        md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        md += "| W | reciprocal | output | latency | max err (ulp) | RMS (ulp) | correct bits | ρ_q unit [min, max] | ρ_q fit max (n) | LUTs | FFs | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns | critical path |\n";
+        md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for r in rows.iter().filter(|r| r.design == "unit" && r.flow == name) {
+            let (recip, out) = (
+                r.reciprocal.as_deref().unwrap_or("–"),
+                r.output.as_deref().unwrap_or("–"),
+            );
+            if let Some(why) = &r.not_built {
+                md += &format!(
+                    "| {} | {recip} | {out} | not built: {} ||||||||||||||||\n",
+                    r.bits,
+                    why.replace('|', "/")
+                );
+                continue;
+            }
             md += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {recip} | {out} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 r.bits,
                 r.latency_cycles,
                 fmt_opt(r.max_err_ulps, 3),
@@ -1777,15 +2367,21 @@ pub fn report_markdown(
         md += "\n";
     }
     md += "## All designs\n\n";
-    md += "| W | flow | design | latency | max err (ulp) | failures | LUTs | LUT4 | FFs | carries | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns | Yosys s | nextpnr s | Verilator build s | vectors/s | note |\n";
-    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md += "| W | flow | design | reciprocal | output | latency | max err (ulp) | failures | LUTs | LUT4 | FFs | carries | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns | Yosys s | nextpnr s | Verilator build s | vectors/s | note |\n";
+    md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for r in rows {
         md += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             r.bits,
             r.flow,
             r.design,
-            r.latency_cycles,
+            r.reciprocal.as_deref().unwrap_or("–"),
+            r.output.as_deref().unwrap_or("–"),
+            if r.not_built.is_some() {
+                "–".into()
+            } else {
+                r.latency_cycles.to_string()
+            },
             fmt_opt(r.max_err_ulps, 3),
             fmt_count(r.failures),
             fmt_count(r.luts),
@@ -1878,19 +2474,43 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     }
 }
 
-/// The comparison at width `w` on one flow: every design side by side and the ratios the
-/// goals name.
+/// The comparison at width `w` on one flow: every design side by side (each unit
+/// configuration on a line of its own when several are swept) and, per built unit
+/// configuration, the ratios the goals name.
 fn headline(rows: &[Row], w: u32, flow: &str) -> String {
-    let at = |design: &str| {
-        rows.iter()
-            .find(|r| r.bits == w && r.design == design && r.flow == flow)
+    let here: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.bits == w && r.flow == flow)
+        .collect();
+    let at = |design: &str| here.iter().copied().find(|r| r.design == design);
+    let units: Vec<&Row> = here
+        .iter()
+        .copied()
+        .filter(|r| r.design == "unit")
+        .collect();
+    let several = units.len() > 1;
+    let label = |r: &Row| {
+        if r.design == "unit" && several {
+            format!("unit {}", best::config_name(r))
+        } else {
+            r.design.clone()
+        }
     };
     let mut md = format!("## At W = {w} on `{flow}`\n\n");
     md += "| design | latency | max err (ulp) | LUTs | FFs | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for d in DESIGNS {
-        if let Some(r) = at(d) {
+        for r in here.iter().filter(|r| r.design == d) {
+            if let Some(why) = &r.not_built {
+                md += &format!(
+                    "| {} | not built: {} |||||||||||\n",
+                    label(r),
+                    why.replace('|', "/")
+                );
+                continue;
+            }
             md += &format!(
-                "| {d} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                label(r),
                 r.latency_cycles,
                 fmt_opt(r.max_err_ulps, 3),
                 fmt_count(r.luts),
@@ -1906,7 +2526,7 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         }
     }
     md += "\n";
-    let gates = rows.iter().any(|r| r.flow == flow && r.target == "gates");
+    let gates = here.iter().any(|r| r.target == "gates");
     let area = |r: Option<&Row>| {
         r.and_then(|r| {
             if gates {
@@ -1917,45 +2537,47 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         })
     };
     let what = if gates { "NAND2 eq." } else { "LUTs" };
-    for (base, goal) in [("pipelined_divide", Some(0.25)), ("naive_divide", None)] {
-        if let Some(x) = ratio(area(at("unit")), area(at(base))) {
+    let f = |r: Option<&Row>| r.and_then(|r| r.fmax_mhz);
+    for &u in units.iter().filter(|r| r.not_built.is_none()) {
+        let name = label(u);
+        for (base, goal) in [("pipelined_divide", Some(0.25)), ("naive_divide", None)] {
+            if let Some(x) = ratio(area(Some(u)), area(at(base))) {
+                md += &format!(
+                    "* {what}: {name} / {base} = **{x:.2}**{}.\n",
+                    goal.map_or(String::new(), |g| format!(
+                        " (goal ≤ {g}: {})",
+                        if x <= g { "met" } else { "not met" }
+                    ))
+                );
+            }
+        }
+        if let Some(x) = ratio(f(Some(u)), f(at("multiplier"))) {
             md += &format!(
-                "* {what}: unit / {base} = **{x:.2}**{}.\n",
-                goal.map_or(String::new(), |g| format!(
-                    " (goal ≤ {g}: {})",
-                    if x <= g { "met" } else { "not met" }
-                ))
+                "* Fmax: {name} {:.1} MHz vs lone {w}×{w} multiplier {:.1} MHz: ratio **{x:.2}**.\n",
+                f(Some(u)).unwrap_or(0.0),
+                f(at("multiplier")).unwrap_or(0.0),
+            );
+        } else if !gates {
+            let why = std::iter::once(u)
+                .chain(at("multiplier"))
+                .filter(|r| r.fmax_mhz.is_none())
+                .map(|r| format!("{}: {}", label(r), r.note))
+                .collect::<Vec<_>>()
+                .join("; ");
+            md += &format!("* Fmax ratio {name} / multiplier: no figure ({why}).\n");
+        }
+        if let Some(cp) = u.critical_path.as_deref() {
+            md += &format!("* The critical path of {name} (nextpnr): `{cp}`.\n");
+        }
+        if let Some(d) = at("pipelined_divide") {
+            md += &format!(
+                "* Accuracy: {name} max {} ulp ({} failures), pipelined divide max {} ulp ({} failures).\n",
+                fmt_opt(u.max_err_ulps, 3),
+                fmt_count(u.failures),
+                fmt_opt(d.max_err_ulps, 3),
+                fmt_count(d.failures),
             );
         }
-    }
-    let f = |r: Option<&Row>| r.and_then(|r| r.fmax_mhz);
-    if let Some(x) = ratio(f(at("unit")), f(at("multiplier"))) {
-        md += &format!(
-            "* Fmax: unit {:.1} MHz vs lone {w}×{w} multiplier {:.1} MHz: ratio **{x:.2}**.\n",
-            f(at("unit")).unwrap_or(0.0),
-            f(at("multiplier")).unwrap_or(0.0),
-        );
-    } else if !gates {
-        let why = ["unit", "multiplier"]
-            .iter()
-            .filter_map(|d| at(d))
-            .filter(|r| r.fmax_mhz.is_none())
-            .map(|r| format!("{}: {}", r.design, r.note))
-            .collect::<Vec<_>>()
-            .join("; ");
-        md += &format!("* Fmax ratio unit / multiplier: no figure ({why}).\n");
-    }
-    if let Some(cp) = at("unit").and_then(|r| r.critical_path.as_deref()) {
-        md += &format!("* The unit's critical path (nextpnr): `{cp}`.\n");
-    }
-    if let (Some(u), Some(d)) = (at("unit"), at("pipelined_divide")) {
-        md += &format!(
-            "* Accuracy: unit max {} ulp ({} failures), pipelined divide max {} ulp ({} failures).\n",
-            fmt_opt(u.max_err_ulps, 3),
-            fmt_count(u.failures),
-            fmt_opt(d.max_err_ulps, 3),
-            fmt_count(d.failures),
-        );
     }
     md += "\n";
     md
@@ -1997,6 +2619,7 @@ mod tests {
             bits: 8,
             design: Some("unit".into()),
             job: Some(Job::Synth(Flow::new(Target::Ecp5))),
+            unit: UnitChoice::default(),
             file: "cost-unit-w8-ecp5-0123.json".into(),
         };
         let a = spec.command_args(&o).join(" ");
@@ -2010,5 +2633,75 @@ mod tests {
             assert!(a.contains(part), "{part}: {a}");
         }
         assert_eq!(spec.describe(), "synth unit W=8 ecp5");
+        assert!(!a.contains("--reciprocal") && !a.contains("--output"));
+
+        // Another unit configuration says so, and its accuracy job names the unit.
+        let table = UnitChoice {
+            reciprocal: Reciprocal::Table,
+            output: OutputFormat::Float,
+        };
+        let spec = JobSpec {
+            bits: 8,
+            design: Some("unit".into()),
+            job: None,
+            unit: table,
+            file: "accuracy-unit-table-float-w8-0123.json".into(),
+        };
+        let a = spec.command_args(&o).join(" ");
+        assert!(
+            a.contains("--reciprocal table --output float --design unit --job accuracy"),
+            "{a}"
+        );
+        assert_eq!(spec.describe(), "accuracy unit table/float W=8");
+    }
+
+    #[test]
+    fn the_default_unit_keeps_the_cache_keys_of_before() {
+        // The multi-hour sweep caches hold entries under these keys: the default configuration
+        // (newton/fixed) must keep its datapath hash, so the configuration may not serialize
+        // its default reciprocal and output. (This file name is the W = 8 accuracy entry of
+        // the sweeps from before the choice existed.)
+        let before = "accuracy-w8-c16ca971cfdaa21f.json";
+        let dir = tempfile::tempdir().unwrap();
+        let mut o = SweepOptions::new(vec![8], dir.path());
+        o.progress = false;
+        let files = |o: &SweepOptions| -> Vec<String> {
+            plan(o).unwrap().into_iter().map(|j| j.file).collect()
+        };
+        assert_eq!(files(&o), [before]);
+        o.reciprocals = vec![Reciprocal::Newton];
+        o.outputs = vec![OutputFormat::Fixed];
+        assert_eq!(files(&o), [before], "the defaults given explicitly");
+        o.reciprocals = vec![Reciprocal::Newton, Reciprocal::Table];
+        o.outputs = vec![OutputFormat::Fixed, OutputFormat::Float];
+        let all = files(&o);
+        assert_eq!(
+            all[0], before,
+            "other configurations leave the default's key"
+        );
+        assert!(
+            all[1..].iter().all(|f| f.starts_with("accuracy-unit-")),
+            "{all:?}"
+        );
+
+        let config = o.config(8).unwrap();
+        let text = serde_json::to_string(&config).unwrap();
+        assert!(
+            !text.contains("\"reciprocal\"") && !text.contains("\"output\""),
+            "{text}"
+        );
+        let explicit = config
+            .clone()
+            .with_unit(Reciprocal::Newton, OutputFormat::Fixed);
+        assert_eq!(
+            Datapath::new(&explicit).unwrap().hash,
+            Datapath::new(&config).unwrap().hash
+        );
+        let other =
+            serde_json::to_string(&config.with_unit(Reciprocal::Table, OutputFormat::Float))
+                .unwrap();
+        assert!(
+            other.contains("\"reciprocal\":\"table\"") && other.contains("\"output\":\"float\"")
+        );
     }
 }

@@ -95,18 +95,77 @@ fn label(design: &str) -> &'static str {
     }
 }
 
-fn series_of(rows: &[Row], design: &str, y: impl Fn(&Row) -> Option<f64>) -> Series {
-    Series {
-        name: label(design).into(),
-        color: color(design),
-        points: rows
-            .iter()
-            .filter(|r| r.design == design)
-            .filter_map(|r| y(r).map(|v| (f64::from(r.bits), v)))
-            .collect(),
-        look: Look::Line,
-        tags: Vec::new(),
+/// The unit configurations (reciprocal/output) among the rows, in order of appearance.
+fn unit_configs(rows: &[Row]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for r in rows.iter().filter(|r| r.design == "unit") {
+        let name = crate::sweep::best::config_name(r);
+        if !out.contains(&name) {
+            out.push(name);
+        }
     }
+    out
+}
+
+/// Colours of the unit's configurations (the first is the unit's colour of every plot).
+const UNIT_COLORS: [RGBColor; 6] = [
+    RGBColor(31, 90, 180),
+    RGBColor(0, 150, 160),
+    RGBColor(20, 30, 100),
+    RGBColor(110, 170, 235),
+    RGBColor(120, 90, 200),
+    RGBColor(0, 95, 110),
+];
+
+/// The rows of one design split into its plot series — (name, colour, rows) — the unit into
+/// one per configuration of `configs` when there are several (with a single configuration
+/// the plots look as they always did).
+fn design_groups<'a>(
+    rows: &'a [Row],
+    design: &str,
+    configs: &[String],
+) -> Vec<(String, RGBColor, Vec<&'a Row>)> {
+    let mine = rows.iter().filter(|r| r.design == design);
+    if design != "unit" || configs.len() < 2 {
+        return vec![(label(design).into(), color(design), mine.collect())];
+    }
+    let mine: Vec<&Row> = mine.collect();
+    configs
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            (
+                format!("{} {name}", label(design)),
+                UNIT_COLORS[i % UNIT_COLORS.len()],
+                mine.iter()
+                    .copied()
+                    .filter(|r| crate::sweep::best::config_name(r) == *name)
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+/// The series of one design against W (see [`design_groups`]).
+fn design_series(
+    rows: &[Row],
+    design: &str,
+    configs: &[String],
+    y: impl Fn(&Row) -> Option<f64>,
+) -> Vec<Series> {
+    design_groups(rows, design, configs)
+        .into_iter()
+        .map(|(name, color, rows)| Series {
+            name,
+            color,
+            points: rows
+                .iter()
+                .filter_map(|r| y(r).map(|v| (f64::from(r.bits), v)))
+                .collect(),
+            look: Look::Line,
+            tags: Vec::new(),
+        })
+        .collect()
 }
 
 fn nice(v: f64) -> String {
@@ -299,6 +358,7 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         }
     }
     let first_flow = flows.first().map_or("", |f| f.0);
+    let configs = unit_configs(rows);
 
     // 1. Correct bits vs width (target-independent: the first flow's rows).
     let acc_rows: Vec<Row> = rows
@@ -308,15 +368,24 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         .collect();
     let mut series: Vec<Series> = lobe_designs
         .iter()
-        .map(|d| series_of(&acc_rows, d, |r| r.correct_bits))
+        .flat_map(|d| design_series(&acc_rows, d, &configs, |r| r.correct_bits))
         .collect();
-    let widths: Vec<f64> = acc_rows
+    let mut widths: Vec<f64> = acc_rows
         .iter()
         .filter(|r| r.design == "unit")
         .map(|r| f64::from(r.bits))
         .collect();
+    widths.dedup();
+    // correct bits are absolute: W is the faithful line of fixed point only.
+    let floats = acc_rows
+        .iter()
+        .any(|r| r.design == "unit" && r.output.as_deref().is_some_and(|o| o != "fixed"));
     series.push(Series {
-        name: "W (faithful: error ≤ 1 ulp)".into(),
+        name: if floats {
+            "W (fixed point faithful: error ≤ 1 ulp)".into()
+        } else {
+            "W (faithful: error ≤ 1 ulp)".into()
+        },
         color: RGBColor(90, 90, 90),
         points: widths.iter().map(|&w| (w, w)).collect(),
         look: Look::Dashed,
@@ -351,7 +420,7 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         // 2. Area vs width.
         let mut luts: Vec<Series> = all_designs
             .iter()
-            .map(|d| series_of(&frows, d, area))
+            .flat_map(|d| design_series(&frows, d, &configs, area))
             .filter(|s| !s.points.is_empty())
             .collect();
         if luts.is_empty() {
@@ -397,7 +466,7 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         if gates {
             let depth: Vec<Series> = all_designs
                 .iter()
-                .map(|d| series_of(&frows, d, |r| r.depth.map(f64::from)))
+                .flat_map(|d| design_series(&frows, d, &configs, |r| r.depth.map(f64::from)))
                 .filter(|s| !s.points.is_empty())
                 .collect();
             if !depth.is_empty() {
@@ -417,12 +486,12 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         } else {
             let fmax: Vec<Series> = all_designs
                 .iter()
-                .map(|d| series_of(&frows, d, |r| r.fmax_mhz))
+                .flat_map(|d| design_series(&frows, d, &configs, |r| r.fmax_mhz))
                 .filter(|s| !s.points.is_empty())
                 .collect();
             let lat: Vec<Series> = all_designs
                 .iter()
-                .map(|d| series_of(&frows, d, |r| r.latency_ns))
+                .flat_map(|d| design_series(&frows, d, &configs, |r| r.latency_ns))
                 .filter(|s| !s.points.is_empty())
                 .collect();
             if fmax.is_empty() {
@@ -458,16 +527,16 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
         // 4. Pareto: correct bits vs area.
         let pareto: Vec<Series> = lobe_designs
             .iter()
-            .map(|d| {
-                let mut pts: Vec<(f64, f64, u32)> = frows
+            .flat_map(|d| design_groups(&frows, d, &configs))
+            .map(|(name, color, rows)| {
+                let mut pts: Vec<(f64, f64, u32)> = rows
                     .iter()
-                    .filter(|r| r.design == *d)
                     .filter_map(|r| Some((area(r)?, r.correct_bits?, r.bits)))
                     .collect();
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
                 Series {
-                    name: label(d).into(),
-                    color: color(d),
+                    name,
+                    color,
                     points: pts.iter().map(|p| (p.0, p.1)).collect(),
                     look: Look::Line,
                     tags: pts.iter().map(|p| format!(" W={}", p.2)).collect(),

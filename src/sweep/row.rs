@@ -25,6 +25,12 @@ pub struct Row {
     pub flow: String,
     /// The lobe's form.
     pub form: String,
+    /// The unit's reciprocal method (`None` for the baselines, which divide).
+    #[serde(default)]
+    pub reciprocal: Option<String>,
+    /// The output format (`fixed` for every baseline).
+    #[serde(default)]
+    pub output: Option<String>,
     /// Datapath configuration hash.
     pub config_hash: String,
     /// Pipeline latency in cycles.
@@ -116,12 +122,16 @@ pub struct Row {
     pub model_evals_per_s: Option<f64>,
     /// The synthesis and placement tools with their versions.
     pub tools: Option<String>,
+    /// Why the unit's datapath was refused in this configuration on this target (`None`:
+    /// built).
+    #[serde(default)]
+    pub not_built: Option<String>,
     /// What is missing and why.
     pub note: String,
 }
 
 /// Column name and meaning, in CSV order; the CSV header is exactly these names.
-pub const COLUMNS: [(&str, &str); 52] = [
+pub const COLUMNS: [(&str, &str); 55] = [
     ("bits", "W: input c is UQ1.W, output has W fraction bits"),
     (
         "design",
@@ -134,6 +144,14 @@ pub const COLUMNS: [(&str, &str); 52] = [
     ),
     ("form", "lobe form: integral or printed"),
     (
+        "reciprocal",
+        "the unit's reciprocal method: newton, table or digit (empty for the baselines, which divide)",
+    ),
+    (
+        "output",
+        "output format: fixed, float, binary16 or binary32 (the baselines are all fixed)",
+    ),
+    (
         "config_hash",
         "datapath configuration hash (Datapath::hash)",
     ),
@@ -143,12 +161,15 @@ pub const COLUMNS: [(&str, &str); 52] = [
         "exhaustive (every c code x every integer n) or sampled (hard cases + random)",
     ),
     ("inputs_checked", "inputs compared against exact math"),
-    ("failures", "inputs with error above 1 ulp"),
+    (
+        "failures",
+        "inputs not faithful: error above 1 ulp (fixed point), 1 ulp or more (floats)",
+    ),
     (
         "max_err_ulps",
-        "largest |model - exact| in output ulps (2^-W)",
+        "largest |model - exact| in units of the faithful bound: output ulps 2^-W for fixed point, one ulp of the exact value's binade for floats",
     ),
-    ("rms_err_ulps", "RMS error in output ulps"),
+    ("rms_err_ulps", "RMS error in the same units"),
     ("max_err_abs", "largest absolute error"),
     ("rms_err_abs", "RMS absolute error"),
     (
@@ -249,6 +270,10 @@ pub const COLUMNS: [(&str, &str); 52] = [
     (
         "tools",
         "the synthesis and placement tools that ran, with versions",
+    ),
+    (
+        "not_built",
+        "why the unit's datapath was refused in this configuration on this target (empty: built)",
     ),
     ("note", "what is missing and why"),
     (
