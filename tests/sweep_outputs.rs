@@ -190,9 +190,8 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
     let out = dir.path();
     let mut o = SweepOptions::new(vec![6], out);
     o.progress = false;
-    // No Newton step: the datapath's reciprocal is then a table alone, so `table` builds
-    // whatever else the datapath supports; the float output shows a configuration refused.
-    o.overrides.set("newton_steps=0").unwrap();
+    // A table alone is faithful with a float output at W = 6 but refused in fixed point
+    // (the coefficient amplifies its error): one configuration of each kind.
     o.reciprocals = vec![Reciprocal::Newton, Reciprocal::Table];
     o.outputs = vec![OutputFormat::Fixed, OutputFormat::Float];
     let summary = sweep::run(&o).unwrap();
@@ -241,10 +240,12 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
         .iter()
         .filter(|r| r.not_built.is_none() && r.reciprocal.as_deref() != Some("newton"))
         .collect();
-    assert!(
-        !built_other.is_empty(),
-        "table/fixed builds at W = 6 without a Newton step"
-    );
+    assert!(!built_other.is_empty(), "table/float builds at W = 6");
+    let refused = units
+        .iter()
+        .find(|r| r.reciprocal.as_deref() == Some("table") && r.output.as_deref() == Some("fixed"))
+        .unwrap();
+    assert!(refused.not_built.is_some(), "{refused:?}");
     // Each configuration other than the default is measured on its own datapath, once.
     let others = units
         .iter()
@@ -258,7 +259,10 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
     for a in &summary.units {
         let row = units
             .iter()
-            .find(|r| r.reciprocal.as_deref() == Some(a.reciprocal.name()))
+            .find(|r| {
+                r.reciprocal.as_deref() == Some(a.reciprocal.name())
+                    && r.output.as_deref() == Some(a.output.name())
+            })
             .unwrap();
         assert_eq!(row.config_hash, a.config_hash);
         assert_eq!(row.max_err_ulps, Some(a.unit.max_ulps));

@@ -26,7 +26,6 @@
 pub mod baseline_sim;
 pub mod baselines;
 pub mod best;
-pub mod encoded;
 pub mod plots;
 pub mod row;
 
@@ -40,7 +39,6 @@ use crate::math::reference::{self, Form};
 use crate::model::Trace;
 use crate::output::{Encoding, OutputFormat, Reciprocal};
 use crate::sweep::baselines::Baseline;
-use crate::sweep::encoded::UnitStats;
 use crate::sweep::row::{COLUMNS, DESIGNS, Row};
 use crate::verify::contract::{
     self, ErrorStats, Input, Worst, check_codes, check_inputs, model_eval,
@@ -486,14 +484,14 @@ fn to_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> A
 }
 
 /// The unit's accuracy in units of its own encoding's faithful bound.
-fn unit_accuracy(dp: &Datapath, mode: &str, s: &UnitStats, peak: (f64, f64)) -> Accuracy {
+fn unit_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> Accuracy {
     Accuracy {
         mode: mode.into(),
         inputs: s.inputs,
         failures: s.failures,
         saturated: s.saturated,
-        max_ulps: s.max_units,
-        rms_ulps: s.rms_units(),
+        max_ulps: s.max_ulps,
+        rms_ulps: s.rms_ulps(),
         max_abs: s.max_abs,
         rms_abs: s.rms_abs(),
         peak_rel: peak.0,
@@ -505,7 +503,7 @@ fn unit_accuracy(dp: &Datapath, mode: &str, s: &UnitStats, peak: (f64, f64)) -> 
             c_code: w.input.c,
             model: w.model,
             exact: w.exact,
-            error_ulps: w.units,
+            error_ulps: w.error_ulps,
         }),
     }
 }
@@ -585,7 +583,7 @@ fn measure(dp: &Datapath, options: &SweepOptions, baselines: bool) -> WidthAccur
     let long = baselines::evaluator(dp, Baseline::PipelinedDivide);
     let exhaustive = w <= options.exhaustive_max_bits;
     let plan = energy_plan(w, options.exhaustive_max_bits, dp.config.n_max);
-    let mut unit = UnitStats::default();
+    let mut unit = ErrorStats::default();
     // The baselines: naive divide, naive square, pipelined divide.
     let mut stats = [ErrorStats::default(); 3];
     let mut peaks = [(0.0f64, 0.0f64); 4];
@@ -632,7 +630,7 @@ fn measure(dp: &Datapath, options: &SweepOptions, baselines: bool) -> WidthAccur
             } else {
                 energy::unit_coefficient(dp, n as u64).unit.raw
             };
-            let mine = encoded::check_codes(dp, n as u64, coef);
+            let mine = check_codes(dp, n as u64, coef, &contract::Model);
             let per: Vec<ErrorStats> = if baselines {
                 vec![
                     check_codes(dp, n as u64, coef, &divide),
@@ -644,7 +642,7 @@ fn measure(dp: &Datapath, options: &SweepOptions, baselines: bool) -> WidthAccur
             };
             record_peak(&mut peaks, n as u64, coef);
             if baselines && lost_ns.contains(&n) {
-                lost.push(lost_bits_row(dp, n, coef, mine.max_units, &per));
+                lost.push(lost_bits_row(dp, n, coef, mine.max_ulps, &per));
             }
             unit = unit.merge(mine);
             for (s, p) in stats.iter_mut().zip(per) {
@@ -659,7 +657,7 @@ fn measure(dp: &Datapath, options: &SweepOptions, baselines: bool) -> WidthAccur
             options.seed,
         ));
         for chunk in inputs.chunks(1 << 20) {
-            unit = unit.merge(encoded::check_inputs(dp, chunk));
+            unit = unit.merge(check_inputs(dp, chunk, &model_eval));
             if baselines {
                 stats[0] = stats[0].merge(check_inputs(dp, chunk, &divide));
                 stats[1] = stats[1].merge(check_inputs(dp, chunk, &square));
@@ -701,8 +699,8 @@ fn measure(dp: &Datapath, options: &SweepOptions, baselines: bool) -> WidthAccur
                 check_inputs(dp, &codes, &square),
                 check_inputs(dp, &codes, &long),
             ];
-            let mine = encoded::check_inputs(dp, &codes);
-            lost.push(lost_bits_row(dp, n, coef, mine.max_units, &per));
+            let mine = check_inputs(dp, &codes, &model_eval);
+            lost.push(lost_bits_row(dp, n, coef, mine.max_ulps, &per));
         }
     }
     let mode = if exhaustive { "exhaustive" } else { "sampled" };

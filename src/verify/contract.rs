@@ -66,15 +66,25 @@ pub struct ErrorStats {
     pub max_ulps: f64,
     /// Sum of squared errors in ulps² (for the RMS).
     pub sum_sq_ulps: f64,
+    /// Largest absolute error |out − exact| of the decoded output.
+    pub max_abs: f64,
+    /// Sum of squared absolute errors (for the RMS).
+    pub sum_sq_abs: f64,
     /// Where the largest error occurred.
     pub worst: Option<Worst>,
 }
 
 impl ErrorStats {
     fn add(&mut self, dp: &Datapath, input: Input, trace: &Trace) {
-        let err = error_ulps(dp, input, trace);
+        let exact = exact_output(dp, input);
+        // An illegal float code decodes to NaN: the worst possible error.
+        let nan_worst = |x: f64| if x.is_nan() { f64::INFINITY } else { x };
+        let err = nan_worst(dp.encoding.error_units(trace.out, exact));
+        let abs = nan_worst((dp.encoding.decode(trace.out) - exact).abs());
         self.inputs += 1;
         self.sum_sq_ulps += err * err;
+        self.sum_sq_abs += abs * abs;
+        self.max_abs = self.max_abs.max(abs);
         if !dp.encoding.faithful(err) {
             self.failures += 1;
         }
@@ -88,7 +98,7 @@ impl ErrorStats {
                 c: dp.c.value(input.c as u128),
                 n: dp.n.value(input.n as u128),
                 model: dp.encoding.decode(trace.out),
-                exact: exact_output(dp, input),
+                exact,
                 error_ulps: err,
             });
         }
@@ -100,6 +110,8 @@ impl ErrorStats {
         self.failures += other.failures;
         self.saturated += other.saturated;
         self.sum_sq_ulps += other.sum_sq_ulps;
+        self.sum_sq_abs += other.sum_sq_abs;
+        self.max_abs = self.max_abs.max(other.max_abs);
         if other.max_ulps > self.max_ulps || self.worst.is_none() {
             self.max_ulps = other.max_ulps;
             self.worst = other.worst;
@@ -109,11 +121,20 @@ impl ErrorStats {
 
     /// Root-mean-square error in ulps.
     pub fn rms_ulps(&self) -> f64 {
-        if self.inputs == 0 {
-            0.0
-        } else {
-            (self.sum_sq_ulps / self.inputs as f64).sqrt()
-        }
+        rms(self.sum_sq_ulps, self.inputs)
+    }
+
+    /// Root-mean-square absolute error.
+    pub fn rms_abs(&self) -> f64 {
+        rms(self.sum_sq_abs, self.inputs)
+    }
+}
+
+fn rms(sum_sq: f64, count: u64) -> f64 {
+    if count == 0 {
+        0.0
+    } else {
+        (sum_sq / count as f64).sqrt()
     }
 }
 
