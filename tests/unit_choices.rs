@@ -173,3 +173,75 @@ fn vectors_of_a_float_unit_name_their_choices_and_check_back() {
     assert_eq!(default.hash, plain.hash);
     assert_ne!(dp.hash, default.hash);
 }
+
+#[test]
+fn bad_choices_get_one_line_naming_the_flag_and_exit_2() {
+    for (args, flag) in [
+        (vec!["--output", "fp8"], "--output"),
+        (vec!["--reciprocal", "srt"], "--reciprocal"),
+        // A table alone cannot be faithful in fixed point: refused, not built wrong.
+        (vec!["--reciprocal", "table"], "--reciprocal"),
+    ] {
+        let out = common::bin()
+            .args(["eval", "--bits", "12", "--c", "0.5", "--n", "3"])
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(flag), "{err}");
+    }
+}
+
+#[test]
+fn scene_rtl_images_equal_the_model_images_in_float_formats() {
+    if skip_without(&["verilator"], "float scene renders") {
+        return;
+    }
+    let single = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/single.toml"),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    // The scene as it is, with the choices in its [unit] table, and with normalization off
+    // (no coefficient multiplier in the hardware).
+    let scenes = [
+        single.replace(
+            "form = \"integral\"",
+            "form = \"integral\"\nreciprocal = \"digit\"\noutput = \"float\"",
+        ),
+        single
+            .replace(
+                "form = \"integral\"",
+                "form = \"integral\"\nreciprocal = \"table\"\noutput = \"binary16\"",
+            )
+            .replace("normalization = true", "normalization = false"),
+    ];
+    for (i, text) in scenes.iter().enumerate() {
+        let scene = dir.path().join(format!("s{i}.toml"));
+        std::fs::write(&scene, text).unwrap();
+        let out = dir.path().join(format!("out{i}"));
+        let status = common::bin()
+            .args(["render", "--bits", "8", "--size", "48x36", "--out"])
+            .arg(&out)
+            .arg(&scene)
+            .output()
+            .unwrap();
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        let width = &summary["widths"][0];
+        assert_eq!(width["rtl"]["vector_mismatches"], 0, "{width}");
+        assert_eq!(width["rtl"]["png_identical"], true, "{width}");
+        assert!(
+            width["vector_max_error_ulps"].as_f64().unwrap() < 1.0,
+            "{width}"
+        );
+    }
+}
