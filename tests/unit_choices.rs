@@ -61,6 +61,23 @@ fn every_method_and_format_is_faithful_exhaustively_at_small_widths() {
 }
 
 #[test]
+fn every_method_and_format_is_faithful_on_hard_cases_and_random_inputs_above_16_bits() {
+    for bits in [20, 24, 32] {
+        for dp in built(bits) {
+            let report = contract::check_random(&dp, 100_000, 7, &contract::model_eval);
+            let cfg = &dp.config;
+            assert!(
+                report.passed && report.errors.inputs > 100_000,
+                "W={bits} {} {}: {:?}",
+                cfg.reciprocal.name(),
+                cfg.output.name(),
+                report.errors
+            );
+        }
+    }
+}
+
+#[test]
 fn ieee_outputs_decode_as_the_standard_types() {
     let dp = unit(12, Reciprocal::Newton, OutputFormat::Binary32).unwrap();
     let coef = 1u64 << dp.coef.frac_bits;
