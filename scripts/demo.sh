@@ -27,5 +27,11 @@ echo "== where it would be built: W=16 on an ECP5-85F (hard multipliers) beside 
 $BIN synth --design unit --target ecp5 --bits 16
 $BIN synth --design pipelined_divide --target ecp5 --bits 16 --no-pnr
 echo
+echo "== choosing a unit: a float output (relative precision) and a digit-recurrence reciprocal,"
+echo "   exhaustive at W=12; the W=16 float unit on the HX8K beside its lone 16x16 multiplier"
+$BIN check --bits 12 --exhaustive --reciprocal digit --output float
+$BIN eval --bits 16 --c 0.7 --n 20 --output binary16
+$BIN synth --design unit --target hx8k --bits 16 --output float
+echo
 echo "== the lobe beside Phong, Schlick and Gauss"
 $BIN compare --n 10,100,1000 --out out/compare
