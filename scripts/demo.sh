@@ -32,6 +32,7 @@ echo "   exhaustive at W=12; the W=16 float unit on the HX8K beside its lone 16x
 $BIN check --bits 12 --exhaustive --reciprocal digit --output float
 $BIN eval --bits 16 --c 0.7 --n 20 --output binary16
 $BIN synth --design unit --target hx8k --bits 16 --output float
+$BIN synth --design multiplier --target hx8k --bits 16
 echo
 echo "== the lobe beside Phong, Schlick and Gauss"
 $BIN compare --n 10,100,1000 --out out/compare
