@@ -143,6 +143,8 @@ fn synth_json_has_the_documented_keys() {
     for key in [
         "design",
         "target",
+        "reciprocal",
+        "output",
         "bits",
         "form",
         "luts",

@@ -42,6 +42,10 @@ struct Report {
     flow: String,
     bits: u32,
     form: String,
+    /// The unit's reciprocal method (the baselines have none: null).
+    reciprocal: Option<&'static str>,
+    /// The output format (the baselines are fixed point).
+    output: &'static str,
     luts: Option<u64>,
     lut4: Option<u64>,
     ffs: u64,
@@ -126,6 +130,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         flow: flow.name(),
         bits: dp.config.bits,
         form: dp.config.form.name().into(),
+        reciprocal: (args.design == "unit").then(|| dp.config.reciprocal.name()),
+        output: if args.design == "unit" {
+            dp.config.output.name()
+        } else {
+            "fixed"
+        },
         luts: fpga.then_some(r.unit.luts),
         lut4: fpga.then_some(r.unit.lut4),
         ffs: r.unit.ffs,
@@ -153,10 +163,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     }
     let opt = |v: Option<u64>| v.map_or("–".to_string(), |x| x.to_string());
     println!(
-        "{} at W = {} ({}) on {}: {}",
+        "{} at W = {} ({}{}) on {}: {}",
         report.design,
         report.bits,
         report.form,
+        match report.reciprocal {
+            Some(r) => format!(", {r} reciprocal, {} output", report.output),
+            None => String::new(),
+        },
         target.device(),
         match (report.fits, fpga && r.timing.is_none()) {
             (true, true) => "fits by resource count (not placed: --no-pnr)",
