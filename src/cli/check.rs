@@ -98,10 +98,15 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             );
         }
         println!(
-            "{} evaluations in {:.2} s: {:.1} M evaluations/s; failures (> 1 ulp): {}",
+            "{} evaluations in {:.2} s: {:.1} M evaluations/s; failures ({}): {}",
             report.evaluations,
             report.seconds,
             report.evaluations_per_second / 1e6,
+            if dp.config.output.is_float() {
+                "not one of the two bracketing floats"
+            } else {
+                "> 1 ulp"
+            },
             e.failures
         );
         println!("{}", if report.passed { "PASS" } else { "FAIL" });
