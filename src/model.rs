@@ -288,7 +288,7 @@ impl Plan {
                 }
                 &Op::LeadingZeros(x) => {
                     // The exponent e of d; other normalizations count zeros of their own.
-                    if graph.nodes[x].signal == Some(Signal::D) {
+                    if graph.counts_d_zeros(id) {
                         plan.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
                     }
                     Some(Step::LeadingZeros(x, f(x).frac_bits, f(x).int_bits))

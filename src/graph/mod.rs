@@ -292,6 +292,12 @@ impl Graph {
         }
     }
 
+    /// Whether a node is the leading-zero count of d, from which the exponent e = max − lz
+    /// is read (the other counts normalize a float output).
+    pub fn counts_d_zeros(&self, id: NodeId) -> bool {
+        matches!(self.nodes[id].op, Op::LeadingZeros(x) if self.nodes[x].signal == Some(Signal::D))
+    }
+
     /// The node that is a given datapath signal.
     pub fn signal(&self, signal: Signal) -> Option<NodeId> {
         self.nodes.iter().position(|n| n.signal == Some(signal))
@@ -525,7 +531,7 @@ impl Builder<'_> {
         };
         let (ww, tw) = (self.format(wide).width(), self.format(thin).width());
         let zero = self.konst(&format!("{name}_zero"), 0, Format::new(ww, 0));
-        let mut level: Vec<NodeId> = (0..tw)
+        let level: Vec<NodeId> = (0..tw)
             .map(|i| {
                 let bit = self.push(
                     &format!("{name}_bit{i}"),
@@ -556,20 +562,26 @@ impl Builder<'_> {
             })
             .collect();
         let full = ww + tw;
+        let sum = self.sum_tree(&format!("{name}_rows"), level, full, "sum of rows");
+        self.push(
+            name,
+            Op::Slice(sum, 0),
+            Format::new(full, 0),
+            "partial product from LUTs (a thin tile)",
+        )
+    }
+
+    /// Σ terms (integral raw codes) by a balanced tree of adders, pairs in order; each sum is
+    /// one bit wider than its wider operand, at most `width`. Adders are named `<prefix><level>`.
+    fn sum_tree(&mut self, prefix: &str, mut level: Vec<NodeId>, width: u32, note: &str) -> NodeId {
         let mut round = 0;
         while level.len() > 1 {
             level = level
                 .chunks(2)
                 .map(|pair| match *pair {
                     [x, y] => {
-                        let w = (self.format(x).width().max(self.format(y).width()) + 1).min(full);
-                        self.add(
-                            &format!("{name}_rows{round}"),
-                            x,
-                            y,
-                            Format::new(w, 0),
-                            "sum of rows",
-                        )
+                        let w = (self.format(x).width().max(self.format(y).width()) + 1).min(width);
+                        self.add(&format!("{prefix}{round}"), x, y, Format::new(w, 0), note)
                     }
                     [x] => x,
                     _ => unreachable!(),
@@ -577,12 +589,7 @@ impl Builder<'_> {
                 .collect();
             round += 1;
         }
-        self.push(
-            name,
-            Op::Slice(level[0], 0),
-            Format::new(full, 0),
-            "partial product from LUTs (a thin tile)",
-        )
+        level[0]
     }
 }
 
@@ -1212,7 +1219,7 @@ fn shift_add(b: &mut Builder, n: u64, u: NodeId, format: Format) -> NodeId {
     }
     // Raw code of n·u = Σ u << bit; terms are integral raw codes, the result takes `format`.
     let uf = b.format(u);
-    let mut level: Vec<NodeId> = bits
+    let level: Vec<NodeId> = bits
         .iter()
         .map(|&bit| {
             let id = b.shl(u, bit);
@@ -1220,30 +1227,10 @@ fn shift_add(b: &mut Builder, n: u64, u: NodeId, format: Format) -> NodeId {
             id
         })
         .collect();
-    let mut round = 0;
-    while level.len() > 1 {
-        level = level
-            .chunks(2)
-            .map(|pair| match *pair {
-                [x, y] => {
-                    let w = (b.format(x).width().max(b.format(y).width()) + 1).min(format.width());
-                    b.add(
-                        &format!("nu_sum{round}"),
-                        x,
-                        y,
-                        Format::new(w, 0),
-                        "shift-and-add term",
-                    )
-                }
-                [x] => x,
-                _ => unreachable!(),
-            })
-            .collect();
-        round += 1;
-    }
+    let sum = b.sum_tree("nu_sum", level, format.width(), "shift-and-add term");
     b.push(
         "nu",
-        Op::Slice(level[0], 0),
+        Op::Slice(sum, 0),
         format,
         &format!("n*u for constant n = {n} by shift-and-add"),
     )

@@ -98,11 +98,10 @@ fn zext(expr: &str, width: u32, to: u32) -> String {
 /// The leading-zero counter module of an `LeadingZeros` node: `base` for d's (the exponent),
 /// `<base>_<node>` for every other normalization.
 pub(crate) fn lzc_module(graph: &Graph, id: NodeId, base: &str) -> String {
-    match graph.nodes[id].op {
-        Op::LeadingZeros(x) if graph.nodes[x].signal != Some(crate::datapath::Signal::D) => {
-            format!("{base}_{}", graph.nodes[id].name)
-        }
-        _ => base.to_string(),
+    if graph.counts_d_zeros(id) {
+        base.to_string()
+    } else {
+        format!("{base}_{}", graph.nodes[id].name)
     }
 }
 

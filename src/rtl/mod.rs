@@ -16,7 +16,7 @@
 
 pub mod emit;
 
-use crate::datapath::{Datapath, Format, Signal};
+use crate::datapath::{Datapath, Format};
 use crate::graph::{CoefSource, Graph, NodeId, Op, Variant};
 use crate::output::{Encoding, Reciprocal};
 use askama::Template;
@@ -422,7 +422,7 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                 (format!("{iw}'b{pattern}"), lit(j as u128, count_bits))
             })
             .collect();
-        let is_d = graph.nodes[x].signal == Some(Signal::D);
+        let is_d = graph.counts_d_zeros(id);
         let what = if is_d {
             format!(
                 "d's integer part ({iw} bits). d >= 1 for every legal input, so\n// the all-zero input (default row) never occurs; it maps to the largest count."

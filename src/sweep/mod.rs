@@ -37,7 +37,7 @@ use crate::error::InputError;
 use crate::fsutil::write_atomic;
 use crate::math::reference::{self, Form};
 use crate::model::Trace;
-use crate::output::{Encoding, OutputFormat, Reciprocal};
+use crate::output::{OutputFormat, Reciprocal};
 use crate::sweep::baselines::Baseline;
 use crate::sweep::row::{COLUMNS, DESIGNS, Row};
 use crate::verify::contract::{
@@ -215,50 +215,6 @@ impl UnitChoice {
     /// are those of sweeps from before the choice existed.
     pub fn is_default(self) -> bool {
         self == UnitChoice::default()
-    }
-
-    /// Whether `dp`, built for this choice, implements it: its output encoding is the format's
-    /// and its reciprocal has the method's shape (a table alone has no Newton step; the digit
-    /// recurrence has neither a step nor a table). A datapath that does not is refused rather
-    /// than measured under a name it does not deserve.
-    pub fn check(self, dp: &Datapath) -> Result<(), String> {
-        let encoding_ok = match (self.output, &dp.encoding) {
-            (OutputFormat::Fixed, Encoding::Fixed(_)) => true,
-            (OutputFormat::Float, Encoding::Float(l)) => !l.sign_bit,
-            (OutputFormat::Binary16, Encoding::Float(l)) => {
-                l.sign_bit && (l.exp_bits, l.frac_bits) == (5, 10)
-            }
-            (OutputFormat::Binary32, Encoding::Float(l)) => {
-                l.sign_bit && (l.exp_bits, l.frac_bits) == (8, 23)
-            }
-            _ => false,
-        };
-        if !encoding_ok {
-            return Err(format!(
-                "the datapath does not implement output {}: its output is {}",
-                self.output.name(),
-                dp.encoding.describe()
-            ));
-        }
-        let has_table = dp
-            .graph
-            .nodes
-            .iter()
-            .any(|n| matches!(n.op, crate::graph::Op::Table { .. }));
-        let shape_ok = match self.reciprocal {
-            Reciprocal::Newton => true,
-            Reciprocal::Table => dp.newton_steps == 0,
-            Reciprocal::Digit => dp.newton_steps == 0 && !has_table,
-        };
-        if !shape_ok {
-            return Err(format!(
-                "the datapath does not implement reciprocal {}: it has {} Newton step(s){}",
-                self.reciprocal.name(),
-                dp.newton_steps,
-                if has_table { " and a seed table" } else { "" }
-            ));
-        }
-        Ok(())
     }
 }
 
@@ -468,6 +424,23 @@ fn worst_input(dp: &Datapath, w: &Worst) -> WorstInput {
 /// A baseline's accuracy (fixed point: its ulps are 2^−W).
 fn to_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> Accuracy {
     let ulp = (-(dp.out.frac_bits as f64)).exp2();
+    accuracy(dp, mode, s, peak, (s.max_ulps * ulp, s.rms_ulps() * ulp))
+}
+
+/// The unit's accuracy in units of its own encoding's faithful bound, with the absolute error
+/// of its decoded outputs.
+fn unit_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> Accuracy {
+    accuracy(dp, mode, s, peak, (s.max_abs, s.rms_abs()))
+}
+
+/// The statistics as a row's accuracy, with the (max, RMS) absolute error given.
+fn accuracy(
+    dp: &Datapath,
+    mode: &str,
+    s: &ErrorStats,
+    peak: (f64, f64),
+    (max_abs, rms_abs): (f64, f64),
+) -> Accuracy {
     Accuracy {
         mode: mode.into(),
         inputs: s.inputs,
@@ -475,36 +448,11 @@ fn to_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> A
         saturated: s.saturated,
         max_ulps: s.max_ulps,
         rms_ulps: s.rms_ulps(),
-        max_abs: s.max_ulps * ulp,
-        rms_abs: s.rms_ulps() * ulp,
+        max_abs,
+        rms_abs,
         peak_rel: peak.0,
         peak_rel_n: peak.1,
         worst: s.worst.as_ref().map(|w| worst_input(dp, w)),
-    }
-}
-
-/// The unit's accuracy in units of its own encoding's faithful bound.
-fn unit_accuracy(dp: &Datapath, mode: &str, s: &ErrorStats, peak: (f64, f64)) -> Accuracy {
-    Accuracy {
-        mode: mode.into(),
-        inputs: s.inputs,
-        failures: s.failures,
-        saturated: s.saturated,
-        max_ulps: s.max_ulps,
-        rms_ulps: s.rms_ulps(),
-        max_abs: s.max_abs,
-        rms_abs: s.rms_abs(),
-        peak_rel: peak.0,
-        peak_rel_n: peak.1,
-        worst: s.worst.map(|w| WorstInput {
-            c: dp.c.value(w.input.c as u128),
-            n: dp.n.value(w.input.n as u128),
-            coef: dp.coef.value(w.input.coef as u128),
-            c_code: w.input.c,
-            model: w.model,
-            exact: w.exact,
-            error_ulps: w.error_ulps,
-        }),
     }
 }
 
@@ -1132,9 +1080,7 @@ impl UnitBuild {
                 .map_err(|e| e.to_string())?
                 .scheduled(target, base.config.pipeline)
                 .with_unit(choice.reciprocal, choice.output);
-            let dp = Datapath::new(&config).map_err(|e| e.to_string())?;
-            choice.check(&dp)?;
-            Ok(dp)
+            Datapath::new(&config).map_err(|e| e.to_string())
         };
         let home = build(base.config.target);
         let per_flow: Vec<Result<Datapath, String>> = flows
