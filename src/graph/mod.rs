@@ -828,25 +828,7 @@ fn build_with(
     b.tag(f, Signal::F);
 
     // out = coef·f rounded to nearest, then saturated at the format's maximum.
-    let full = match variant.coef {
-        CoefSource::One => f,
-        source => {
-            let coef = match source {
-                CoefSource::Constant(raw) => b.konst("coef_const", raw as u128, dp.coef),
-                _ => b.push("coef", Op::Input(Port::Coef), dp.coef, "input coef"),
-            };
-            b.mul(
-                "cf",
-                coef,
-                f,
-                Format::new(
-                    dp.coef.int_bits + dp.f.int_bits,
-                    dp.coef.frac_bits + dp.f.frac_bits,
-                ),
-                "coef*f, exact",
-            )
-        }
-    };
+    let full = times_coef(&mut b, dp, variant, f, "cf", "coef*f, exact");
     let full_format = b.format(full);
     let from = full_format.frac_bits;
     let to = dp.out.frac_bits;
@@ -880,6 +862,29 @@ fn build_with(
         )
     };
     finish(b, out, variant, model, pipeline)
+}
+
+/// coef·x, exact, with the coefficient from the variant's source (x itself when there is no
+/// coefficient multiplier).
+fn times_coef(
+    b: &mut Builder,
+    dp: &Datapath,
+    variant: Variant,
+    x: NodeId,
+    name: &str,
+    note: &str,
+) -> NodeId {
+    let coef = match variant.coef {
+        CoefSource::One => return x,
+        CoefSource::Constant(raw) => b.konst("coef_const", raw as u128, dp.coef),
+        CoefSource::Port => b.push("coef", Op::Input(Port::Coef), dp.coef, "input coef"),
+    };
+    let xf = b.format(x);
+    let format = Format::new(
+        dp.coef.int_bits + xf.int_bits,
+        dp.coef.frac_bits + xf.frac_bits,
+    );
+    b.mul(name, coef, x, format, note)
 }
 
 /// Tags the output and schedules the graph.
@@ -1052,22 +1057,7 @@ fn float_output(
         "t in (1/2, 4), truncated",
     );
     b.tag(tt, Signal::F);
-    let ct = match variant.coef {
-        CoefSource::One => tt,
-        source => {
-            let coef = match source {
-                CoefSource::Constant(raw) => b.konst("coef_const", raw as u128, dp.coef),
-                _ => b.push("coef", Op::Input(Port::Coef), dp.coef, "input coef"),
-            };
-            b.mul(
-                "ct",
-                coef,
-                tt,
-                Format::new(dp.coef.int_bits + 2, dp.coef.frac_bits + work),
-                "coef * tt, exact",
-            )
-        }
-    };
+    let ct = times_coef(b, dp, variant, tt, "ct", "coef * tt, exact");
     let ctf = b.format(ct);
     let wct = ctf.width();
     let ct_raw = b.push(
