@@ -278,6 +278,14 @@ impl Format {
         }
     }
 
+    /// The format of the exact product of a value in `self` and one in `other`.
+    pub const fn product(self, other: Format) -> Format {
+        Format::new(
+            self.int_bits + other.int_bits,
+            self.frac_bits + other.frac_bits,
+        )
+    }
+
     /// Total bits.
     pub const fn width(self) -> u32 {
         self.int_bits + self.frac_bits

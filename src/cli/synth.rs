@@ -112,6 +112,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     crate::eda::interrupt::install("no result was written");
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
     let latency = crate::sweep::design_latency(&dp, &args.design);
+    let unit = crate::sweep::UnitChoice {
+        reciprocal: dp.config.reciprocal,
+        output: dp.config.output,
+    };
+    let (reciprocal, output) = crate::sweep::design_choice(unit, &args.design);
     let fpga = target != Target::Gates;
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);
     let mut note = Vec::new();
@@ -130,12 +135,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         flow: flow.name(),
         bits: dp.config.bits,
         form: dp.config.form.name().into(),
-        reciprocal: (args.design == "unit").then(|| dp.config.reciprocal.name()),
-        output: if args.design == "unit" {
-            dp.config.output.name()
-        } else {
-            "fixed"
-        },
+        reciprocal: reciprocal.map(|r| r.name()),
+        output: output.name(),
         luts: fpga.then_some(r.unit.luts),
         lut4: fpga.then_some(r.unit.lut4),
         ffs: r.unit.ffs,

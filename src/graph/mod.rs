@@ -635,10 +635,7 @@ fn build_with(
     b.tag(u, Signal::U);
 
     // a = n·u rounded to nearest at G fraction bits.
-    let nu_format = Format::new(
-        dp.n.int_bits + dp.u.int_bits,
-        dp.n.frac_bits + dp.u.frac_bits,
-    );
+    let nu_format = dp.n.product(dp.u);
     let nu = match variant.constant_n {
         None => b.mul("nu", n, u, nu_format, "n*u, exact"),
         Some(raw) => shift_add(&mut b, raw, u, nu_format),
@@ -808,16 +805,7 @@ fn build_with(
     b.tag(r, Signal::R);
 
     // f = s·r rounded to nearest.
-    let sr = b.mul(
-        "sr",
-        s,
-        r,
-        Format::new(
-            dp.s.int_bits + dp.r.int_bits,
-            dp.s.frac_bits + dp.r.frac_bits,
-        ),
-        "s*r, exact",
-    );
+    let sr = b.mul("sr", s, r, dp.s.product(dp.r), "s*r, exact");
     let f = b.round(
         "f",
         sr,
@@ -879,11 +867,7 @@ fn times_coef(
         CoefSource::Constant(raw) => b.konst("coef_const", raw as u128, dp.coef),
         CoefSource::Port => b.push("coef", Op::Input(Port::Coef), dp.coef, "input coef"),
     };
-    let xf = b.format(x);
-    let format = Format::new(
-        dp.coef.int_bits + xf.int_bits,
-        dp.coef.frac_bits + xf.frac_bits,
-    );
+    let format = dp.coef.product(b.format(x));
     b.mul(name, coef, x, format, note)
 }
 

@@ -802,6 +802,15 @@ pub fn for_target(dp: &Datapath, target: crate::eda::target::Target) -> Datapath
         .expect("a valid configuration stays valid on another target")
 }
 
+/// The reciprocal method and output format of a design of [`DESIGNS`] built with the unit's
+/// `choice`: the unit's own; a baseline has no reciprocal and a fixed-point output.
+pub fn design_choice(choice: UnitChoice, design: &str) -> (Option<Reciprocal>, OutputFormat) {
+    match Baseline::parse(design) {
+        Some(_) => (None, OutputFormat::Fixed),
+        None => (Some(choice.reciprocal), choice.output),
+    }
+}
+
 /// Pipeline latency in cycles of a design of [`DESIGNS`].
 pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
     match Baseline::parse(design) {
@@ -1989,23 +1998,16 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
         notes.push("accuracy missing: its job has not run (see --plan)".into());
     }
     let latency = design_latency(src.scheduled, design);
-    let unit = design == "unit";
+    let (reciprocal, output) = design_choice(src.unit, design);
+    let unit = reciprocal.is_some();
     let mut row = Row {
         bits: dp.config.bits,
         design: design.into(),
         target: flow.target.name().into(),
         flow: flow.name(),
         form: dp.config.form.name().into(),
-        reciprocal: unit.then(|| src.unit.reciprocal.name().into()),
-        output: Some(
-            if unit {
-                src.unit.output
-            } else {
-                OutputFormat::Fixed
-            }
-            .name()
-            .into(),
-        ),
+        reciprocal: reciprocal.map(|r| r.name().into()),
+        output: Some(output.name().into()),
         config_hash: dp.hash.clone(),
         latency_cycles: latency,
         model_evals_per_s: evals,
