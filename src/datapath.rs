@@ -260,6 +260,25 @@ pub fn hex_prefix(digest: &[u8], bytes: usize) -> String {
         .collect()
 }
 
+/// 2^k exactly, for the exponents of normal f64 values (|k| ≤ 1022): the scale of a binary
+/// point, formed from the bits instead of a libm call in the loops that decode codes.
+#[inline(always)]
+pub fn pow2(k: i32) -> f64 {
+    debug_assert!((-1022..=1023).contains(&k), "2^{k} is a normal f64");
+    f64::from_bits(((1023 + k) as u64) << 52)
+}
+
+/// floor(log2 x): for a positive normal x read from its exponent field (exact, where
+/// `log2().floor()` can round up just below a power of two), through `log2` otherwise.
+#[inline(always)]
+pub fn binade(x: f64) -> i32 {
+    if x.is_normal() && x > 0.0 {
+        ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023
+    } else {
+        x.log2().floor() as i32
+    }
+}
+
 /// An unsigned fixed-point format UQ`int_bits`.`frac_bits`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Format {
@@ -301,8 +320,9 @@ impl Format {
     }
 
     /// The value of a raw code (f64; exact up to 53 significant bits).
+    #[inline]
     pub fn value(self, raw: u128) -> f64 {
-        raw as f64 * (-(self.frac_bits as f64)).exp2()
+        raw as f64 * pow2(-(self.frac_bits as i32))
     }
 
     /// The value of a raw code through the `fixed` crate's U64F64 where it fits; used where a

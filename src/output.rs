@@ -2,7 +2,7 @@
 //! (`--output`), the reciprocal methods (`--reciprocal`), and the decoding of a raw output
 //! code with the faithful bound of its format.
 
-use crate::datapath::Format;
+use crate::datapath::{Format, binade, pow2};
 use crate::error::InputError;
 use serde::{Deserialize, Serialize};
 
@@ -183,7 +183,7 @@ impl Encoding {
             Encoding::Float(l) => {
                 let frac = raw & ((1u128 << l.frac_bits) - 1);
                 let field = ((raw >> l.frac_bits) & ((1u128 << l.exp_bits) - 1)) as i32;
-                let scale = |e: i32| (e as f64 - l.frac_bits as f64).exp2();
+                let scale = |e: i32| pow2(e - l.frac_bits as i32);
                 if field == 0 {
                     if l.subnormals {
                         frac as f64 * scale(l.min_exponent())
@@ -202,15 +202,15 @@ impl Encoding {
     /// x's binade 2^(floor(log2 x) − p), and in binary16's subnormal range its spacing 2^−24.
     pub fn unit(&self, exact: f64) -> f64 {
         match *self {
-            Encoding::Fixed(f) => (-(f.frac_bits as f64)).exp2(),
+            Encoding::Fixed(f) => pow2(-(f.frac_bits as i32)),
             Encoding::Float(l) => {
-                let binade = exact.log2().floor() as i32;
+                let binade = binade(exact);
                 let e = if l.subnormals {
                     binade.max(l.min_exponent())
                 } else {
                     binade
                 };
-                (e as f64 - l.frac_bits as f64).exp2()
+                pow2(e - l.frac_bits as i32)
             }
         }
     }

@@ -76,11 +76,27 @@ pub struct ErrorStats {
 
 impl ErrorStats {
     fn add(&mut self, dp: &Datapath, input: Input, trace: &Trace) {
-        let exact = exact_output(dp, input);
+        self.add_output(
+            dp,
+            input,
+            exact_output(dp, input),
+            trace.out,
+            trace.saturated,
+        );
+    }
+
+    /// Counts one output `out` (`saturated` when clamped) against its exact value.
+    #[inline]
+    fn add_output(&mut self, dp: &Datapath, input: Input, exact: f64, out: u128, saturated: bool) {
         // An illegal float code decodes to NaN: the worst possible error.
         let nan_worst = |x: f64| if x.is_nan() { f64::INFINITY } else { x };
-        let err = nan_worst(dp.encoding.error_units(trace.out, exact));
-        let abs = nan_worst((dp.encoding.decode(trace.out) - exact).abs());
+        let decoded = dp.encoding.decode(out);
+        let err = nan_worst(if exact == 0.0 {
+            if decoded == 0.0 { 0.0 } else { f64::INFINITY }
+        } else {
+            (decoded - exact).abs() / dp.encoding.unit(exact)
+        });
+        let abs = nan_worst((decoded - exact).abs());
         self.inputs += 1;
         self.sum_sq_ulps += err * err;
         self.sum_sq_abs += abs * abs;
@@ -88,7 +104,7 @@ impl ErrorStats {
         if !dp.encoding.faithful(err) {
             self.failures += 1;
         }
-        if trace.saturated {
+        if saturated {
             self.saturated += 1;
         }
         if err > self.max_ulps || self.worst.is_none() {
@@ -97,7 +113,7 @@ impl ErrorStats {
                 input,
                 c: dp.c.value(input.c as u128),
                 n: dp.n.value(input.n as u128),
-                model: dp.encoding.decode(trace.out),
+                model: decoded,
                 exact,
                 error_ulps: err,
             });
@@ -181,19 +197,19 @@ pub struct CheckReport {
 pub trait Evaluator: Sync {
     /// The trace of one input.
     fn trace(&self, dp: &Datapath, input: Input) -> Trace;
-    /// Calls `each` with every c in [lo, hi) and its trace, for one n and coefficient.
-    fn codes(
+    /// Calls `each(c, output, saturated)` for every c in [lo, hi), for one n and coefficient.
+    fn outputs(
         &self,
         dp: &Datapath,
         lo: u64,
         hi: u64,
         n: u64,
         coef: u64,
-        each: &mut dyn FnMut(Input, &Trace),
+        each: &mut dyn FnMut(u64, u128, bool),
     ) {
         for c in lo..hi {
-            let input = Input { c, n, coef };
-            each(input, &self.trace(dp, input));
+            let t = self.trace(dp, Input { c, n, coef });
+            each(c, t.out, t.saturated);
         }
     }
 }
@@ -211,17 +227,45 @@ impl Evaluator for Model {
     fn trace(&self, dp: &Datapath, input: Input) -> Trace {
         evaluate(dp, input.c, input.n, input.coef)
     }
-    fn codes(
+    fn outputs(
         &self,
         dp: &Datapath,
         lo: u64,
         hi: u64,
         n: u64,
         coef: u64,
-        each: &mut dyn FnMut(Input, &Trace),
+        each: &mut dyn FnMut(u64, u128, bool),
     ) {
-        dp.fast
-            .run_codes(lo, hi, n, coef, |c, t| each(Input { c, n, coef }, t));
+        dp.fast.batches(lo, hi, n, coef, |start, batch| {
+            for i in 0..batch.len() {
+                each(start + i as u64, batch.output(i), batch.saturated(i));
+            }
+        });
+    }
+}
+
+/// The exact outputs F* = coef·f(c, n) of one n and coefficient, c by c: the scales and the
+/// n-dependent terms taken once.
+struct ExactRow {
+    form: crate::math::reference::Form,
+    c_scale: f64,
+    n: f64,
+    coef: f64,
+}
+
+impl ExactRow {
+    fn new(dp: &Datapath, n: u64, coef: u64) -> ExactRow {
+        ExactRow {
+            form: dp.config.form,
+            c_scale: dp.c.value(1),
+            n: dp.n.value(n as u128),
+            coef: dp.coef.value(coef as u128),
+        }
+    }
+
+    #[inline(always)]
+    fn at(&self, c: u64) -> f64 {
+        self.coef * reference::lobe(self.form, c as f64 * self.c_scale, self.n)
     }
 }
 
@@ -229,13 +273,15 @@ impl Evaluator for Model {
 pub fn check_codes(dp: &Datapath, n: u64, coef: u64, eval: &impl Evaluator) -> ErrorStats {
     let codes = 1u64 << dp.config.bits;
     let chunk = 1u64 << 12;
+    let exact = ExactRow::new(dp, n, coef);
     (0..=codes / chunk)
         .into_par_iter()
         .map(|i| {
             let mut stats = ErrorStats::default();
             let (lo, hi) = (i * chunk, ((i + 1) * chunk).min(codes + 1));
-            eval.codes(dp, lo, hi, n, coef, &mut |input, trace| {
-                stats.add(dp, input, trace)
+            eval.outputs(dp, lo, hi, n, coef, &mut |c, out, saturated| {
+                let input = Input { c, n, coef };
+                stats.add_output(dp, input, exact.at(c), out, saturated)
             });
             stats
         })
@@ -251,16 +297,23 @@ pub fn model_eval(dp: &Datapath, input: Input) -> Trace {
 /// also checks ρ_q ≤ 1 for every n.
 pub fn check_exhaustive(dp: &Datapath, eval: &impl Evaluator) -> CheckReport {
     let start = Instant::now();
-    let mut errors = ErrorStats::default();
-    let mut coefs: Vec<UnitCoefficient> = Vec::new();
-    let mut evaluations = 0u64;
     let codes = (1u64 << dp.config.bits) + 1;
-    for n_int in dp.config.n_min..=dp.config.n_max {
-        let n = (n_int as u64) << dp.config.n_frac;
-        let uc = energy::unit_coefficient(dp, n);
-        evaluations += codes * (uc.passes as u64 + 1);
-        errors = errors.merge(check_codes(dp, n, uc.unit.raw, eval));
-        evaluations += codes;
+    // Every n at once (each n's coefficient search and check in turn), merged in n order.
+    let rows: Vec<(UnitCoefficient, ErrorStats)> = (dp.config.n_min..=dp.config.n_max)
+        .into_par_iter()
+        .map(|n_int| {
+            let n = (n_int as u64) << dp.config.n_frac;
+            let uc = energy::unit_coefficient(dp, n);
+            let stats = check_codes(dp, n, uc.unit.raw, eval);
+            (uc, stats)
+        })
+        .collect();
+    let mut errors = ErrorStats::default();
+    let mut coefs: Vec<UnitCoefficient> = Vec::with_capacity(rows.len());
+    let mut evaluations = 0u64;
+    for (uc, stats) in rows {
+        evaluations += codes * (uc.passes as u64 + 1) + codes;
+        errors = errors.merge(stats);
         coefs.push(uc);
     }
     let energy = summarize_energy(&coefs);

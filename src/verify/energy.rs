@@ -6,8 +6,9 @@
 //! h²/8 at k = 0 and h/2 − h²/8 at k = N; times 8N² they are the integers 8k, 1 and 4N − 1, so
 //! the whole sum is formed exactly in 128-bit integers and rounded once.
 
-use crate::datapath::Datapath;
+use crate::datapath::{Datapath, Signal};
 use crate::math::reference;
+use crate::model::Frozen;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -53,32 +54,95 @@ fn weight(k: u64, codes: u64) -> u128 {
     }
 }
 
-/// Σ value(k)·weight(k) over every code k ∈ [0, 2^W], exact, where value(k) is the model's
-/// output at c = k (batch-evaluated), or its f when `coef` is `None`.
-fn weighted_sum(dp: &Datapath, n: u64, coef: Option<u64>) -> u128 {
-    let codes = 1u64 << dp.config.bits;
-    let chunks = codes / CHUNK + 1;
-    (0..chunks)
-        .into_par_iter()
-        .map(|chunk| {
-            let start = chunk * CHUNK;
-            let end = (start + CHUNK).min(codes + 1);
-            let mut sum = 0u128;
-            match coef {
-                Some(coef) => {
-                    let mut outs = Vec::with_capacity((end - start) as usize);
-                    dp.fast.output_codes(start, end, n, coef, &mut outs);
-                    for (k, v) in (start..end).zip(outs) {
-                        sum += v * weight(k, codes);
-                    }
-                }
-                None => dp
-                    .fast
-                    .run_codes(start, end, n, 0, |k, t| sum += t.f * weight(k, codes)),
-            }
-            sum
-        })
-        .sum()
+/// The unit at one exponent over every code k ∈ [0, 2^W], in chunks evaluated up to the
+/// coefficient once ([`crate::model::Frozen`]), so each coefficient tried costs only the
+/// steps that read it.
+struct Row<'a> {
+    dp: &'a Datapath,
+    chunks: Vec<(u64, Frozen)>,
+}
+
+impl<'a> Row<'a> {
+    fn new(dp: &'a Datapath, n: u64) -> Row<'a> {
+        let codes = 1u64 << dp.config.bits;
+        let chunks = (0..codes / CHUNK + 1)
+            .into_par_iter()
+            .map(|chunk| {
+                let start = chunk * CHUNK;
+                let end = (start + CHUNK).min(codes + 1);
+                (start, dp.fast.freeze(start, end, n, &[Signal::F]))
+            })
+            .collect();
+        Row { dp, chunks }
+    }
+
+    /// Σ value(k)·weight(k), exact, where value(k) is the model's output at c = k with
+    /// `coef` loaded, or its f when `coef` is `None`.
+    fn weighted_sum(&self, coef: Option<u64>) -> u128 {
+        let codes = 1u64 << self.dp.config.bits;
+        self.chunks
+            .par_iter()
+            .map(|(_, frozen)| {
+                let mut sum = 0u128;
+                frozen.batches(coef.unwrap_or(0), |first, batch| {
+                    let weights = (first..).map(|k| weight(k, codes));
+                    sum += match coef {
+                        Some(_) => batch
+                            .outputs()
+                            .zip(weights)
+                            .map(|(v, w)| v * w)
+                            .sum::<u128>(),
+                        None => batch
+                            .column(Signal::F)
+                            .zip(weights)
+                            .map(|(v, w)| v * w)
+                            .sum::<u128>(),
+                    };
+                });
+                sum
+            })
+            .sum()
+    }
+
+    /// Σ decoded output(k)·weight(k) for a float output, in f64: each term is exact (a float
+    /// times a small integer), the chunks' sums are added in a fixed order so the result
+    /// does not depend on the thread count.
+    fn weighted_sum_decoded(&self, coef: u64) -> f64 {
+        let codes = 1u64 << self.dp.config.bits;
+        let sums: Vec<f64> = self
+            .chunks
+            .par_iter()
+            .map(|(_, frozen)| {
+                let mut sum = -0.0;
+                frozen.batches(coef, |first, batch| {
+                    // One running sum in code order: the same additions as one sum over the
+                    // chunk.
+                    sum = batch
+                        .outputs()
+                        .zip(first..)
+                        .map(|(v, k)| self.dp.encoding.decode(v) * weight(k, codes) as f64)
+                        .fold(sum, |acc, term| acc + term);
+                });
+                sum
+            })
+            .collect();
+        sums.iter().sum()
+    }
+
+    /// ρ_q(n) with coefficient code `coef` loaded, summed over the decoded outputs.
+    fn rho_q(&self, coef: u64) -> f64 {
+        let dp = self.dp;
+        if dp.float.is_some() {
+            let w = dp.config.bits as f64;
+            return 2.0 * PI * self.weighted_sum_decoded(coef) * (-(2.0 * w + 3.0)).exp2();
+        }
+        to_reflectance(dp, self.weighted_sum(Some(coef)), dp.out.frac_bits)
+    }
+
+    /// ρ of the unnormalized model (f before the coefficient), used to start the search.
+    fn rho_of_f(&self) -> f64 {
+        to_reflectance(self.dp, self.weighted_sum(None), self.dp.f.frac_bits)
+    }
 }
 
 /// 2π · sum / (8N²), for a sum of raw values with `frac` fraction bits.
@@ -87,43 +151,10 @@ fn to_reflectance(dp: &Datapath, sum: u128, frac: u32) -> f64 {
     2.0 * PI * (sum as f64) * (-(2.0 * w + 3.0 + frac as f64)).exp2()
 }
 
-/// Σ decoded output(k)·weight(k) for a float output, in f64: each term is exact (a float
-/// times a small integer), the chunks' sums are added in a fixed order so the result does
-/// not depend on the thread count.
-fn weighted_sum_decoded(dp: &Datapath, n: u64, coef: u64) -> f64 {
-    let codes = 1u64 << dp.config.bits;
-    let chunks = codes / CHUNK + 1;
-    let sums: Vec<f64> = (0..chunks)
-        .into_par_iter()
-        .map(|chunk| {
-            let start = chunk * CHUNK;
-            let end = (start + CHUNK).min(codes + 1);
-            let mut outs = Vec::with_capacity((end - start) as usize);
-            dp.fast.output_codes(start, end, n, coef, &mut outs);
-            (start..end)
-                .zip(outs)
-                .map(|(k, v)| dp.encoding.decode(v) * weight(k, codes) as f64)
-                .sum::<f64>()
-        })
-        .collect();
-    sums.iter().sum()
-}
-
 /// ρ_q(n) for the unit with coefficient code `coef` loaded (`n` as a raw code), summed over
 /// the decoded outputs.
 pub fn rho_q(dp: &Datapath, n: u64, coef: u64) -> f64 {
-    if dp.float.is_some() {
-        let w = dp.config.bits as f64;
-        return 2.0 * PI * weighted_sum_decoded(dp, n, coef) * (-(2.0 * w + 3.0)).exp2();
-    }
-    let sum = weighted_sum(dp, n, Some(coef));
-    to_reflectance(dp, sum, dp.out.frac_bits)
-}
-
-/// ρ of the unnormalized model (f before the coefficient), used to start the search.
-fn rho_of_f(dp: &Datapath, n: u64) -> f64 {
-    let sum = weighted_sum(dp, n, None);
-    to_reflectance(dp, sum, dp.f.frac_bits)
+    Row::new(dp, n).rho_q(coef)
 }
 
 /// Largest acceptable reflectance: 1 less a margin for the one f64 rounding of the exact sum.
@@ -137,18 +168,19 @@ pub fn unit_coefficient(dp: &Datapath, n: u64) -> UnitCoefficient {
     let max_raw = dp.coef.max_raw() as u64;
     let scale = (dp.coef.frac_bits as f64).exp2();
     let to_code = |v: f64| ((v * scale).floor().max(0.0) as u64).min(max_raw);
+    let row = Row::new(dp, n);
     let mut passes = 1;
     // A float output's path has no f to sum: it starts from the continuous coefficient.
     let start = if dp.float.is_some() {
         passes = 0;
         to_code(coef_exact)
     } else {
-        to_code(1.0 / rho_of_f(dp, n))
+        to_code(1.0 / row.rho_of_f())
     };
 
     let mut rho_at = |raw: u64| {
         passes += 1;
-        rho_q(dp, n, raw)
+        row.rho_q(raw)
     };
     // Bracket [lo, hi): ρ(lo) ≤ limit < ρ(hi), hi may be max_raw + 1 (never evaluated).
     let (mut lo, mut hi);
@@ -207,7 +239,7 @@ pub fn unit_coefficient(dp: &Datapath, n: u64) -> UnitCoefficient {
     let continuous = LoadedCoef {
         raw: continuous_raw,
         value: continuous_raw as f64 / scale,
-        rho_q: rho_q(dp, n, continuous_raw),
+        rho_q: row.rho_q(continuous_raw),
     };
     UnitCoefficient {
         n: n_value,

@@ -1,0 +1,501 @@
+//! A graph compiled for evaluation: one step per computed node, with its operand slots,
+//! shifts and masks resolved and the word it runs in chosen — u64 wherever the node's held
+//! bits and its operands fit, u128 only where a value needs more. A product wider than 64
+//! bits that is only read by a right shift or a rounding is fused with it and formed in
+//! 128 bits from 64-bit words.
+
+use super::word::op;
+use crate::datapath::Signal;
+use crate::graph::{Graph, NodeId, Op, Port, RoundMode};
+
+/// Where a node's value is held while a batch is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Lane {
+    /// Not computed (a shift folded into its reader, a product fused into its rounding).
+    None,
+    /// A u64 column.
+    Narrow(usize),
+    /// A u128 column.
+    Wide(usize),
+}
+
+/// What a step computes; its operands are the step's `args`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) enum Kind {
+    Const(u128),
+    Mul,
+    /// A product of two operands below 2^32 (one 32 × 32 → 64 multiply a lane).
+    Mul32,
+    Add,
+    Sub,
+    /// (a·2^ka) + (b·2^kb).
+    AddShifted(u32, u32),
+    /// (a·2^ka) − (b·2^kb).
+    SubShifted(u32, u32),
+    Shl(u32),
+    Xor(u128),
+    Shr(u32),
+    RoundNearest(u32),
+    Saturate(u128),
+    /// Leading zeros of x >> frac within int_bits.
+    LeadingZeros(u32, u32),
+    ShlBy,
+    ShrBy,
+    Ge,
+    NonZero,
+    Select,
+    /// hi·2^k | lo.
+    Concat(u32),
+    /// Index into the plan's tables.
+    Table(usize),
+    /// A product held in `pm`, moved right by k with `half` added first (0: truncated).
+    MulShr {
+        pm: u128,
+        k: u32,
+        half: u128,
+    },
+    /// The same when the product's 32-bit limbs can be summed in 64 bits (k ≥ 32).
+    MulShrSplit {
+        k: u32,
+        half_hi: u64,
+    },
+    /// A product whose first operand is below 2^32, in u64.
+    MulNarrow,
+    /// Leading zeros of an integer part below 2^52, in u64.
+    LeadingZerosSmall(u32, u32),
+}
+
+/// One compiled step.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) struct Step {
+    pub kind: Kind,
+    /// Operand slots (unused ones repeat the first).
+    pub args: [usize; 3],
+    /// Number of operands.
+    pub arity: usize,
+    /// The bits the node holds.
+    pub mask: u128,
+    /// The node written.
+    pub dst: usize,
+    /// Whether the step runs in u128.
+    pub wide: bool,
+}
+
+impl Step {
+    fn operands(&self) -> &[usize] {
+        &self.args[..self.arity]
+    }
+}
+
+/// A graph compiled for the model.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Plan {
+    pub(super) steps: Vec<Step>,
+    /// Every node's lane.
+    pub(super) lanes: Vec<Lane>,
+    /// u64 and u128 columns.
+    pub(super) narrow_cols: usize,
+    pub(super) wide_cols: usize,
+    pub(super) inputs: Vec<(usize, Port)>,
+    /// Constant nodes and their codes, written once when a batch's columns are laid out.
+    pub(super) consts: Vec<(usize, u128)>,
+    pub(super) tables: Vec<Vec<u64>>,
+    pub(super) tags: Vec<(Signal, usize)>,
+    pub(super) output: usize,
+    /// The saturation's input and the output's largest code, when the output saturates.
+    pub(super) saturate: Option<(usize, u128)>,
+    /// The leading-zero count and the largest exponent: e = max − lz.
+    pub(super) exponent: Option<(usize, u32)>,
+}
+
+fn mask(width: u32) -> u128 {
+    if width >= 128 {
+        u128::MAX
+    } else {
+        (1u128 << width) - 1
+    }
+}
+
+/// Bits of the held value: what the node keeps of its natural result.
+fn held_bits(graph: &Graph, id: NodeId, hold: bool) -> u32 {
+    let natural = graph.natural_width(id);
+    if hold {
+        graph.nodes[id].format.width().min(natural)
+    } else {
+        natural
+    }
+}
+
+impl Plan {
+    /// Compiles a graph: one step per node, so every node's value can be read back.
+    pub fn compile(graph: &Graph) -> Plan {
+        Plan::compile_with(graph, true, false)
+    }
+
+    /// Compiles a graph for speed: constant shifts are folded into the additions and
+    /// subtractions that read them, wide products into the roundings that read them, and a
+    /// node nothing else reads gets no step (the named signals and the output are kept).
+    pub fn compile_fast(graph: &Graph) -> Plan {
+        Plan::compile_with(graph, true, true)
+    }
+
+    /// Compiles a graph that keeps every result at its natural width (no top bit dropped),
+    /// to check the range analysis: see [`super::overflows`].
+    pub fn compile_natural(graph: &Graph) -> Plan {
+        Plan::compile_with(graph, false, false)
+    }
+
+    fn compile_with(graph: &Graph, hold: bool, fast: bool) -> Plan {
+        let nodes = &graph.nodes;
+        let held: Vec<u32> = (0..nodes.len())
+            .map(|i| held_bits(graph, i, hold))
+            .collect();
+        let kept = |i: usize| nodes[i].signal.is_some() || i == graph.output;
+        // A constant shift that does not cut its result (wires), folded into its readers.
+        let shift = |i: usize| match nodes[i].op {
+            Op::Shl(x, k) if fast && graph.natural_width(i) <= nodes[i].format.width() => {
+                Some((x, k))
+            }
+            _ => None,
+        };
+        // A product too wide for u64 from u64 operands, read only by shifts down into u64.
+        let fusable_mul = |i: usize| match nodes[i].op {
+            Op::Mul(a, b) if fast && held[i] > 64 && held[a] <= 64 && held[b] <= 64 => Some((a, b)),
+            _ => None,
+        };
+        let mut plan = Plan {
+            output: graph.output,
+            lanes: vec![Lane::None; nodes.len()],
+            ..Plan::default()
+        };
+        let mut steps: Vec<Step> = Vec::new();
+        for (id, node) in nodes.iter().enumerate() {
+            let m = mask(held[id]);
+            let f = |i: NodeId| nodes[i].format;
+            let one = |kind: Kind, x: usize| (kind, vec![x]);
+            let two = |kind: Kind, a: usize, b: usize| (kind, vec![a, b]);
+            let (kind, args) = match &node.op {
+                Op::Input(port) => {
+                    plan.inputs.push((id, *port));
+                    if let Some(signal) = node.signal {
+                        plan.tags.push((signal, id));
+                    }
+                    continue;
+                }
+                Op::Const(v) => (Kind::Const(*v & mask(f(id).width())), vec![]),
+                &Op::Mul(a, b) => two(Kind::Mul, a, b),
+                &Op::Add(a, b) | &Op::Sub(a, b) => {
+                    let sub = matches!(node.op, Op::Sub(..));
+                    match (shift(a), shift(b)) {
+                        (None, None) => two(if sub { Kind::Sub } else { Kind::Add }, a, b),
+                        (sa, sb) => {
+                            let ((a, ka), (b, kb)) = (sa.unwrap_or((a, 0)), sb.unwrap_or((b, 0)));
+                            let kind = if sub {
+                                Kind::SubShifted(ka, kb)
+                            } else {
+                                Kind::AddShifted(ka, kb)
+                            };
+                            two(kind, a, b)
+                        }
+                    }
+                }
+                &Op::Shl(x, k) => one(Kind::Shl(k), x),
+                &Op::Xor(x, v) => one(Kind::Xor(v & mask(f(x).width())), x),
+                &Op::Slice(x, lo) => one(Kind::Shr(lo), x),
+                &Op::Round(x, mode) => {
+                    let (from, to) = (f(x).frac_bits, node.format.frac_bits);
+                    if to >= from {
+                        one(Kind::Shl(to - from), x)
+                    } else if mode == RoundMode::Nearest {
+                        one(Kind::RoundNearest(from - to), x)
+                    } else {
+                        one(Kind::Shr(from - to), x)
+                    }
+                }
+                &Op::Saturate(x) => {
+                    // The output's saturation (a float's subnormal shift clamps too).
+                    if node.signal == Some(Signal::Out) {
+                        plan.saturate = Some((x, node.format.max_raw()));
+                    }
+                    one(Kind::Saturate(node.format.max_raw()), x)
+                }
+                &Op::LeadingZeros(x) => {
+                    // The exponent e of d; other normalizations count zeros of their own.
+                    if graph.counts_d_zeros(id) {
+                        plan.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
+                    }
+                    one(Kind::LeadingZeros(f(x).frac_bits, f(x).int_bits), x)
+                }
+                &Op::ShlBy { x, amount, .. } => two(Kind::ShlBy, x, amount),
+                &Op::ShrBy { x, amount, .. } => two(Kind::ShrBy, x, amount),
+                &Op::Ge(a, b) => two(Kind::Ge, a, b),
+                &Op::NonZero(x) => one(Kind::NonZero, x),
+                &Op::Select { sel, yes, no } => (Kind::Select, vec![sel, yes, no]),
+                &Op::Concat(hi, lo) => two(Kind::Concat(f(lo).width()), hi, lo),
+                Op::Table { index, entries } => {
+                    plan.tables.push(entries.clone());
+                    one(Kind::Table(plan.tables.len() - 1), *index)
+                }
+            };
+            // A right shift or rounding of a fusable product reads the product's operands.
+            let (kind, args) = match (&kind, args.as_slice()) {
+                (Kind::Shr(k) | Kind::RoundNearest(k), &[x]) if held[id] <= 64 => {
+                    match fusable_mul(x) {
+                        Some((a, b)) => {
+                            let half = if matches!(kind, Kind::RoundNearest(_)) {
+                                1u128 << (k - 1)
+                            } else {
+                                0
+                            };
+                            let pm = mask(held[x]);
+                            (Kind::MulShr { pm, k: *k, half }, vec![a, b])
+                        }
+                        None => (kind, args),
+                    }
+                }
+                _ => (kind, args),
+            };
+            let mut full = [0usize; 3];
+            for (slot, &arg) in full.iter_mut().zip(&args) {
+                *slot = arg;
+            }
+            for k in args.len()..3 {
+                full[k] = full[0];
+            }
+            // u128 when the node holds more than 64 bits, an operand does, or a rounding's
+            // carry could leave a full 64-bit word.
+            let wide = held[id] > 64
+                || args.iter().any(|&a| held[a] > 64) && !matches!(kind, Kind::MulShr { .. })
+                || matches!(kind, Kind::RoundNearest(_)) && held[args[0]] >= 64;
+            steps.push(Step {
+                kind,
+                args: full,
+                arity: args.len(),
+                mask: m,
+                dst: id,
+                wide,
+            });
+            if let Some(signal) = node.signal {
+                plan.tags.push((signal, id));
+            }
+        }
+        // Identities (a slice or a rounding that keeps every held bit) read their operand's
+        // column; constants are written once per batch layout.
+        let mut root: Vec<usize> = (0..nodes.len()).collect();
+        for step in &mut steps {
+            for a in step.args.iter_mut() {
+                *a = root[*a];
+            }
+            let keeps_all = matches!(step.kind, Kind::Shr(0) | Kind::Shl(0))
+                && held[step.args[0]] <= held[step.dst]
+                && step.wide == (held[step.args[0]] > 64);
+            if fast && keeps_all {
+                root[step.dst] = step.args[0];
+            }
+            specialize(step, &held);
+        }
+        steps.retain(|s| root[s.dst] == s.dst);
+        for (_, slot) in plan.tags.iter_mut() {
+            *slot = root[*slot];
+        }
+        plan.output = root[plan.output];
+        if let Some((x, _)) = plan.saturate.as_mut() {
+            *x = root[*x];
+        }
+        if let Some((lz, _)) = plan.exponent.as_mut() {
+            *lz = root[*lz];
+        }
+        // Keep only the steps something needs: the kept nodes and what they read.
+        let mut needed = vec![!fast; nodes.len()];
+        for (i, need) in needed.iter_mut().enumerate() {
+            if kept(i) {
+                *need = true;
+            }
+        }
+        for &(_, slot) in &plan.tags {
+            needed[slot] = true;
+        }
+        needed[plan.output] = true;
+        if let Some((x, _)) = plan.saturate {
+            needed[x] = true;
+        }
+        if let Some((lz, _)) = plan.exponent {
+            needed[lz] = true;
+        }
+        for step in steps.iter().rev() {
+            if needed[step.dst] {
+                for &a in step.operands() {
+                    needed[a] = true;
+                }
+            }
+        }
+        steps.retain(|s| needed[s.dst]);
+        // Columns in node order, so a step's operands always sit in earlier columns.
+        let mut computed = vec![false; nodes.len()];
+        for &(slot, _) in &plan.inputs {
+            computed[slot] = true;
+        }
+        for s in &steps {
+            computed[s.dst] = true;
+        }
+        for id in 0..nodes.len() {
+            plan.lanes[id] = if root[id] != id {
+                plan.lanes[root[id]]
+            } else if !computed[id] {
+                Lane::None
+            } else if held[id] > 64 {
+                plan.wide_cols += 1;
+                Lane::Wide(plan.wide_cols - 1)
+            } else {
+                plan.narrow_cols += 1;
+                Lane::Narrow(plan.narrow_cols - 1)
+            };
+        }
+        for s in &steps {
+            if let Kind::Const(v) = s.kind {
+                plan.consts.push((s.dst, v));
+            }
+        }
+        steps.retain(|s| !matches!(s.kind, Kind::Const(_)));
+        plan.steps = steps;
+        plan
+    }
+
+    /// One line per step: the node, what it computes and its word (for people tuning it).
+    pub fn describe(&self) -> String {
+        self.steps
+            .iter()
+            .map(|s| {
+                format!(
+                    "{:>3} {:?} {:?} {}\n",
+                    s.dst,
+                    s.kind,
+                    s.operands(),
+                    if s.wide { "u128" } else { "u64" }
+                )
+            })
+            .collect()
+    }
+
+    /// Steps the plan runs per input.
+    pub fn steps_len(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Nodes in the compiled graph (the length of [`super::evaluate_nodes`]'s result).
+    pub fn slots(&self) -> usize {
+        self.lanes.len()
+    }
+}
+
+/// Picks the fastest form of a u64 step that computes the same bits: products by their
+/// operands' widths, leading zeros by the integer part's, and constant shifts of a whole
+/// word or more run in u128 (where they are still below the width).
+fn specialize(step: &mut Step, held: &[u32]) {
+    if step.wide {
+        return;
+    }
+    let [a, b, _] = step.args;
+    match step.kind {
+        Kind::Mul if held[a] <= 32 && held[b] <= 32 => step.kind = Kind::Mul32,
+        Kind::Mul if held[a] <= 32 => step.kind = Kind::MulNarrow,
+        Kind::Mul if held[b] <= 32 => {
+            step.args.swap(0, 1);
+            step.kind = Kind::MulNarrow;
+        }
+        Kind::MulShr { pm, k, half }
+            if k >= 32
+                && held[a] <= 63
+                && held[b] <= 63
+                && held[a] + held[b] <= 96
+                && pm == mask(held[a] + held[b]) =>
+        {
+            step.kind = Kind::MulShrSplit {
+                k,
+                half_hi: (half >> 32) as u64,
+            };
+        }
+        Kind::LeadingZeros(frac, int_bits) if int_bits <= 52 => {
+            step.kind = Kind::LeadingZerosSmall(frac, int_bits)
+        }
+        Kind::Shl(k) | Kind::Shr(k) | Kind::RoundNearest(k) | Kind::Concat(k) if k >= 64 => {
+            step.wide = true
+        }
+        Kind::AddShifted(ka, kb) | Kind::SubShifted(ka, kb) if ka >= 64 || kb >= 64 => {
+            step.wide = true
+        }
+        _ => {}
+    }
+}
+
+/// One step applied to u64 or u128 columns: `out[i]` from `a[i]`, `b[i]`, `c[i]`.
+#[inline(always)]
+pub(super) fn kernel<T: super::word::Word>(
+    kind: &Kind,
+    mask: u128,
+    tables: &[Vec<u64>],
+    out: &mut [T],
+    a: &[T],
+    b: &[T],
+    c: &[T],
+) {
+    let m = T::from_u128(mask);
+    let len = out.len();
+    let (a, b, c) = (&a[..len], &b[..len], &c[..len]);
+    macro_rules! map1 {
+        (|$x:ident| $e:expr) => {
+            for (o, &$x) in out.iter_mut().zip(a) {
+                *o = $e;
+            }
+        };
+    }
+    macro_rules! map2 {
+        (|$x:ident, $y:ident| $e:expr) => {
+            for ((o, &$x), &$y) in out.iter_mut().zip(a).zip(b) {
+                *o = $e;
+            }
+        };
+    }
+    match *kind {
+        Kind::Const(_) => unreachable!("constants are filled, not mapped"),
+        Kind::Mul | Kind::Mul32 => map2!(|x, y| op::mul(x, y, m)),
+        Kind::Add => map2!(|x, y| op::add(x, y, m)),
+        Kind::Sub => map2!(|x, y| op::sub(x, y, m)),
+        Kind::AddShifted(ka, kb) => map2!(|x, y| op::add_shifted(x, ka, y, kb, m)),
+        Kind::SubShifted(ka, kb) => map2!(|x, y| op::sub_shifted(x, ka, y, kb, m)),
+        Kind::Shl(k) => map1!(|x| op::shl(x, k, m)),
+        Kind::Xor(v) => {
+            let v = T::from_u128(v);
+            map1!(|x| op::xor(x, v, m))
+        }
+        Kind::Shr(k) => map1!(|x| op::shr(x, k, m)),
+        Kind::RoundNearest(k) => {
+            let half = T::ONE.shl(k - 1);
+            map1!(|x| op::round_nearest(x, k, half, m))
+        }
+        Kind::Saturate(max) => {
+            let max = T::from_u128(max);
+            map1!(|x| op::saturate(x, max))
+        }
+        Kind::LeadingZeros(frac, int_bits) => map1!(|x| op::leading_zeros(x, frac, int_bits)),
+        Kind::ShlBy => map2!(|x, k| op::shl_by(x, k, m)),
+        Kind::ShrBy => map2!(|x, k| op::shr_by(x, k, m)),
+        Kind::Ge => map2!(|x, y| op::ge(x, y)),
+        Kind::NonZero => map1!(|x| op::non_zero(x)),
+        Kind::Select => {
+            for (((o, &s), &y), &n) in out.iter_mut().zip(a).zip(b).zip(c) {
+                *o = op::select(s, y, n, m);
+            }
+        }
+        Kind::Concat(k) => map2!(|h, l| op::concat(h, l, k, m)),
+        Kind::Table(t) => {
+            let entries = &tables[t];
+            map1!(|x| op::table(entries, x))
+        }
+        Kind::LeadingZerosSmall(frac, int_bits) => map1!(|x| op::leading_zeros(x, frac, int_bits)),
+        Kind::MulNarrow => map2!(|x, y| op::mul(x, y, m)),
+        Kind::MulShr { .. } | Kind::MulShrSplit { .. } => {
+            unreachable!("fused products run in the u64 path")
+        }
+    }
+}
