@@ -60,18 +60,19 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             "form": dp.config.form.name(),
             "config_hash": dp.hash,
             "error_budget_ulps": dp.budget.total_ulps,
+            "error_bound_ulps": report.bound_ulps,
             "report": report,
         }));
     } else {
         let e = &report.errors;
         println!(
-            "check W={} form={} {}: {} inputs, max error {:.6} ulp (budget {:.4}), rms {:.4} ulp",
+            "check W={} form={} {}: {} inputs, max error {:.6} ulp (bound {:.4}), rms {:.4} ulp",
             dp.config.bits,
             dp.config.form.name(),
             report.mode,
             e.inputs,
             e.max_ulps,
-            dp.budget.total_ulps,
+            report.bound_ulps,
             report.rms_ulps
         );
         if let Some(w) = &e.worst {

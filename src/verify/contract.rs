@@ -172,7 +172,10 @@ pub struct CheckReport {
     pub evaluations_per_second: f64,
     /// Model evaluations in all.
     pub evaluations: u64,
-    /// Whether every input was within 1 ulp (and, when measured, energy was conserved).
+    /// The error bound the datapath guarantees, in ulps ([`Datapath::error_bound_ulps`]).
+    pub bound_ulps: f64,
+    /// Whether every input was faithful and within `bound_ulps` (and, when measured, energy
+    /// was conserved).
     pub passed: bool,
 }
 
@@ -266,6 +269,7 @@ pub fn check_exhaustive(dp: &Datapath, eval: &impl Evaluator) -> CheckReport {
     let energy = summarize_energy(&coefs);
     let seconds = start.elapsed().as_secs_f64();
     finish(
+        dp,
         "exhaustive",
         errors,
         Some(energy),
@@ -297,6 +301,7 @@ pub fn summarize_energy(coefs: &[UnitCoefficient]) -> EnergySummary {
 /// Builds the report; `eval_seconds` is the time spent evaluating and comparing (input
 /// generation excluded), which the rate is computed from.
 fn finish(
+    dp: &Datapath,
     mode: &str,
     errors: ErrorStats,
     energy: Option<EnergySummary>,
@@ -305,7 +310,9 @@ fn finish(
     eval_seconds: f64,
 ) -> CheckReport {
     let seconds = start.elapsed().as_secs_f64();
-    let passed = errors.failures == 0 && energy.is_none_or(|e| e.conserves);
+    let bound_ulps = dp.error_bound_ulps();
+    let passed =
+        errors.failures == 0 && errors.max_ulps <= bound_ulps && energy.is_none_or(|e| e.conserves);
     CheckReport {
         mode: mode.into(),
         rms_ulps: errors.rms_ulps(),
@@ -314,6 +321,7 @@ fn finish(
         seconds,
         evaluations_per_second: evaluations as f64 / eval_seconds.max(1e-9),
         evaluations,
+        bound_ulps,
         passed,
     }
 }
@@ -486,7 +494,7 @@ pub fn check_random(
         evaluations += take;
         done += take;
     }
-    finish("random", errors, None, evaluations, start, eval_seconds)
+    finish(dp, "random", errors, None, evaluations, start, eval_seconds)
 }
 
 #[cfg(test)]
