@@ -488,7 +488,16 @@ impl Datapath {
             Form::Printed => 1.0,
         };
         let d_rel = kappa * 0.5 * (-(self.a.frac_bits as f64)).exp2() / self.ranges.d_min;
-        self.budget.bound_ulps(&self.encoding, d_rel)
+        let mut budget = self.budget.clone();
+        if self.newton_steps == 0 && self.digit_bits == 0 && budget.reciprocal_rel_error > 0.0 {
+            // y = table[m] alone: cutting m to the index bits picks the interval m lies in, so
+            // the error is the table's own (exact in f64), without the 2^−frac that
+            // `reciprocal_rel_error` adds for truncating m before Newton steps.
+            let ratio = budget.table_rel_error / budget.reciprocal_rel_error;
+            budget.reciprocal_ulps *= ratio;
+            budget.reciprocal_rel_error = budget.table_rel_error;
+        }
+        budget.bound_ulps(&self.encoding, d_rel)
     }
 }
 

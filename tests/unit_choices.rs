@@ -12,6 +12,7 @@ use schlick_rtl::output::{OutputFormat, Reciprocal};
 use schlick_rtl::rtl::RtlOptions;
 use schlick_rtl::verify::contract::{self, Input};
 use schlick_rtl::verify::cosim::{self, CosimOptions, Simulator};
+use schlick_rtl::verify::energy;
 use schlick_rtl::verify::vectors::{self, Selection};
 use std::path::PathBuf;
 
@@ -56,7 +57,127 @@ fn every_method_and_format_is_faithful_exhaustively_at_small_widths() {
                 report.errors
             );
             assert!(report.errors.inputs > 0);
+            assert!(
+                report.errors.max_ulps <= report.bound_ulps
+                    && report.bound_ulps == dp.error_bound_ulps(),
+                "W={bits} {} {}: max {} > bound {}",
+                cfg.reciprocal.name(),
+                cfg.output.name(),
+                report.errors.max_ulps,
+                report.bound_ulps
+            );
         }
+    }
+}
+
+#[test]
+fn the_bound_holds_at_the_worst_float_point_the_first_order_budget_missed() {
+    // docs/math.md §8: digit/float at W = 16, c = 0x40a7, n = 874 with the unit's coefficient,
+    // where x/2^E = 1.9946 doubles the relative terms (0.6856 ulp against a budget of 0.6797).
+    let dp = unit(16, Reciprocal::Digit, OutputFormat::Float).unwrap();
+    let n = 874u64 << dp.config.n_frac;
+    let coef = energy::unit_coefficient(&dp, n).unit.raw;
+    let input = Input { c: 0x40a7, n, coef };
+    let x = contract::exact_output(&dp, input);
+    let binade = x / x.log2().floor().exp2();
+    assert!(binade > 1.99, "x/2^E = {binade}");
+    let err = contract::error_ulps(&dp, input, &evaluate(&dp, input.c, n, coef));
+    let bound = dp.error_bound_ulps();
+    assert!(err <= bound, "error {err} > bound {bound}");
+    assert!(
+        dp.budget.total_ulps < err,
+        "the first-order budget {} is not below the error {err}",
+        dp.budget.total_ulps
+    );
+    assert!(bound < 1.0, "the bound still proves faithfulness: {bound}");
+}
+
+#[test]
+fn the_bound_proves_faithfulness_and_is_the_first_order_budget_in_fixed_point() {
+    for dp in built(12) {
+        let (bound, budget) = (dp.error_bound_ulps(), dp.budget.total_ulps);
+        let what = format!(
+            "{} {}",
+            dp.config.reciprocal.name(),
+            dp.config.output.name()
+        );
+        assert!(bound < 1.0, "{what}: {bound}");
+        if !dp.config.output.is_float() {
+            // Only the second order of d's rounding (1/(1 − d_rel) on two terms) is added.
+            assert!(
+                bound >= budget && bound - budget < 1e-4,
+                "{what}: {bound} {budget}"
+            );
+        } else if dp.config.reciprocal != Reciprocal::Table {
+            // 2·(the relative terms) + 1/2, the relative terms composed exactly. (A table
+            // alone is bounded by its own error, below the budget's m-truncation term.)
+            assert!(bound >= 2.0 * budget - 0.5, "{what}: {bound} {budget}");
+        }
+    }
+}
+
+/// An input where the model's output is within `slack` ulp of exact, with the code one step
+/// to the other side of exact (same binade): that code is faithful but `1 − error` ulp off.
+fn near_exact_input(dp: &Datapath, slack: f64) -> (Input, u64) {
+    let nf = dp.config.n_frac;
+    for n_int in dp.config.n_min..=dp.config.n_max {
+        let n = (n_int as u64) << nf;
+        let coef = energy::unit_coefficient(dp, n).unit.raw;
+        for c in 1..=(1u64 << dp.config.bits) {
+            let input = Input { c, n, coef };
+            let out = evaluate(dp, c, n, coef).out as u64;
+            let x = contract::exact_output(dp, input);
+            let err = dp.encoding.error_units(out as u128, x);
+            if err == 0.0 || err >= slack {
+                continue;
+            }
+            let other = if dp.encoding.decode(out as u128) < x {
+                out + 1
+            } else {
+                out - 1
+            };
+            let moved = dp.encoding.error_units(other as u128, x);
+            if dp.encoding.faithful(moved) && moved > 1.0 - slack {
+                return (input, other);
+            }
+        }
+    }
+    panic!("no output within {slack} ulp of exact");
+}
+
+#[test]
+fn check_fails_on_a_faithful_output_beyond_the_printed_bound() {
+    for output in [
+        OutputFormat::Fixed,
+        OutputFormat::Float,
+        OutputFormat::Binary16,
+    ] {
+        let dp = unit(8, Reciprocal::Newton, output).unwrap();
+        let bound = dp.error_bound_ulps();
+        let (bad, code) = near_exact_input(&dp, (1.0 - bound) / 2.0);
+        let corrupted = |dp: &Datapath, input: Input| -> Trace {
+            let mut t = evaluate(dp, input.c, input.n, input.coef);
+            if input == bad {
+                t.out = code as u128;
+            }
+            t
+        };
+        let honest = contract::check_exhaustive(&dp, &contract::Model);
+        assert!(honest.passed, "{}: {:?}", output.name(), honest.errors);
+        let report = contract::check_exhaustive(&dp, &corrupted);
+        let e = &report.errors;
+        assert_eq!(e.failures, 0, "{}: still faithful", output.name());
+        assert!(
+            e.max_ulps > bound && e.max_ulps <= 1.0,
+            "{}: {e:?}",
+            output.name()
+        );
+        assert_eq!(e.worst.unwrap().input, bad);
+        assert!(
+            !report.passed,
+            "{}: beyond the bound {bound}",
+            output.name()
+        );
     }
 }
 
