@@ -463,6 +463,7 @@ impl ErrorBudget {
     /// `2r' + 1/2` (or `2r' + 1` when 2r' > 1).
     pub fn bound_ulps(&self, encoding: &Encoding, d_rel: f64) -> f64 {
         match *encoding {
+            Encoding::Fixed(_) if d_rel >= 1.0 => f64::INFINITY,
             Encoding::Fixed(_) => {
                 (self.scale_ulps + self.reciprocal_ulps) / (1.0 - d_rel)
                     + self.product_ulps
@@ -471,6 +472,9 @@ impl ErrorBudget {
             Encoding::Float(layout) => {
                 let unit = (-(layout.frac_bits as f64)).exp2();
                 let rel = (self.scale_ulps + self.reciprocal_ulps + self.product_ulps) * unit;
+                if rel >= 1.0 {
+                    return f64::INFINITY; // far outside the budget (overrides): no bound
+                }
                 let spread = 2.0 * rel / (1.0 - rel) / unit;
                 spread + self.output_ulps * if spread <= 1.0 { 1.0 } else { 2.0 }
             }
