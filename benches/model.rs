@@ -2,9 +2,9 @@
 //! `cargo bench --bench model`; the ratio is printed at the end.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use schlick_rtl::datapath::evaluate;
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::math::reference::{self, Form};
-use schlick_rtl::model::evaluate;
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -1,7 +1,7 @@
 //! Instruction count per model evaluation (run under `valgrind --tool=callgrind`).
+use schlick_rtl::datapath::evaluate;
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::math::reference::Form;
-use schlick_rtl::model::evaluate;
 use std::hint::black_box;
 fn main() {
     let bits: u32 = std::env::args()

@@ -55,11 +55,11 @@ fn main() {
         }
         let r3 = (top * 50) as f64 / (cpu_seconds() - t);
         if std::env::var("PROFILE").is_ok() {
-            let times = schlick_rtl::model::profile(&dp.fast, 20000);
+            let times = schlick_rtl::datapath::model::profile(&dp.fast, 20000);
             for (line, t) in dp.fast.describe().lines().zip(&times) {
                 println!(
                     "{:8.3} ns/elem  {line}",
-                    t * 1e9 / (20000.0 * schlick_rtl::model::BATCH as f64)
+                    t * 1e9 / (20000.0 * schlick_rtl::datapath::model::BATCH as f64)
                 );
             }
         }

@@ -4,9 +4,9 @@
 //!
 //! Layout, each layer using only those before it:
 //! * [`math`]: exact f64 mathematics ([`math::reference`], [`math::quadrature`]);
-//! * [`datapath`] (the one description of stages, formats, widths, table and latency),
-//!   [`graph`] (its operation graph and pipeline schedule) and [`model`] (bit-accurate
-//!   evaluation);
+//! * [`datapath`]: the core, leaf first — formats and signals, the specification (width
+//!   rule, error budget, table), the operation graph and its scheduler, the compiled
+//!   bit-accurate model, and the design that ties them together;
 //! * [`rtl`]: the Verilog generated from the graph;
 //! * [`verify`]: what the unit must guarantee and its proof ([`verify::contract`],
 //!   [`verify::energy`], [`verify::vectors`], [`verify::cosim`], [`verify::kit`]);
@@ -27,10 +27,7 @@ pub mod datapath;
 pub mod eda;
 pub mod error;
 pub mod fsutil;
-pub mod graph;
 pub mod math;
-pub mod model;
-pub mod output;
 pub mod rtl;
 pub mod scene;
 pub mod sweep;

@@ -209,7 +209,10 @@ fn simulate_outputs_returns_the_rtl_output_per_input() {
         cosim::simulate_outputs(&d, &RtlOptions::default(), &inputs, Simulator::Verilator).unwrap();
     assert_eq!(outs.len(), inputs.len());
     for (i, o) in inputs.iter().zip(&outs) {
-        assert_eq!(*o, schlick_rtl::model::evaluate(&d, i.c, i.n, i.coef).out);
+        assert_eq!(
+            *o,
+            schlick_rtl::datapath::evaluate(&d, i.c, i.n, i.coef).out
+        );
     }
 }
 
@@ -292,8 +295,8 @@ fn trace_dumps_the_failing_window() {
 
 #[test]
 fn every_targets_schedule_and_the_fewest_stages_match_the_model() {
+    use schlick_rtl::datapath::graph::Pipeline;
     use schlick_rtl::eda::target::Target;
-    use schlick_rtl::graph::Pipeline;
     let mut schedules: Vec<(Target, Pipeline)> =
         Target::ALL.iter().map(|&t| (t, Pipeline::Auto)).collect();
     schedules.push((Target::Hx8k, Pipeline::Min));

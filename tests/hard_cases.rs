@@ -1,8 +1,8 @@
 //! The hard cases of docs/math.md §6, each a named test, at several widths and both forms.
 
+use schlick_rtl::datapath::evaluate;
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::math::reference::{self, Form};
-use schlick_rtl::model::evaluate;
 use schlick_rtl::verify::contract::{self, Input, error_ulps, table_boundary_codes};
 use schlick_rtl::verify::energy::coef_code;
 
@@ -25,7 +25,7 @@ fn coef_for(dp: &Datapath, n: u64) -> u64 {
 }
 
 /// Asserts the contract at one input and returns the trace.
-fn faithful(dp: &Datapath, c: u64, n: u64, coef: u64) -> schlick_rtl::model::Trace {
+fn faithful(dp: &Datapath, c: u64, n: u64, coef: u64) -> schlick_rtl::datapath::model::Trace {
     let t = evaluate(dp, c, n, coef);
     let err = error_ulps(dp, Input { c, n, coef }, &t);
     assert!(
@@ -185,7 +185,7 @@ fn large_n_near_c_one_keeps_the_bits_a_rounded_square_loses() {
 fn table_boundary_values_of_m() {
     for dp in datapaths() {
         let t_bits = dp.table_bits;
-        let index = |t: &schlick_rtl::model::Trace| t.m >> (dp.m.frac_bits - t_bits);
+        let index = |t: &schlick_rtl::datapath::model::Trace| t.m >> (dp.m.frac_bits - t_bits);
         for n in [1u64, 2, 500, 1023] {
             let codes = table_boundary_codes(&dp, n);
             assert!(!codes.is_empty());

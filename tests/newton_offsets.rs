@@ -4,9 +4,9 @@
 //! the model on the m values where |1 − m·y| peaks (both ends of every table interval and
 //! their neighbours) and on random m, at every width and both forms.
 
+use schlick_rtl::datapath::evaluate;
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::math::reference::Form;
-use schlick_rtl::model::evaluate;
 
 /// The raw q_k of every step for a raw m (UQ1.p), with the model's truncations.
 fn chain(dp: &Datapath, m: u128) -> Vec<u128> {

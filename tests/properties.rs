@@ -1,9 +1,9 @@
 //! Properties over random inputs (proptest).
 
 use proptest::prelude::*;
+use schlick_rtl::datapath::evaluate;
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::math::reference::{self, Form};
-use schlick_rtl::model::evaluate;
 use schlick_rtl::verify::contract::{Input, error_ulps};
 use schlick_rtl::verify::energy;
 use std::sync::OnceLock;
@@ -64,9 +64,9 @@ proptest! {
         prop_assert!(more.out <= dp.out.max_raw());
         // Every node's result fits its format before the hardware drops its top bits: the
         // range analysis holds and nothing wraps.
-        let natural = schlick_rtl::model::Plan::compile_natural(&dp.graph);
+        let natural = schlick_rtl::datapath::model::Plan::compile_natural(&dp.graph);
         for coef in [input.coef, dp.coef.max_raw() as u64] {
-            let bad = schlick_rtl::model::overflows(&dp.graph, &natural, input.c, input.n, coef);
+            let bad = schlick_rtl::datapath::model::overflows(&dp.graph, &natural, input.c, input.n, coef);
             prop_assert!(bad.is_empty(), "{:?} overflow", bad.iter().map(|&i| &dp.graph.nodes[i].name).collect::<Vec<_>>());
         }
     }

@@ -185,7 +185,7 @@ fn bad_widths_are_refused_with_their_range() {
 
 #[test]
 fn every_unit_configuration_gets_a_row_built_or_not() {
-    use schlick_rtl::output::{OutputFormat, Reciprocal};
+    use schlick_rtl::datapath::output::{OutputFormat, Reciprocal};
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path();
     let mut o = SweepOptions::new(vec![6], out);

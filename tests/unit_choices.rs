@@ -5,10 +5,10 @@
 mod common;
 
 use common::skip_without;
+use schlick_rtl::datapath::output::{OutputFormat, Reciprocal};
 use schlick_rtl::datapath::{Config, Datapath};
+use schlick_rtl::datapath::{evaluate, model::Trace};
 use schlick_rtl::math::reference::Form;
-use schlick_rtl::model::{Trace, evaluate};
-use schlick_rtl::output::{OutputFormat, Reciprocal};
 use schlick_rtl::rtl::RtlOptions;
 use schlick_rtl::verify::contract::{self, Input};
 use schlick_rtl::verify::cosim::{self, CosimOptions, Simulator};

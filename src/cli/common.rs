@@ -1,11 +1,11 @@
 //! Arguments shared by the subcommands, and parsing of values with their legal ranges.
 
+use crate::datapath::graph::Pipeline;
+use crate::datapath::output::{OutputFormat, Reciprocal};
 use crate::datapath::{Config, Datapath, MAX_N, Overrides};
 use crate::eda::target::Target;
 use crate::error::InputError;
-use crate::graph::Pipeline;
 use crate::math::reference::Form;
-use crate::output::{OutputFormat, Reciprocal};
 use clap::Args;
 
 /// The configuration flags every subcommand that builds a datapath shares, besides the

@@ -3,9 +3,9 @@
 use super::Failure;
 use super::common::{DatapathArgs, parse_c, parse_n, print_json};
 use crate::datapath::Datapath;
+use crate::datapath::evaluate;
 use crate::error::InputError;
 use crate::math::reference;
-use crate::model::evaluate;
 use crate::verify::contract::{Input, error_ulps, exact_output};
 use crate::verify::energy;
 use serde::Serialize;
@@ -99,7 +99,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     };
     let input = Input { c, n, coef };
     let trace = evaluate(&dp, c, n, coef);
-    let values = crate::model::evaluate_nodes(&dp.plan, c, n, coef);
+    let values = crate::datapath::model::evaluate_nodes(&dp.plan, c, n, coef);
     // Every named quantity of the graph, in the stage the schedule computes it.
     let registers = crate::rtl::registers(&dp.graph);
     let stages = dp

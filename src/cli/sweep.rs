@@ -84,11 +84,11 @@ impl SweepConfig {
         let reciprocals = self
             .config
             .reciprocals()?
-            .unwrap_or_else(|| vec![crate::output::Reciprocal::default()]);
+            .unwrap_or_else(|| vec![crate::datapath::output::Reciprocal::default()]);
         let outputs = self
             .config
             .outputs()?
-            .unwrap_or_else(|| vec![crate::output::OutputFormat::default()]);
+            .unwrap_or_else(|| vec![crate::datapath::output::OutputFormat::default()]);
         let (yosys, booth) = self.yosys.choice()?;
         if self.no_pnr && !synth {
             return Err(InputError::new(

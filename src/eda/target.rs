@@ -9,25 +9,12 @@
 //!   ([`NAND2_WEIGHTS`]) and the depth in gate levels of the slowest register-to-register path.
 //!   A proxy for an ASIC, not a sign-off figure: no wire load, no drive strengths, no library.
 
-use crate::error::InputError;
-use serde::{Deserialize, Serialize};
+pub use crate::datapath::target::Target;
 
-/// A device (or the gate-level proxy) that designs are synthesized for.
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum Target {
-    /// iCE40 HX8K, package ct256 (the default).
-    #[default]
-    Hx8k,
-    /// iCE40 UltraPlus 5K, package sg48, with its SB_MAC16 DSP blocks.
-    Up5k,
-    /// Lattice ECP5-85F, package CABGA381.
-    Ecp5,
-    /// Generic gates (ASIC proxy).
-    Gates,
-}
+use crate::datapath::graph::DelayModel;
+use crate::datapath::{Config, Datapath};
+use crate::error::InputError;
+use serde::Serialize;
 
 /// What a device holds; `None` where it sets no limit (the gate-level proxy).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -83,19 +70,6 @@ pub fn nand2_weight(cell: &str) -> Option<f64> {
 }
 
 impl Target {
-    /// Every target, in report order.
-    pub const ALL: [Target; 4] = [Target::Hx8k, Target::Up5k, Target::Ecp5, Target::Gates];
-
-    /// The name used on the command line, in files and in tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            Target::Hx8k => "hx8k",
-            Target::Up5k => "up5k",
-            Target::Ecp5 => "ecp5",
-            Target::Gates => "gates",
-        }
-    }
-
     /// The device's full name, for reports.
     pub fn device(self) -> &'static str {
         match self {
@@ -106,33 +80,73 @@ impl Target {
         }
     }
 
-    /// Parses one target name.
-    pub fn parse(text: &str) -> Result<Target, InputError> {
-        Target::ALL
-            .into_iter()
-            .find(|t| t.name() == text.trim())
-            .ok_or_else(|| InputError::new("--target", text, "hx8k, up5k, ecp5 or gates"))
-    }
-
-    /// Parses a comma list of targets (each once, in the given order).
-    pub fn parse_list(text: &str) -> Result<Vec<Target>, InputError> {
-        let mut out = Vec::new();
-        for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-            let t = Target::parse(part).map_err(|_| {
-                InputError::new("--target", text, "a comma list of hx8k, up5k, ecp5, gates")
-            })?;
-            if !out.contains(&t) {
-                out.push(t);
-            }
+    /// The target's delay model, handed to the core's scheduler as data. Delays are a whole register-to-register stage as nextpnr
+    /// times it, less the register overhead, plus one route (the one into the next
+    /// operation): measured on lone registered operations (docs/architecture.md).
+    pub fn delay_model(self) -> DelayModel {
+        let target = self;
+        match target {
+            Target::Hx8k => DelayModel {
+                target,
+                lut: 1.15,
+                add_base: 1.9,
+                add_per_bit: 0.15,
+                mul_base: -1.56,
+                mul_per_row: 2.355,
+                mul_per_col: 0.1625,
+                dsp_tile: None,
+                dsp: 0.0,
+                bram_clock_to_out: 3.0,
+                bram_min_bits: 2048,
+                register: 1.6,
+            },
+            // nextpnr does not time through an SB_MAC16 (every port is taken as registered);
+            // 9 ns is an estimate of the combinational multiply, not a measurement.
+            Target::Up5k => DelayModel {
+                target,
+                lut: 2.5,
+                add_base: 5.7,
+                add_per_bit: 0.35,
+                mul_base: -1.56,
+                mul_per_row: 5.0,
+                mul_per_col: 0.35,
+                dsp_tile: Some(16),
+                dsp: 9.0,
+                bram_clock_to_out: 4.5,
+                bram_min_bits: 2048,
+                register: 4.4,
+            },
+            Target::Ecp5 => DelayModel {
+                target,
+                lut: 1.2,
+                add_base: 1.76,
+                add_per_bit: 0.035,
+                mul_base: 0.0,
+                mul_per_row: 0.0,
+                mul_per_col: 0.0,
+                dsp_tile: Some(18),
+                dsp: 6.2,
+                bram_clock_to_out: 5.6,
+                bram_min_bits: 4096,
+                register: 1.8,
+            },
+            // Gate levels of ABC's mapping (`ltp -noff`): the lone W×W product measures 30, 46
+            // and 60 levels at W = 8, 12, 16 (1.9 per operand bit); adders ripple.
+            Target::Gates => DelayModel {
+                target,
+                lut: 2.0,
+                add_base: 2.0,
+                add_per_bit: 1.0,
+                mul_base: 0.0,
+                mul_per_row: 0.0,
+                mul_per_col: 1.9,
+                dsp_tile: None,
+                dsp: 0.0,
+                bram_clock_to_out: 0.0,
+                bram_min_bits: u64::MAX,
+                register: 0.0,
+            },
         }
-        if out.is_empty() {
-            return Err(InputError::new(
-                "--target",
-                text,
-                "a comma list of hx8k, up5k, ecp5, gates",
-            ));
-        }
-        Ok(out)
     }
 
     /// What the device holds.
@@ -239,9 +253,11 @@ impl Target {
     }
 }
 
-impl std::fmt::Display for Target {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+impl Datapath {
+    /// The datapath of a configuration, scheduled with its target's delays
+    /// ([`Target::delay_model`]): the device knowledge handed to the core.
+    pub fn new(config: &Config) -> Result<Datapath, InputError> {
+        Datapath::with_delays(config, config.target.delay_model())
     }
 }
 

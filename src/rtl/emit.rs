@@ -3,7 +3,7 @@
 //! gives it, and every value read in a later stage travels through registers
 //! `p<level>_<name>` derived from the graph's edges.
 
-use crate::graph::{Graph, NodeId, Op, Port, RoundMode};
+use crate::datapath::graph::{Graph, NodeId, Op, Port, RoundMode};
 
 /// A declared wire or register.
 #[derive(Clone, Debug)]

@@ -16,9 +16,9 @@
 
 pub mod emit;
 
+use crate::datapath::graph::{CoefSource, Graph, NodeId, Op, Variant};
+use crate::datapath::output::{Encoding, Reciprocal};
 use crate::datapath::{Datapath, Format};
-use crate::graph::{CoefSource, Graph, NodeId, Op, Variant};
-use crate::output::{Encoding, Reciprocal};
 use askama::Template;
 use emit::{Line, StageView, lit, range};
 use serde_json::json;
@@ -717,8 +717,8 @@ pub fn expected_trace(
     c: u64,
     n: u64,
     coef: u64,
-) -> crate::model::Trace {
-    crate::model::evaluate(
+) -> crate::datapath::model::Trace {
+    crate::datapath::evaluate(
         dp,
         c,
         options.effective_n(n),

@@ -110,13 +110,13 @@ pub struct Unit {
     pub target: crate::eda::target::Target,
     /// How the pipeline is cut (from the command line).
     #[serde(skip)]
-    pub pipeline: crate::graph::Pipeline,
+    pub pipeline: crate::datapath::graph::Pipeline,
     /// The reciprocal method (`newton`, `table`, `digit`).
     #[serde(default)]
-    pub reciprocal: crate::output::Reciprocal,
+    pub reciprocal: crate::datapath::output::Reciprocal,
     /// The output format (`fixed`, `float`, `binary16`, `binary32`).
     #[serde(default)]
-    pub output: crate::output::OutputFormat,
+    pub output: crate::datapath::output::OutputFormat,
 }
 
 impl Default for Unit {

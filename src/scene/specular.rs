@@ -10,9 +10,9 @@
 use super::format::Scene;
 use super::geometry::{Frame, Sample};
 use crate::datapath::{Datapath, MAX_BITS};
+use crate::datapath::{evaluate, model::round_nearest};
 use crate::error::InputError;
 use crate::math::reference;
-use crate::model::{evaluate, round_nearest};
 use crate::verify::contract::Input;
 use crate::verify::energy;
 use rayon::prelude::*;

@@ -18,10 +18,10 @@
 //! output formats); the baselines' internal widths are the exact widths of their integer
 //! expressions, derived here once and shared by the model and the template.
 
+use crate::datapath::model::Trace;
 use crate::datapath::{Datapath, int_bits_for};
 use crate::eda::synth::Design;
 use crate::math::reference::{self, Form};
-use crate::model::Trace;
 use crate::verify::contract::Input;
 use askama::Template;
 use serde::Serialize;

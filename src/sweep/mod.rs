@@ -29,6 +29,8 @@ pub mod best;
 pub mod plots;
 pub mod row;
 
+use crate::datapath::model::Trace;
+use crate::datapath::output::{OutputFormat, Reciprocal};
 use crate::datapath::{Config, Datapath, Overrides};
 use crate::eda::synth::{self, Design, Flow, SimReport, SynthOptions, SynthReport, Yosys};
 use crate::eda::target::Target;
@@ -36,8 +38,6 @@ use crate::eda::tools;
 use crate::error::InputError;
 use crate::fsutil::write_atomic;
 use crate::math::reference::{self, Form};
-use crate::model::Trace;
-use crate::output::{OutputFormat, Reciprocal};
 use crate::sweep::baselines::Baseline;
 use crate::sweep::row::{COLUMNS, DESIGNS, Row};
 use crate::verify::contract::{

@@ -2,8 +2,8 @@
 //! evaluator — the model itself, or a corrupted one in the tests that prove the check can fail.
 
 use crate::datapath::Datapath;
+use crate::datapath::{evaluate, model::Trace};
 use crate::math::reference;
-use crate::model::{Trace, evaluate};
 use crate::verify::energy::{self, UnitCoefficient};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -31,7 +31,7 @@ pub fn exact_output(dp: &Datapath, input: Input) -> f64 {
 
 /// |model − exact| in units of the output format's faithful bound for one input: ulps of
 /// 2^−W in fixed point, ulps of the exact value's binade for a float
-/// ([`crate::output::Encoding::unit`]).
+/// ([`crate::datapath::output::Encoding::unit`]).
 pub fn error_ulps(dp: &Datapath, input: Input, trace: &Trace) -> f64 {
     dp.encoding.error_units(trace.out, exact_output(dp, input))
 }

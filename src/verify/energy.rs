@@ -6,9 +6,9 @@
 //! h²/8 at k = 0 and h/2 − h²/8 at k = N; times 8N² they are the integers 8k, 1 and 4N − 1, so
 //! the whole sum is formed exactly in 128-bit integers and rounded once.
 
+use crate::datapath::model::Frozen;
 use crate::datapath::{Datapath, Signal};
 use crate::math::reference;
-use crate::model::Frozen;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -55,7 +55,7 @@ fn weight(k: u64, codes: u64) -> u128 {
 }
 
 /// The unit at one exponent over every code k ∈ [0, 2^W], in chunks evaluated up to the
-/// coefficient once ([`crate::model::Frozen`]), so each coefficient tried costs only the
+/// coefficient once ([`crate::datapath::model::Frozen`]), so each coefficient tried costs only the
 /// steps that read it.
 struct Row<'a> {
     dp: &'a Datapath,

@@ -79,7 +79,7 @@ pub fn memh_files(dp: &Datapath, inputs: &[Input]) -> Vec<(String, String)> {
     use std::fmt::Write as _;
     let outs: Vec<u128> = inputs
         .iter()
-        .map(|i| crate::model::evaluate(dp, i.c, i.n, i.coef).get(crate::datapath::Signal::Out))
+        .map(|i| crate::datapath::evaluate(dp, i.c, i.n, i.coef).get(crate::datapath::Signal::Out))
         .collect();
     columns(dp)
         .iter()

@@ -28,7 +28,7 @@ pub struct Column {
     /// `c`, `n`, `coef`, or the register name `<stage>_<signal>`.
     pub name: String,
     /// The graph node it holds, for register columns.
-    pub node: Option<crate::graph::NodeId>,
+    pub node: Option<crate::datapath::graph::NodeId>,
     /// The 0-based stage that registers it, for stage columns.
     pub stage: Option<usize>,
     /// Its format.
@@ -197,7 +197,7 @@ impl std::fmt::Display for RangeViolation {
 
 /// The values of one vector, column by column.
 pub fn row(dp: &Datapath, input: Input) -> Vec<u128> {
-    let values = crate::model::evaluate_nodes(&dp.plan, input.c, input.n, input.coef);
+    let values = crate::datapath::model::evaluate_nodes(&dp.plan, input.c, input.n, input.coef);
     let mut out = vec![input.c as u128, input.n as u128, input.coef as u128];
     out.extend(
         crate::rtl::registers(&dp.graph)
@@ -314,7 +314,7 @@ pub struct Header {
     /// The configuration (bits, form, n range, overrides).
     pub config: Config,
     /// The design variant (constant exponent or coefficient) the registers are of.
-    pub variant: crate::graph::Variant,
+    pub variant: crate::datapath::graph::Variant,
     /// The pipeline latency the file claims.
     pub latency: u32,
     /// How many vector lines follow.
@@ -373,21 +373,24 @@ impl Header {
                     Err(_) => Default::default(),
                 },
                 pipeline: match get("pipeline") {
-                    Ok(p) => crate::graph::Pipeline::from_token(p)
+                    Ok(p) => crate::datapath::graph::Pipeline::from_token(p)
                         .ok_or_else(|| format!("header pipeline={p} is not auto, min or <F>MHz"))?,
                     Err(_) => Default::default(),
                 },
                 reciprocal: match get("reciprocal") {
-                    Ok(r) => crate::output::Reciprocal::parse(r).map_err(|e| e.to_string())?,
+                    Ok(r) => {
+                        crate::datapath::output::Reciprocal::parse(r).map_err(|e| e.to_string())?
+                    }
                     Err(_) => Default::default(),
                 },
                 output: match get("output") {
-                    Ok(o) => crate::output::OutputFormat::parse(o).map_err(|e| e.to_string())?,
+                    Ok(o) => crate::datapath::output::OutputFormat::parse(o)
+                        .map_err(|e| e.to_string())?,
                     Err(_) => Default::default(),
                 },
             },
             variant: match get("variant") {
-                Ok(v) => crate::graph::Variant::from_token(v)
+                Ok(v) => crate::datapath::graph::Variant::from_token(v)
                     .ok_or_else(|| format!("header variant={v} is not n=…,coef=…"))?,
                 Err(_) => Default::default(),
             },

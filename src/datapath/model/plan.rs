@@ -5,8 +5,8 @@
 //! 128 bits from 64-bit words.
 
 use super::word::op;
-use crate::datapath::Signal;
-use crate::graph::{Graph, NodeId, Op, Port, RoundMode};
+use crate::datapath::format::Signal;
+use crate::datapath::graph::{Graph, NodeId, Op, Port, RoundMode};
 
 /// Where a node's value is held while a batch is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -2,7 +2,7 @@
 //! the reciprocal table's contents, the Newton–Raphson schedule and the latency.
 //!
 //! Everything downstream — the bit-accurate model, the Verilog templates, the vectors, the
-//! manifest and the sweep — reads widths from a [`Datapath`]; none of them computes a width.
+//! manifest and the sweep — reads widths from a [`Spec`]; none of them computes a width.
 //!
 //! # The width rule
 //! One knob `W` (`--bits`). Integer bits come from range analysis of each quantity over all
@@ -11,14 +11,12 @@
 //! `a = n·u`, the reciprocal, rounding of `f = s·r` — are each held to 1/8 ulp of the output, so
 //! with the final round-to-nearest (1/2 ulp) the output is within 7/8 ulp of exact: faithful.
 
-use crate::eda::target::Target;
+use super::format::{Format, Signal};
+use super::output::{Encoding, FloatLayout, OutputFormat, Reciprocal};
+use super::target::Target;
 use crate::error::InputError;
-use crate::graph::{self, DelayModel, Graph, Pipeline, Variant};
 use crate::math::reference::{self, Form};
-use crate::model::Plan;
-use crate::output::{Encoding, FloatLayout, OutputFormat, Reciprocal};
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 /// Narrowest supported `--bits`.
 pub const MIN_BITS: u32 = 6;
@@ -135,6 +133,67 @@ impl Overrides {
     }
 }
 
+/// How the scheduler cuts stages.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pipeline {
+    /// No stage slower than the target's lone W×W multiplier (the default).
+    #[default]
+    Auto,
+    /// The fewest stages: everything between the input and output registers.
+    Min,
+    /// Stages for a clock of this many kHz (`--target-mhz`).
+    Clock {
+        /// The clock in kHz.
+        khz: u32,
+    },
+}
+
+impl Pipeline {
+    /// From `--pipeline auto|min` and `--target-mhz F` (the clock wins when given).
+    pub fn parse(mode: &str, target_mhz: Option<f64>) -> Result<Pipeline, InputError> {
+        if let Some(mhz) = target_mhz {
+            if !(1.0..=2000.0).contains(&mhz) || !mhz.is_finite() {
+                return Err(InputError::new("--target-mhz", mhz, "1..=2000 (MHz)"));
+            }
+            return Ok(Pipeline::Clock {
+                khz: (mhz * 1000.0).round() as u32,
+            });
+        }
+        match mode {
+            "auto" => Ok(Pipeline::Auto),
+            "min" => Ok(Pipeline::Min),
+            other => Err(InputError::new("--pipeline", other, "auto or min")),
+        }
+    }
+
+    /// A token without spaces, as in the vectors header: `auto`, `min` or `62.5MHz`.
+    pub fn token(self) -> String {
+        self.describe().replace(' ', "")
+    }
+
+    /// Reads [`Pipeline::token`] back.
+    pub fn from_token(text: &str) -> Option<Pipeline> {
+        match text {
+            "auto" => Some(Pipeline::Auto),
+            "min" => Some(Pipeline::Min),
+            _ => {
+                let mhz: f64 = text.strip_suffix("MHz")?.parse().ok()?;
+                Pipeline::parse("auto", Some(mhz)).ok()
+            }
+        }
+    }
+
+    /// For people: `auto`, `min` or `62.5 MHz`.
+    pub fn describe(self) -> String {
+        match self {
+            Pipeline::Auto => "auto".into(),
+            Pipeline::Min => "min".into(),
+            Pipeline::Clock { khz } => format!("{} MHz", khz as f64 / 1000.0),
+        }
+    }
+}
+
 /// What the user chooses; everything else is derived from it.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct Config {
@@ -241,157 +300,6 @@ impl Config {
             return Err(InputError::new("--n-frac-bits", self.n_frac, "0..=8"));
         }
         Ok(())
-    }
-}
-
-/// The project's short hashes (configuration, design, cache keys): the first 8 bytes of a
-/// digest as 16 hex digits.
-pub fn short_hex(digest: &[u8]) -> String {
-    hex_prefix(digest, 8)
-}
-
-/// The first `bytes` bytes of a digest as 2 × `bytes` hex digits (the build directories'
-/// shorter keys); [`short_hex`] is the project's usual length.
-pub fn hex_prefix(digest: &[u8], bytes: usize) -> String {
-    digest
-        .iter()
-        .take(bytes)
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
-
-/// 2^k exactly, for the exponents of normal f64 values (|k| ≤ 1022): the scale of a binary
-/// point, formed from the bits instead of a libm call in the loops that decode codes.
-#[inline(always)]
-pub fn pow2(k: i32) -> f64 {
-    debug_assert!((-1022..=1023).contains(&k), "2^{k} is a normal f64");
-    f64::from_bits(((1023 + k) as u64) << 52)
-}
-
-/// floor(log2 x): for a positive normal x read from its exponent field (exact, where
-/// `log2().floor()` can round up just below a power of two), through `log2` otherwise.
-#[inline(always)]
-pub fn binade(x: f64) -> i32 {
-    if x.is_normal() && x > 0.0 {
-        ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023
-    } else {
-        x.log2().floor() as i32
-    }
-}
-
-/// An unsigned fixed-point format UQ`int_bits`.`frac_bits`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct Format {
-    /// Integer bits.
-    pub int_bits: u32,
-    /// Fraction bits.
-    pub frac_bits: u32,
-}
-
-impl Format {
-    /// A format with `int_bits` integer and `frac_bits` fraction bits.
-    pub const fn new(int_bits: u32, frac_bits: u32) -> Self {
-        Format {
-            int_bits,
-            frac_bits,
-        }
-    }
-
-    /// The format of the exact product of a value in `self` and one in `other`.
-    pub const fn product(self, other: Format) -> Format {
-        Format::new(
-            self.int_bits + other.int_bits,
-            self.frac_bits + other.frac_bits,
-        )
-    }
-
-    /// Total bits.
-    pub const fn width(self) -> u32 {
-        self.int_bits + self.frac_bits
-    }
-
-    /// The largest raw code.
-    pub fn max_raw(self) -> u128 {
-        if self.width() >= 128 {
-            u128::MAX
-        } else {
-            (1u128 << self.width()) - 1
-        }
-    }
-
-    /// The value of a raw code (f64; exact up to 53 significant bits).
-    #[inline]
-    pub fn value(self, raw: u128) -> f64 {
-        raw as f64 * pow2(-(self.frac_bits as i32))
-    }
-
-    /// The value of a raw code through the `fixed` crate's U64F64 where it fits; used where a
-    /// value is shown to a person.
-    pub fn to_fixed(self, raw: u128) -> Option<fixed::types::U64F64> {
-        if self.frac_bits > 64 || self.int_bits > 64 {
-            return None;
-        }
-        Some(fixed::types::U64F64::from_bits(
-            raw << (64 - self.frac_bits),
-        ))
-    }
-
-    /// `UQi.f` notation.
-    pub fn notation(self) -> String {
-        format!("UQ{}.{}", self.int_bits, self.frac_bits)
-    }
-}
-
-/// A named quantity of the datapath (a node of its graph carries it).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Signal {
-    /// s = c².
-    S,
-    /// u = 1 − c².
-    U,
-    /// a = n·u.
-    A,
-    /// b = a + c + (c >> 2).
-    B,
-    /// d: the full denominator.
-    D,
-    /// e = floor(log2 d).
-    E,
-    /// m = d·2^−e ∈ [1, 2).
-    M,
-    /// y0 = `table[m]`.
-    Y0,
-    /// q_k = m·y_{k−1} (k from 1).
-    Q(u8),
-    /// y_k = y_{k−1}·(2 − q_k) (k from 1).
-    Y(u8),
-    /// r = y·2^−e ≈ 1/d.
-    R,
-    /// f = s·r.
-    F,
-    /// The output: coef·f.
-    Out,
-}
-
-impl Signal {
-    /// The name used in the model, the Verilog and the vectors.
-    pub fn name(self) -> String {
-        match self {
-            Signal::S => "s".into(),
-            Signal::U => "u".into(),
-            Signal::A => "a".into(),
-            Signal::B => "b".into(),
-            Signal::D => "d".into(),
-            Signal::E => "e".into(),
-            Signal::M => "m".into(),
-            Signal::Y0 => "y0".into(),
-            Signal::Q(k) => format!("q{k}"),
-            Signal::Y(k) => format!("y{k}"),
-            Signal::R => "r".into(),
-            Signal::F => "f".into(),
-            Signal::Out => "out".into(),
-        }
     }
 }
 
@@ -502,7 +410,7 @@ impl ErrorBudget {
     }
 }
 
-impl Datapath {
+impl Spec {
     /// The bound on the error that `check` prints and enforces ([`ErrorBudget::bound_ulps`]):
     /// computed from the stored budget, never stored itself (the hash stays as it is).
     pub fn error_bound_ulps(&self) -> f64 {
@@ -525,9 +433,11 @@ impl Datapath {
     }
 }
 
-/// The whole datapath: formats of every signal, the table, the stages, the latency.
+/// The datapath's specification: the configuration and everything the width rule derives
+/// from it (every signal's format, the table, the reciprocal's schedule, the ranges and the
+/// error budget). It knows no graph, no plan and no device.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Datapath {
+pub struct Spec {
     /// The configuration it was derived from.
     pub config: Config,
     /// Input c: UQ1.W.
@@ -588,19 +498,6 @@ pub struct Datapath {
     pub ranges: Ranges,
     /// Error budget.
     pub budget: ErrorBudget,
-    /// Every operation with its stage: the default variant (coefficient and exponent ports),
-    /// scheduled for the configuration's target and pipeline.
-    pub graph: Graph,
-    /// The graph compiled for the model: every node of [`Datapath::graph`], tiles included
-    /// (the vectors' register columns and `eval`'s stage listing read it).
-    #[serde(skip)]
-    pub plan: Plan,
-    /// The same datapath with untiled products, compiled: what [`crate::model::evaluate`]
-    /// runs (equal outputs, fewer steps).
-    #[serde(skip)]
-    pub fast: Plan,
-    /// Hex SHA-256 prefix of everything above.
-    pub hash: String,
 }
 
 /// Smallest I with `max < 2^I` (0 when max < 1).
@@ -666,7 +563,7 @@ fn newton_errors(table_error: f64, frac: u32) -> impl Iterator<Item = f64> {
     std::iter::successors(Some(table_error), move |eps| Some(eps * eps + 3.0 * ulp))
 }
 
-/// Offset widths of the Newton updates (see [`Datapath::newton_offset_bits`]). Before step k,
+/// Offset widths of the Newton updates (see [`Spec::newton_offset_bits`]). Before step k,
 /// |1 − m·y_(k−1)| ≤ ε_(k−1) ([`newton_errors`]) and truncating q_k adds less than one ulp, so
 /// |2^p − Q_k| < ε_(k−1)·2^p + 1; 2^j is taken at twice that for the f64 evaluation's sake.
 fn newton_offsets(table_error: f64, steps: u32, frac: u32) -> Vec<Option<u32>> {
@@ -681,9 +578,9 @@ fn newton_offsets(table_error: f64, steps: u32, frac: u32) -> Vec<Option<u32>> {
         .collect()
 }
 
-impl Datapath {
-    /// Derives the whole datapath from a configuration.
-    pub fn new(config: &Config) -> Result<Self, InputError> {
+impl Spec {
+    /// Derives every width, the table and the error budget from a configuration.
+    pub fn new(config: &Config) -> Result<Spec, InputError> {
         config.validate()?;
         let ov = &config.overrides;
         let w = config.bits;
@@ -909,7 +806,7 @@ impl Datapath {
             ..budget
         };
 
-        let mut datapath = Datapath {
+        Ok(Spec {
             config: config.clone(),
             c,
             n,
@@ -945,47 +842,7 @@ impl Datapath {
                 out_max,
             },
             budget,
-            graph: Graph::default(),
-            plan: Plan::default(),
-            fast: Plan::default(),
-            hash: String::new(),
-        };
-        datapath.graph = datapath.design(Variant::default());
-        datapath.plan = Plan::compile(&datapath.graph);
-        datapath.fast = datapath.fast_plan(Variant::default());
-        datapath.hash = datapath.compute_hash();
-        Ok(datapath)
-    }
-
-    /// The graph of one design variant, scheduled for the configuration's target and
-    /// pipeline (the default variant is [`Datapath::graph`]).
-    pub fn design(&self, variant: Variant) -> Graph {
-        let model = DelayModel::of(self.config.target);
-        graph::build(self, variant, &model, self.config.pipeline)
-    }
-
-    /// This datapath with the graph of another design variant (a constant exponent or
-    /// coefficient): the model, the vectors and the co-simulation then follow that design.
-    /// The configuration hash stays; the design hash tells the variants apart.
-    pub fn specialize(&self, variant: Variant) -> Datapath {
-        if variant == self.graph.variant {
-            return self.clone();
-        }
-        let mut dp = self.clone();
-        dp.graph = self.design(variant);
-        dp.plan = Plan::compile(&dp.graph);
-        dp.fast = self.fast_plan(variant);
-        dp
-    }
-
-    fn fast_plan(&self, variant: Variant) -> Plan {
-        let model = DelayModel::of(self.config.target);
-        Plan::compile_fast(&graph::build_untiled(self, variant, &model))
-    }
-
-    /// Pipeline latency in clock cycles of the default variant.
-    pub fn latency(&self) -> u32 {
-        self.graph.latency()
+        })
     }
 
     /// The format of any signal.
@@ -1005,14 +862,6 @@ impl Datapath {
             Signal::F => self.f,
             Signal::Out => self.out,
         }
-    }
-
-    fn compute_hash(&self) -> String {
-        let mut copy = self.clone();
-        copy.hash = String::new();
-        let text = serde_json::to_string(&copy).expect("datapath serializes");
-        let digest = Sha256::digest(format!("schlick-rtl datapath v1\n{text}").as_bytes());
-        short_hex(&digest)
     }
 
     /// The last Newton estimate (or the table entry when there are no steps).
@@ -1261,6 +1110,7 @@ fn choose_reciprocal(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::datapath::Datapath;
 
     #[test]
     fn widths_follow_the_rule_at_every_supported_width() {

@@ -1,9 +1,9 @@
 //! The datapath as one typed graph (docs/architecture.md): every operation of the unit is a
 //! [`Node`] with its inputs, its output format and, where bits are dropped, its rounding. The
-//! graph is built once from a [`Datapath`]'s widths (the width rule and error budget stay in
+//! graph is built once from a [`Spec`]'s widths (the width rule and error budget stay in
 //! [`crate::datapath`]), for one [`Variant`] of the design and one clock budget:
 //!
-//! * the bit-accurate model ([`crate::model`]) compiles it into a plan and interprets it;
+//! * the bit-accurate model ([`crate::datapath::model`]) compiles it into a plan and interprets it;
 //! * the Verilog ([`crate::rtl`]) is emitted from it by one walk, one snippet per [`Op`] kind;
 //! * the vectors' columns and the co-simulation's register checks are listed from its
 //!   [`Schedule`].
@@ -15,11 +15,13 @@
 
 pub mod schedule;
 
-use crate::datapath::{Datapath, Format, Signal};
+use crate::datapath::format::{Format, Signal};
+use crate::datapath::spec::Spec;
 use crate::math::reference::Form;
 use serde::Serialize;
 
-pub use schedule::{DelayModel, Pipeline, Schedule};
+pub use crate::datapath::spec::Pipeline;
+pub use schedule::{DelayModel, Schedule};
 
 /// Index of a node in its graph; nodes are stored in topological order.
 pub type NodeId = usize;
@@ -595,19 +597,19 @@ impl Builder<'_> {
 
 /// Builds the graph of a datapath for one variant, with products tiled and stages cut by
 /// `model` under `pipeline`.
-pub fn build(dp: &Datapath, variant: Variant, model: &DelayModel, pipeline: Pipeline) -> Graph {
+pub fn build(dp: &Spec, variant: Variant, model: &DelayModel, pipeline: Pipeline) -> Graph {
     build_with(dp, variant, model, pipeline, true)
 }
 
 /// The same graph with every product in one piece: the tiles of [`build`] sum to exactly
 /// these products (their raw codes are equal by construction, and the co-simulation checks
 /// every tile register), so the model evaluates this smaller graph for speed.
-pub fn build_untiled(dp: &Datapath, variant: Variant, model: &DelayModel) -> Graph {
+pub fn build_untiled(dp: &Spec, variant: Variant, model: &DelayModel) -> Graph {
     build_with(dp, variant, model, Pipeline::Min, false)
 }
 
 fn build_with(
-    dp: &Datapath,
+    dp: &Spec,
     variant: Variant,
     model: &DelayModel,
     pipeline: Pipeline,
@@ -856,7 +858,7 @@ fn build_with(
 /// coefficient multiplier).
 fn times_coef(
     b: &mut Builder,
-    dp: &Datapath,
+    dp: &Spec,
     variant: Variant,
     x: NodeId,
     name: &str,
@@ -975,8 +977,8 @@ fn digit_recurrence(b: &mut Builder, m: NodeId, bits: u32, format: Format) -> No
 #[allow(clippy::too_many_arguments)]
 fn float_output(
     b: &mut Builder,
-    dp: &Datapath,
-    path: crate::datapath::FloatPath,
+    dp: &Spec,
+    path: crate::datapath::spec::FloatPath,
     variant: Variant,
     c: NodeId,
     s: NodeId,
@@ -986,7 +988,7 @@ fn float_output(
     let w = dp.config.bits;
     let layout = path.layout;
     let (p, g, work) = (layout.frac_bits, path.guard, path.work_frac);
-    let count = |bits: u32| Format::new(crate::datapath::int_bits_for(bits as f64).max(1), 0);
+    let count = |bits: u32| Format::new(crate::datapath::spec::int_bits_for(bits as f64).max(1), 0);
 
     // s·2^(2·cz) ∈ [1, 4) for c ≠ 0, cz = leading zeros of c.
     let c_raw = b.push(
@@ -1117,7 +1119,7 @@ fn float_output(
             sum,
             "1 - biased exponent",
         );
-        let shift_bits = crate::datapath::int_bits_for((p + g + 1) as f64);
+        let shift_bits = crate::datapath::spec::int_bits_for((p + g + 1) as f64);
         let shift = b.push(
             "sub_shift",
             Op::Saturate(shift),
@@ -1213,7 +1215,7 @@ fn shift_add(b: &mut Builder, n: u64, u: NodeId, format: Format) -> NodeId {
 /// y·(2 − q) exactly, as y·(1 − 2^(j−p)) + y·o with the narrow offset o = 1 − q + 2^(j−p)
 /// (`bits` = j + 1 wide): a y × o product instead of y × (2 − q). The range analysis keeps
 /// |1 − q| < 2^(j−1−p), so o is fixed by the low j + 1 bits L of q alone: o = (L with its low j
-/// bits inverted) + 1, the + 1 folded into the y·(…) term ([`Datapath::newton_offset_bits`]).
+/// bits inverted) + 1, the + 1 folded into the y·(…) term ([`Spec::newton_offset_bits`]).
 fn newton_offset_update(
     b: &mut Builder,
     k: u32,

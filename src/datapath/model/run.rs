@@ -4,7 +4,7 @@
 
 use super::plan::{Kind, Lane, Plan, kernel};
 use super::word::op;
-use crate::graph::Port;
+use crate::datapath::graph::Port;
 
 /// Inputs per column of the batch evaluations (a batch's columns stay in the L2 cache).
 pub const BATCH: usize = 256;

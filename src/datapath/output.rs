@@ -2,7 +2,7 @@
 //! (`--output`), the reciprocal methods (`--reciprocal`), and the decoding of a raw output
 //! code with the faithful bound of its format.
 
-use crate::datapath::{Format, binade, pow2};
+use crate::datapath::format::{Format, binade, pow2};
 use crate::error::InputError;
 use serde::{Deserialize, Serialize};
 

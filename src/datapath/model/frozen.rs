@@ -6,7 +6,7 @@
 use super::plan::{Lane, Plan};
 use super::run::{self, BATCH, Columns};
 use super::{Batch, Signal};
-use crate::graph::Port;
+use crate::datapath::graph::Port;
 
 /// The codes c ∈ [lo, hi) of one n, evaluated up to the coefficient.
 pub struct Frozen {

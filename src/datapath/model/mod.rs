@@ -14,8 +14,8 @@ pub use plan::Plan;
 pub use run::{BATCH, profile};
 pub use word::{Word, op};
 
-use crate::datapath::{Datapath, Signal};
-use crate::graph::{Graph, NodeId, Op, Port};
+use crate::datapath::format::Signal;
+use crate::datapath::graph::{Graph, NodeId, Op, Port};
 use run::Columns;
 
 /// The named signals of one evaluation, as raw codes in the formats the datapath gives.
@@ -353,18 +353,10 @@ pub fn evaluate_nodes(plan: &Plan, c: u64, n: u64, coef: u64) -> Vec<u128> {
     plan.one(c, n, coef, |batch| batch.nodes(0))
 }
 
-/// Evaluates the datapath on raw inputs: `c` in UQ1.W, `n` and `coef` in their datapath formats.
-/// Inputs must be legal (c ≤ 1, n in range, coef within its format); the CLI and the vector
-/// generator check that before calling.
-#[inline]
-pub fn evaluate(dp: &Datapath, c: u64, n: u64, coef: u64) -> Trace {
-    evaluate_plan(&dp.fast, c, n, coef)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::datapath::Config;
+    use crate::datapath::{Config, Datapath, evaluate};
     use crate::math::reference::Form;
 
     #[test]

@@ -11,70 +11,9 @@
 //! measured against.
 
 use super::{Graph, NodeId, Op, RoundMode};
-use crate::eda::target::Target;
-use crate::error::InputError;
-use serde::{Deserialize, Serialize};
-
-/// How the scheduler cuts stages.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Pipeline {
-    /// No stage slower than the target's lone W×W multiplier (the default).
-    #[default]
-    Auto,
-    /// The fewest stages: everything between the input and output registers.
-    Min,
-    /// Stages for a clock of this many kHz (`--target-mhz`).
-    Clock {
-        /// The clock in kHz.
-        khz: u32,
-    },
-}
-
-impl Pipeline {
-    /// From `--pipeline auto|min` and `--target-mhz F` (the clock wins when given).
-    pub fn parse(mode: &str, target_mhz: Option<f64>) -> Result<Pipeline, InputError> {
-        if let Some(mhz) = target_mhz {
-            if !(1.0..=2000.0).contains(&mhz) || !mhz.is_finite() {
-                return Err(InputError::new("--target-mhz", mhz, "1..=2000 (MHz)"));
-            }
-            return Ok(Pipeline::Clock {
-                khz: (mhz * 1000.0).round() as u32,
-            });
-        }
-        match mode {
-            "auto" => Ok(Pipeline::Auto),
-            "min" => Ok(Pipeline::Min),
-            other => Err(InputError::new("--pipeline", other, "auto or min")),
-        }
-    }
-
-    /// A token without spaces, as in the vectors header: `auto`, `min` or `62.5MHz`.
-    pub fn token(self) -> String {
-        self.describe().replace(' ', "")
-    }
-
-    /// Reads [`Pipeline::token`] back.
-    pub fn from_token(text: &str) -> Option<Pipeline> {
-        match text {
-            "auto" => Some(Pipeline::Auto),
-            "min" => Some(Pipeline::Min),
-            _ => {
-                let mhz: f64 = text.strip_suffix("MHz")?.parse().ok()?;
-                Pipeline::parse("auto", Some(mhz)).ok()
-            }
-        }
-    }
-
-    /// For people: `auto`, `min` or `62.5 MHz`.
-    pub fn describe(self) -> String {
-        match self {
-            Pipeline::Auto => "auto".into(),
-            Pipeline::Min => "min".into(),
-            Pipeline::Clock { khz } => format!("{} MHz", khz as f64 / 1000.0),
-        }
-    }
-}
+use crate::datapath::spec::Pipeline;
+use crate::datapath::target::Target;
+use serde::Serialize;
 
 /// Per-target delay estimates in nanoseconds (gate levels on `gates`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -108,74 +47,6 @@ pub struct DelayModel {
 }
 
 impl DelayModel {
-    /// The model of a target. Delays are a whole register-to-register stage as nextpnr
-    /// times it, less the register overhead, plus one route (the one into the next
-    /// operation): measured on lone registered operations (docs/architecture.md).
-    pub fn of(target: Target) -> DelayModel {
-        match target {
-            Target::Hx8k => DelayModel {
-                target,
-                lut: 1.15,
-                add_base: 1.9,
-                add_per_bit: 0.15,
-                mul_base: -1.56,
-                mul_per_row: 2.355,
-                mul_per_col: 0.1625,
-                dsp_tile: None,
-                dsp: 0.0,
-                bram_clock_to_out: 3.0,
-                bram_min_bits: 2048,
-                register: 1.6,
-            },
-            // nextpnr does not time through an SB_MAC16 (every port is taken as registered);
-            // 9 ns is an estimate of the combinational multiply, not a measurement.
-            Target::Up5k => DelayModel {
-                target,
-                lut: 2.5,
-                add_base: 5.7,
-                add_per_bit: 0.35,
-                mul_base: -1.56,
-                mul_per_row: 5.0,
-                mul_per_col: 0.35,
-                dsp_tile: Some(16),
-                dsp: 9.0,
-                bram_clock_to_out: 4.5,
-                bram_min_bits: 2048,
-                register: 4.4,
-            },
-            Target::Ecp5 => DelayModel {
-                target,
-                lut: 1.2,
-                add_base: 1.76,
-                add_per_bit: 0.035,
-                mul_base: 0.0,
-                mul_per_row: 0.0,
-                mul_per_col: 0.0,
-                dsp_tile: Some(18),
-                dsp: 6.2,
-                bram_clock_to_out: 5.6,
-                bram_min_bits: 4096,
-                register: 1.8,
-            },
-            // Gate levels of ABC's mapping (`ltp -noff`): the lone W×W product measures 30, 46
-            // and 60 levels at W = 8, 12, 16 (1.9 per operand bit); adders ripple.
-            Target::Gates => DelayModel {
-                target,
-                lut: 2.0,
-                add_base: 2.0,
-                add_per_bit: 1.0,
-                mul_base: 0.0,
-                mul_per_row: 0.0,
-                mul_per_col: 1.9,
-                dsp_tile: None,
-                dsp: 0.0,
-                bram_clock_to_out: 0.0,
-                bram_min_bits: u64::MAX,
-                register: 0.0,
-            },
-        }
-    }
-
     /// An adder of `width` bits.
     pub fn add(&self, width: u32) -> f64 {
         self.add_base + self.add_per_bit * width as f64
