@@ -26,7 +26,7 @@ fn run_model(dp: &Datapath, xs: &[(u64, u64, u64)]) -> u128 {
 /// One input at a time (`model::evaluate`, the whole trace).
 fn run_model_single(dp: &Datapath, xs: &[(u64, u64, u64)]) -> u128 {
     xs.iter()
-        .map(|&(c, n, coef)| evaluate(dp, c, n, coef).out)
+        .map(|&(c, n, coef)| evaluate(dp, c, n, coef).out())
         .fold(0, u128::wrapping_add)
 }
 

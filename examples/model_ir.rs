@@ -19,7 +19,7 @@ fn main() {
     for i in 0..count {
         let c = (i * 40503) % (one + 1);
         let n = 1 + (i * 7919) % 1023;
-        acc = acc.wrapping_add(evaluate(black_box(&dp), c, n, coef).out);
+        acc = acc.wrapping_add(evaluate(black_box(&dp), c, n, coef).out());
     }
     println!("{acc}");
 }

@@ -7,6 +7,7 @@ mod common;
 
 use common::dp;
 use rayon::prelude::*;
+use schlick_rtl::datapath::Signal;
 use schlick_rtl::datapath::{Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::rtl::{self, CoefMode, RtlOptions};
@@ -211,7 +212,7 @@ fn simulate_outputs_returns_the_rtl_output_per_input() {
     for (i, o) in inputs.iter().zip(&outs) {
         assert_eq!(
             *o,
-            schlick_rtl::datapath::evaluate(&d, i.c, i.n, i.coef).out
+            schlick_rtl::datapath::evaluate(&d, i.c, i.n, i.coef)[Signal::Out]
         );
     }
 }

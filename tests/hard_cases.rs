@@ -1,5 +1,6 @@
 //! The hard cases of docs/math.md §6, each a named test, at several widths and both forms.
 
+use schlick_rtl::datapath::Signal;
 use schlick_rtl::datapath::evaluate;
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::math::reference::{self, Form};
@@ -44,7 +45,7 @@ fn c_zero_gives_zero() {
     for dp in datapaths() {
         for n in EXPONENTS {
             let t = faithful(&dp, 0, n, dp.coef.max_raw() as u64);
-            assert_eq!((t.s, t.out), (0, 0));
+            assert_eq!((t[Signal::S], t[Signal::Out]), (0, 0));
         }
     }
 }
@@ -55,8 +56,8 @@ fn c_one_gives_the_peak() {
         let one = 1u64 << dp.config.bits;
         for n in EXPONENTS {
             let t = faithful(&dp, one, n, coef_for(&dp, n));
-            assert_eq!(t.u, 0, "u is exact at c = 1");
-            let d = dp.d.value(t.d);
+            assert_eq!(t[Signal::U], 0, "u is exact at c = 1");
+            let d = dp.d.value(t[Signal::D]);
             match dp.config.form {
                 Form::Integral => assert_eq!(d, 1.5625),
                 Form::Printed => assert_eq!(d, 0.25 * n as f64 + 1.25),
@@ -72,7 +73,7 @@ fn c_one_code_below_one() {
         for n in EXPONENTS {
             let t = faithful(&dp, one - 1, n, coef_for(&dp, n));
             // u = 1 − (1 − h)² = 2h − h², exactly: 2^(W+1) − 1 at 2W fraction bits.
-            assert_eq!(t.u, (2u128 << dp.config.bits) - 1);
+            assert_eq!(t[Signal::U], (2u128 << dp.config.bits) - 1);
         }
     }
 }
@@ -82,7 +83,7 @@ fn c_one_code_above_zero() {
     for dp in datapaths() {
         for n in EXPONENTS {
             let t = faithful(&dp, 1, n, dp.coef.max_raw() as u64);
-            assert_eq!(t.s, 1, "s = h² exactly");
+            assert_eq!(t[Signal::S], 1, "s = h² exactly");
         }
     }
 }
@@ -110,8 +111,8 @@ fn n_just_above_and_below_1_25_where_the_minimum_of_d_moves() {
             let stats = contract::check_codes(&dp, n, coef_for(&dp, n), &contract::model_eval);
             assert_eq!(stats.failures, 0, "{form:?} n={n}/64: {:?}", stats.worst);
             // Where is d smallest over c? Below 1.25 at c = 0, above it at c = 1.
-            let d0 = evaluate(&dp, 0, n, 0).d;
-            let d1 = evaluate(&dp, one, n, 0).d;
+            let d0 = evaluate(&dp, 0, n, 0)[Signal::D];
+            let d1 = evaluate(&dp, one, n, 0)[Signal::D];
             if n < at_125 {
                 assert!(d0 < d1, "{form:?} n={n}/64");
             } else if n > at_125 {
@@ -131,13 +132,13 @@ fn d_at_its_minimum_and_maximum_fits_its_format() {
         // Largest d: the vertex c* = 0.625/n at n_max; scan its neighbourhood.
         let vertex = (0.625 / n_max as f64 * one as f64) as u64;
         let d_max = (vertex.saturating_sub(3)..=vertex + 3)
-            .map(|c| faithful(&dp, c, n_max, coef_for(&dp, n_max)).d)
+            .map(|c| faithful(&dp, c, n_max, coef_for(&dp, n_max))[Signal::D])
             .max()
             .unwrap();
         assert!(d_max <= dp.d.max_raw());
         assert!((dp.d.value(d_max) - dp.ranges.d_max).abs() < 1e-3);
         // Smallest d at n = 1: 1.25 at c = 0 (both forms).
-        let d_min = faithful(&dp, 0, 1, coef_for(&dp, 1)).d;
+        let d_min = faithful(&dp, 0, 1, coef_for(&dp, 1))[Signal::D];
         assert_eq!(dp.d.value(d_min), 1.25);
         assert_eq!(dp.ranges.d_min, 1.25);
     }
@@ -185,7 +186,8 @@ fn large_n_near_c_one_keeps_the_bits_a_rounded_square_loses() {
 fn table_boundary_values_of_m() {
     for dp in datapaths() {
         let t_bits = dp.table_bits;
-        let index = |t: &schlick_rtl::datapath::model::Trace| t.m >> (dp.m.frac_bits - t_bits);
+        let index =
+            |t: &schlick_rtl::datapath::model::Trace| t[Signal::M] >> (dp.m.frac_bits - t_bits);
         for n in [1u64, 2, 500, 1023] {
             let codes = table_boundary_codes(&dp, n);
             assert!(!codes.is_empty());
@@ -195,7 +197,7 @@ fn table_boundary_values_of_m() {
                 let here = faithful(&dp, c, n, coef);
                 if c < 1u64 << dp.config.bits {
                     let next = faithful(&dp, c + 1, n, coef);
-                    if index(&here) != index(&next) || here.e != next.e {
+                    if index(&here) != index(&next) || here[Signal::E] != next[Signal::E] {
                         crossings += 1;
                     }
                 }
@@ -222,13 +224,13 @@ fn outputs_at_the_saturation_limit_clamp_and_never_wrap() {
             let mut prev = 0;
             for coef in (0..=dp.coef.max_raw() as u64).step_by(997) {
                 let t = evaluate(&dp, one, n, coef);
-                assert!(t.out <= max);
-                assert!(t.out >= prev, "monotone in coef: no wrap-around");
+                assert!(t[Signal::Out] <= max);
+                assert!(t[Signal::Out] >= prev, "monotone in coef: no wrap-around");
                 if t.saturated {
-                    assert_eq!(t.out, max);
+                    assert_eq!(t[Signal::Out], max);
                     saturated += 1;
                 }
-                prev = t.out;
+                prev = t[Signal::Out];
             }
         }
         assert!(saturated > 0);

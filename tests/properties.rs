@@ -1,6 +1,7 @@
 //! Properties over random inputs (proptest).
 
 use proptest::prelude::*;
+use schlick_rtl::datapath::Signal;
 use schlick_rtl::datapath::evaluate;
 use schlick_rtl::datapath::{Config, Datapath, MAX_BITS, MIN_BITS};
 use schlick_rtl::math::reference::{self, Form};
@@ -60,8 +61,8 @@ proptest! {
         // More coefficient never gives less output: a wrap-around would.
         let t = evaluate(dp, input.c, input.n, input.coef);
         let more = evaluate(dp, input.c, input.n, dp.coef.max_raw() as u64);
-        prop_assert!(t.out <= more.out);
-        prop_assert!(more.out <= dp.out.max_raw());
+        prop_assert!(t[Signal::Out] <= more[Signal::Out]);
+        prop_assert!(more[Signal::Out] <= dp.out.max_raw());
         // Every node's result fits its format before the hardware drops its top bits: the
         // range analysis holds and nothing wraps.
         let natural = schlick_rtl::datapath::model::Plan::compile_natural(&dp.graph);
@@ -82,8 +83,8 @@ proptest! {
         let hi = (input.c + step).min(1u64 << dp.config.bits);
         let a = evaluate(dp, input.c, input.n, input.coef);
         let b = evaluate(dp, hi, input.n, input.coef);
-        prop_assert!(a.out <= b.out, "out({}) = {} > out({hi}) = {}", input.c, a.out, b.out);
-        prop_assert!(a.f <= b.f);
+        prop_assert!(a[Signal::Out] <= b[Signal::Out], "out({}) = {} > out({hi}) = {}", input.c, a[Signal::Out], b[Signal::Out]);
+        prop_assert!(a[Signal::F] <= b[Signal::F]);
     }
 }
 

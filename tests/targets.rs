@@ -7,6 +7,7 @@ mod common;
 
 use common::dp;
 
+use schlick_rtl::datapath::Signal;
 use schlick_rtl::eda::synth::{self, Design, Flow, SynthOptions};
 use schlick_rtl::eda::target::Target;
 use schlick_rtl::math::reference::{self, Form};
@@ -206,7 +207,11 @@ fn pipelined_divide_is_the_naive_divide_and_faithful() {
             assert!(s.max_ulps <= 0.5 + 1e-9, "{form:?} n={n}: {s:?}");
             for c in 0..=(1u64 << 8) {
                 let i = contract::Input { c, n, coef };
-                assert_eq!(long(&d, i).out, naive(&d, i).out, "{form:?} {i:?}");
+                assert_eq!(
+                    long(&d, i)[Signal::Out],
+                    naive(&d, i)[Signal::Out],
+                    "{form:?} {i:?}"
+                );
             }
         }
     }
@@ -219,7 +224,11 @@ fn pipelined_divide_is_the_naive_divide_and_faithful() {
         inputs.extend(contract::random_inputs(&d, 20_000, 5));
         for i in inputs {
             let (a, b) = (long(&d, i), naive(&d, i));
-            assert_eq!((a.out, a.saturated), (b.out, b.saturated), "W={w} {i:?}");
+            assert_eq!(
+                (a[Signal::Out], a.saturated),
+                (b[Signal::Out], b.saturated),
+                "W={w} {i:?}"
+            );
         }
     }
 }
@@ -270,7 +279,7 @@ fn baseline_cosimulation_catches_a_wrong_output() {
     let d = dp(8, Form::Integral);
     let inputs = contract::random_inputs(&d, 500, 3);
     let eval = baselines::evaluator(&d, Baseline::PipelinedDivide);
-    let mut expected: Vec<u128> = inputs.iter().map(|&i| eval(&d, i).out).collect();
+    let mut expected: Vec<u128> = inputs.iter().map(|&i| eval(&d, i)[Signal::Out]).collect();
     expected[137] ^= 1;
     let dir = tempfile::tempdir().unwrap();
     let r = baseline_sim::run_with_outputs(

@@ -5,6 +5,7 @@
 mod common;
 
 use common::skip_without;
+use schlick_rtl::datapath::Signal;
 use schlick_rtl::datapath::output::{OutputFormat, Reciprocal};
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::datapath::{evaluate, model::Trace};
@@ -125,7 +126,7 @@ fn near_exact_input(dp: &Datapath, slack: f64) -> (Input, u64) {
         let coef = energy::unit_coefficient(dp, n).unit.raw;
         for c in 1..=(1u64 << dp.config.bits) {
             let input = Input { c, n, coef };
-            let out = evaluate(dp, c, n, coef).out as u64;
+            let out = evaluate(dp, c, n, coef)[Signal::Out] as u64;
             let x = contract::exact_output(dp, input);
             let err = dp.encoding.error_units(out as u128, x);
             if err == 0.0 || err >= slack {
@@ -158,7 +159,7 @@ fn check_fails_on_a_faithful_output_beyond_the_printed_bound() {
         let corrupted = |dp: &Datapath, input: Input| -> Trace {
             let mut t = evaluate(dp, input.c, input.n, input.coef);
             if input == bad {
-                t.out = code as u128;
+                t[Signal::Out] = code as u128;
             }
             t
         };
@@ -204,7 +205,7 @@ fn ieee_outputs_decode_as_the_standard_types() {
     let coef = 1u64 << dp.coef.frac_bits;
     for c in (0..=(1u64 << 12)).step_by(37) {
         for n in [1u64, 7, 300, 1023] {
-            let raw = evaluate(&dp, c, n, coef * 3).out;
+            let raw = evaluate(&dp, c, n, coef * 3)[Signal::Out];
             assert!(raw < 1 << 31, "sign bit clear");
             assert_eq!(
                 f64::from(f32::from_bits(raw as u32)),
@@ -214,9 +215,12 @@ fn ieee_outputs_decode_as_the_standard_types() {
     }
     // binary16 below its smallest normal 2^-14: subnormal codes, and zero only for c = 0.
     let dp = unit(12, Reciprocal::Digit, OutputFormat::Binary16).unwrap();
-    let small = evaluate(&dp, 3, 1023, 1u64 << dp.coef.frac_bits).out;
+    let small = evaluate(&dp, 3, 1023, 1u64 << dp.coef.frac_bits)[Signal::Out];
     assert!(small < 0x0400, "subnormal: {small:#x}");
-    assert_eq!(evaluate(&dp, 0, 5, 1u64 << dp.coef.frac_bits).out, 0);
+    assert_eq!(
+        evaluate(&dp, 0, 5, 1u64 << dp.coef.frac_bits)[Signal::Out],
+        0
+    );
 }
 
 #[test]
@@ -224,8 +228,8 @@ fn contract_fails_on_a_float_two_ulps_off() {
     let dp = unit(8, Reciprocal::Newton, OutputFormat::Float).unwrap();
     let corrupted = |dp: &Datapath, input: Input| -> Trace {
         let mut t = evaluate(dp, input.c, input.n, input.coef);
-        if input.c == 200 && t.out != 0 {
-            t.out += 2;
+        if input.c == 200 && t[Signal::Out] != 0 {
+            t[Signal::Out] += 2;
         }
         t
     };

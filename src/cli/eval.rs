@@ -136,10 +136,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         coef_kind,
         f_exact: reference::lobe(dp.config.form, c_value, n_value),
         out_exact: exact_output(&dp, input),
-        out_model: dp.encoding.decode(trace.out),
+        out_model: dp.encoding.decode(trace.out()),
         output: dp.config.output.name(),
         reciprocal: dp.config.reciprocal.name(),
-        out_hex: format!("{:x}", trace.out),
+        out_hex: format!("{:x}", trace.out()),
         error_ulps: error_ulps(&dp, input, &trace),
         saturated: trace.saturated,
         latency: dp.latency(),
@@ -164,7 +164,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         println!(
             "model F = {:.12} ({:#x}), error {:.4} ulp{}",
             report.out_model,
-            trace.out,
+            trace.out(),
             report.error_ulps,
             if report.saturated { ", saturated" } else { "" }
         );

@@ -86,6 +86,12 @@ impl Format {
     }
 }
 
+/// Most Newton–Raphson steps the reciprocal may take (the signals hold q_k and y_k up to it).
+pub const MAX_NEWTON_STEPS: u32 = 4;
+
+/// How many signals there are: eleven fixed ones and q_k, y_k for every Newton step.
+pub const SIGNAL_COUNT: usize = 11 + 2 * MAX_NEWTON_STEPS as usize;
+
 /// A named quantity of the datapath (a node of its graph carries it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -119,6 +125,46 @@ pub enum Signal {
 }
 
 impl Signal {
+    /// Every signal in datapath order (q_k and y_k for every possible Newton step): the one
+    /// list that [`SignalMap`] indexes.
+    pub fn all() -> impl Iterator<Item = Signal> {
+        let fixed_head = [
+            Signal::S,
+            Signal::U,
+            Signal::A,
+            Signal::B,
+            Signal::D,
+            Signal::E,
+            Signal::M,
+            Signal::Y0,
+        ];
+        let steps = (1..=MAX_NEWTON_STEPS as u8).flat_map(|k| [Signal::Q(k), Signal::Y(k)]);
+        fixed_head
+            .into_iter()
+            .chain(steps)
+            .chain([Signal::R, Signal::F, Signal::Out])
+    }
+
+    /// The signal's place in [`Signal::all`].
+    pub fn index(self) -> usize {
+        let steps = 2 * MAX_NEWTON_STEPS as usize;
+        match self {
+            Signal::S => 0,
+            Signal::U => 1,
+            Signal::A => 2,
+            Signal::B => 3,
+            Signal::D => 4,
+            Signal::E => 5,
+            Signal::M => 6,
+            Signal::Y0 => 7,
+            Signal::Q(k) => 8 + 2 * (k as usize - 1),
+            Signal::Y(k) => 9 + 2 * (k as usize - 1),
+            Signal::R => 8 + steps,
+            Signal::F => 9 + steps,
+            Signal::Out => 10 + steps,
+        }
+    }
+
     /// The name used in the model, the Verilog and the vectors.
     pub fn name(self) -> String {
         match self {
@@ -135,6 +181,50 @@ impl Signal {
             Signal::R => "r".into(),
             Signal::F => "f".into(),
             Signal::Out => "out".into(),
+        }
+    }
+}
+
+/// One value per signal, indexed by [`Signal`] (the model's trace, the formats).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SignalMap<T>([T; SIGNAL_COUNT]);
+
+impl<T: Copy + Default> Default for SignalMap<T> {
+    fn default() -> Self {
+        SignalMap([T::default(); SIGNAL_COUNT])
+    }
+}
+
+impl<T> std::ops::Index<Signal> for SignalMap<T> {
+    type Output = T;
+    fn index(&self, signal: Signal) -> &T {
+        &self.0[signal.index()]
+    }
+}
+
+impl<T> std::ops::IndexMut<Signal> for SignalMap<T> {
+    fn index_mut(&mut self, signal: Signal) -> &mut T {
+        &mut self.0[signal.index()]
+    }
+}
+
+impl<T> SignalMap<T> {
+    /// Every signal with its value, in datapath order.
+    pub fn iter(&self) -> impl Iterator<Item = (Signal, &T)> {
+        Signal::all().zip(self.0.iter())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_signal_has_its_own_place() {
+        let all: Vec<Signal> = Signal::all().collect();
+        assert_eq!(all.len(), SIGNAL_COUNT);
+        for (i, s) in all.iter().enumerate() {
+            assert_eq!(s.index(), i, "{s:?}");
         }
     }
 }

@@ -9,7 +9,7 @@
 
 use super::format::Scene;
 use super::geometry::{Frame, Sample};
-use crate::datapath::{Datapath, MAX_BITS};
+use crate::datapath::{Datapath, MAX_BITS, Signal};
 use crate::datapath::{evaluate, model::round_nearest};
 use crate::error::InputError;
 use crate::math::reference;
@@ -236,13 +236,13 @@ impl UnitSetup {
     pub fn model_out(&self, input: Input) -> u128 {
         let dp = &self.dp;
         if self.spec.normalize {
-            evaluate(dp, input.c, input.n, input.coef).out
+            evaluate(dp, input.c, input.n, input.coef).out()
         } else if dp.float.is_some() {
             // A float's normalization gives coef = 1.0 exactly the coefficient-free output.
-            evaluate(dp, input.c, input.n, 1u64 << dp.coef.frac_bits).out
+            evaluate(dp, input.c, input.n, 1u64 << dp.coef.frac_bits).out()
         } else {
             // No coefficient multiplier: f rounded straight into the output format.
-            let f = evaluate(dp, input.c, input.n, 0).f;
+            let f = evaluate(dp, input.c, input.n, 0)[Signal::F];
             round_nearest(f, dp.f.frac_bits, dp.out.frac_bits).min(dp.out.max_raw())
         }
     }

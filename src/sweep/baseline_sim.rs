@@ -178,6 +178,6 @@ pub fn run(
     dir: &Path,
 ) -> Result<BenchResult, String> {
     let eval = baselines::evaluator(dp, baseline);
-    let expected: Vec<u128> = inputs.iter().map(|&i| eval(dp, i).out).collect();
+    let expected: Vec<u128> = inputs.iter().map(|&i| eval(dp, i).out()).collect();
     run_with_outputs(dp, baseline, inputs, &expected, sim, dir)
 }

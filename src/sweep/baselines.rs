@@ -19,7 +19,7 @@
 //! expressions, derived here once and shared by the model and the template.
 
 use crate::datapath::model::Trace;
-use crate::datapath::{Datapath, int_bits_for};
+use crate::datapath::{Datapath, Signal, int_bits_for};
 use crate::eda::synth::Design;
 use crate::math::reference::{self, Form};
 use crate::verify::contract::Input;
@@ -232,11 +232,12 @@ pub fn evaluator(dp: &Datapath, baseline: Baseline) -> impl Fn(&Datapath, Input)
         } else {
             divide_output(dp, &shape, input)
         };
-        Trace {
-            out,
+        let mut trace = Trace {
             saturated,
             ..Trace::default()
-        }
+        };
+        trace[Signal::Out] = out;
+        trace
     }
 }
 

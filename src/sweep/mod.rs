@@ -471,7 +471,7 @@ fn peak_rel(
         coef,
     };
     let exact = contract::exact_output(dp, input);
-    let model = decode(eval(dp, input).out);
+    let model = decode(eval(dp, input).out());
     if exact > 0.0 {
         (model - exact).abs() / exact
     } else {
@@ -490,7 +490,7 @@ fn evals_per_second(
     let mut count = 0u64;
     while count < 1 << 21 || start.elapsed() < Duration::from_millis(200) {
         for &input in inputs {
-            acc ^= std::hint::black_box(eval(dp, std::hint::black_box(input))).out;
+            acc ^= std::hint::black_box(eval(dp, std::hint::black_box(input))).out();
         }
         count += inputs.len() as u64;
     }

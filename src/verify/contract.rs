@@ -33,7 +33,8 @@ pub fn exact_output(dp: &Datapath, input: Input) -> f64 {
 /// 2^−W in fixed point, ulps of the exact value's binade for a float
 /// ([`crate::datapath::output::Encoding::unit`]).
 pub fn error_ulps(dp: &Datapath, input: Input, trace: &Trace) -> f64 {
-    dp.encoding.error_units(trace.out, exact_output(dp, input))
+    dp.encoding
+        .error_units(trace.out(), exact_output(dp, input))
 }
 
 /// The worst input found.
@@ -80,7 +81,7 @@ impl ErrorStats {
             dp,
             input,
             exact_output(dp, input),
-            trace.out,
+            trace.out(),
             trace.saturated,
         );
     }
@@ -212,7 +213,7 @@ pub trait Evaluator: Sync {
     ) {
         for c in lo..hi {
             let t = self.trace(dp, Input { c, n, coef });
-            each(c, t.out, t.saturated);
+            each(c, t.out(), t.saturated);
         }
     }
 }
@@ -553,7 +554,7 @@ pub fn check_random(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::datapath::Config;
+    use crate::datapath::{Config, Signal};
     use crate::math::reference::Form;
 
     fn dp(w: u32, form: Form) -> Datapath {
@@ -577,7 +578,7 @@ mod tests {
         let corrupt = |dp: &Datapath, input: Input| {
             let mut t = model_eval(dp, input);
             if input.c == 700 {
-                t.out += 2;
+                t[Signal::Out] += 2;
             }
             t
         };

@@ -14,39 +14,17 @@ pub use plan::Plan;
 pub use run::{BATCH, profile};
 pub use word::{Word, op};
 
-use crate::datapath::format::Signal;
+use crate::datapath::format::{Signal, SignalMap};
 use crate::datapath::graph::{Graph, NodeId, Op, Port};
 use run::Columns;
 
-/// The named signals of one evaluation, as raw codes in the formats the datapath gives.
+/// The named signals of one evaluation, as raw codes in the formats the datapath gives
+/// (indexed by [`Signal`]; e is the exponent floor(log2 d)), and whether the output was
+/// clamped at its largest code.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Trace {
-    /// s = c².
-    pub s: u128,
-    /// u = 1 − s.
-    pub u: u128,
-    /// a = n·u, rounded.
-    pub a: u128,
-    /// b = a + c + c/4.
-    pub b: u128,
-    /// The denominator d.
-    pub d: u128,
-    /// e = floor(log2 d).
-    pub e: u32,
-    /// m = d·2^−e, truncated.
-    pub m: u128,
-    /// Table entry.
-    pub y0: u128,
-    /// Newton products q1.. (index k−1).
-    pub q: [u128; 4],
-    /// Newton estimates y1.. (index k−1).
-    pub y: [u128; 4],
-    /// r = y·2^−e.
-    pub r: u128,
-    /// f = s·r, rounded.
-    pub f: u128,
-    /// The output, rounded and saturated.
-    pub out: u128,
+    /// Every signal's raw value (0 for one the design does not have).
+    pub signals: SignalMap<u128>,
     /// Whether the output was clamped at its maximum.
     pub saturated: bool,
 }
@@ -54,39 +32,25 @@ pub struct Trace {
 impl Trace {
     /// The raw value of any signal.
     pub fn get(&self, signal: Signal) -> u128 {
-        match signal {
-            Signal::S => self.s,
-            Signal::U => self.u,
-            Signal::A => self.a,
-            Signal::B => self.b,
-            Signal::D => self.d,
-            Signal::E => self.e as u128,
-            Signal::M => self.m,
-            Signal::Y0 => self.y0,
-            Signal::Q(k) => self.q[k as usize - 1],
-            Signal::Y(k) => self.y[k as usize - 1],
-            Signal::R => self.r,
-            Signal::F => self.f,
-            Signal::Out => self.out,
-        }
+        self.signals[signal]
     }
 
-    fn set(&mut self, signal: Signal, value: u128) {
-        match signal {
-            Signal::S => self.s = value,
-            Signal::U => self.u = value,
-            Signal::A => self.a = value,
-            Signal::B => self.b = value,
-            Signal::D => self.d = value,
-            Signal::E => self.e = value as u32,
-            Signal::M => self.m = value,
-            Signal::Y0 => self.y0 = value,
-            Signal::Q(k) => self.q[k as usize - 1] = value,
-            Signal::Y(k) => self.y[k as usize - 1] = value,
-            Signal::R => self.r = value,
-            Signal::F => self.f = value,
-            Signal::Out => self.out = value,
-        }
+    /// The output code.
+    pub fn out(&self) -> u128 {
+        self.signals[Signal::Out]
+    }
+}
+
+impl std::ops::Index<Signal> for Trace {
+    type Output = u128;
+    fn index(&self, signal: Signal) -> &u128 {
+        &self.signals[signal]
+    }
+}
+
+impl std::ops::IndexMut<Signal> for Trace {
+    fn index_mut(&mut self, signal: Signal) -> &mut u128 {
+        &mut self.signals[signal]
     }
 }
 
@@ -316,10 +280,10 @@ impl Plan {
     fn trace_with(&self, value: impl Fn(usize) -> u128) -> Trace {
         let mut trace = Trace::default();
         for &(signal, slot) in &self.tags {
-            trace.set(signal, value(slot));
+            trace[signal] = value(slot);
         }
         if let Some((lz, max)) = self.exponent {
-            trace.e = max - value(lz) as u32;
+            trace[Signal::E] = u128::from(max) - value(lz);
         }
         trace.saturated = self.saturate.is_some_and(|(x, max)| value(x) > max);
         trace
@@ -384,7 +348,7 @@ mod tests {
             let batch = dp.fast.outputs(&inputs);
             for (&(c, n, k), &out) in inputs.iter().zip(&batch) {
                 let t = evaluate(&dp, c, n, k);
-                assert_eq!(t.out, out, "W={bits} c={c} n={n}");
+                assert_eq!(t.out(), out, "W={bits} c={c} n={n}");
                 // The tiled graph (the RTL's) gives the same named signals.
                 let tiled = evaluate_plan(&dp.plan, c, n, k);
                 assert_eq!(tiled, t, "W={bits} c={c} n={n}");
@@ -406,9 +370,9 @@ mod tests {
         let coef_one = 1u64 << dp.coef.frac_bits;
         let t = evaluate(&dp, one, 7, coef_one);
         // u = 0, a = 0, b = 1.25, d = 1.5625, f = 0.64.
-        assert_eq!(t.u, 0);
-        assert_eq!(t.a, 0);
-        assert_eq!(dp.d.value(t.d), 1.5625);
-        assert!((dp.out.value(t.out) - 0.64).abs() <= dp.out.value(1));
+        assert_eq!(t[Signal::U], 0);
+        assert_eq!(t[Signal::A], 0);
+        assert_eq!(dp.d.value(t[Signal::D]), 1.5625);
+        assert!((dp.out.value(t.out()) - 0.64).abs() <= dp.out.value(1));
     }
 }

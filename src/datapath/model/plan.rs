@@ -403,11 +403,14 @@ fn specialize(step: &mut Step, held: &[u32]) {
             step.args.swap(0, 1);
             step.kind = Kind::MulNarrow;
         }
+        // Half's low 32 bits must be zero (k ≥ 33 when rounding), the shift k − 32 below 64,
+        // and p + half below 2^96 (p < 2^95, half ≤ 2^94).
         Kind::MulShr { pm, k, half }
-            if k >= 32
+            if (if half == 0 { k >= 32 } else { k >= 33 })
+                && k < 96
                 && held[a] <= 63
                 && held[b] <= 63
-                && held[a] + held[b] <= 96
+                && held[a] + held[b] <= 95
                 && pm == mask(held[a] + held[b]) =>
         {
             step.kind = Kind::MulShrSplit {

@@ -241,9 +241,9 @@ pub mod op {
         (a * b0).wrapping_add((a * b1) << 32) & m
     }
 
-    /// [`mul_shr`] for operands below 2^63 whose full product is below 2^96 and a shift k of
-    /// at least 32 (so half's low 32 bits are zero): the product's 32-bit limbs summed at
-    /// 2^32, all in 64-bit words. p >> 32 = (a0·b0 >> 32) + a0·b1 + a1·b0 + a1·b1·2^32
+    /// [`mul_shr`] for operands below 2^63 with p + half below 2^96, 32 ≤ k < 96 and half's
+    /// low 32 bits zero (k ≥ 33 when rounding): the product's 32-bit limbs summed at 2^32,
+    /// all in 64-bit words (the plan checks these conditions before it picks this form). p >> 32 = (a0·b0 >> 32) + a0·b1 + a1·b0 + a1·b1·2^32
     /// exactly, since the other terms are multiples of 2^32.
     #[inline(always)]
     pub fn mul_shr_split(a: u64, b: u64, k: u32, half_hi: u64, m: u64) -> u64 {
