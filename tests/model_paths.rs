@@ -250,7 +250,7 @@ fn fast_tiled_and_natural_plans_agree_on_every_configuration() {
         for plan in [&dp.fast, &dp.plan, &natural] {
             let batch = plan.outputs(&xs);
             for (i, (t, out)) in single.iter().zip(&batch).enumerate() {
-                assert_eq!(t.out, *out, "{name}: batch ≠ single at {:?}", xs[i]);
+                assert_eq!(t.out(), *out, "{name}: batch ≠ single at {:?}", xs[i]);
             }
             let mut k = 0;
             plan.batches_of(&xs, |first, b| {
