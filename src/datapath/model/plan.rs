@@ -79,6 +79,25 @@ pub(super) struct Step {
     pub dst: usize,
     /// Whether the step runs in u128.
     pub wide: bool,
+    /// A one-operand step fused onto this one's result before it is stored (u64 steps).
+    pub post: Post,
+}
+
+/// A one-operand operation applied to a u64 step's result in the same loop, when nothing
+/// else reads the intermediate value: one pass over the batch instead of two.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) enum Post {
+    /// Store the result as it is.
+    #[default]
+    None,
+    /// floor(v / 2^k), held in the mask.
+    Shr(u32, u64),
+    /// (v + half) / 2^k, held in the mask.
+    RoundNearest(u32, u64, u64),
+    /// v ^ x, held in the mask.
+    Xor(u64, u64),
+    /// min(v, max).
+    Saturate(u64),
 }
 
 impl Step {
@@ -274,6 +293,7 @@ impl Plan {
                 mask: m,
                 dst: id,
                 wide,
+                post: Post::None,
             });
             if let Some(signal) = node.signal {
                 plan.tags.push((signal, id));
@@ -330,6 +350,9 @@ impl Plan {
             }
         }
         steps.retain(|s| needed[s.dst]);
+        if fast {
+            fuse_posts(&mut steps, &needed, &plan, &kept);
+        }
         // Columns in node order, so a step's operands always sit in earlier columns.
         let mut computed = vec![false; nodes.len()];
         for &(slot, _) in &plan.inputs {
@@ -367,11 +390,16 @@ impl Plan {
             .iter()
             .map(|s| {
                 format!(
-                    "{:>3} {:?} {:?} {}\n",
+                    "{:>3} {:?} {:?} {}{}\n",
                     s.dst,
                     s.kind,
                     s.operands(),
-                    if s.wide { "u128" } else { "u64" }
+                    if s.wide { "u128" } else { "u64" },
+                    if s.post == Post::None {
+                        String::new()
+                    } else {
+                        format!(" then {:?}", s.post)
+                    }
                 )
             })
             .collect()
@@ -386,6 +414,58 @@ impl Plan {
     pub fn slots(&self) -> usize {
         self.lanes.len()
     }
+}
+
+/// Fuses a one-operand u64 step onto the u64 step that makes its operand when nothing else
+/// reads that operand (it is not a signal, the output, the saturation's input or the
+/// exponent's count): the fused step writes the second node, the first is not stored.
+fn fuse_posts(steps: &mut Vec<Step>, needed: &[bool], plan: &Plan, kept: &dyn Fn(usize) -> bool) {
+    let mut readers = vec![0usize; needed.len()];
+    for step in steps.iter() {
+        for &a in step.operands() {
+            readers[a] += 1;
+        }
+    }
+    let pinned = |slot: usize| {
+        kept(slot)
+            || plan.tags.iter().any(|&(_, t)| t == slot)
+            || plan.output == slot
+            || plan.saturate.is_some_and(|(x, _)| x == slot)
+            || plan.exponent.is_some_and(|(lz, _)| lz == slot)
+    };
+    let mut producer: Vec<Option<usize>> = vec![None; needed.len()];
+    let mut removed = vec![false; steps.len()];
+    for i in 0..steps.len() {
+        let (arg, wide, mask) = (steps[i].args[0], steps[i].wide, steps[i].mask as u64);
+        let post = match steps[i].kind {
+            _ if wide || steps[i].arity != 1 => Post::None,
+            Kind::Shr(k) => Post::Shr(k, mask),
+            Kind::RoundNearest(k) => Post::RoundNearest(k, 1u64 << (k - 1), mask),
+            Kind::Xor(v) => Post::Xor(v as u64, mask),
+            Kind::Saturate(max) => Post::Saturate(max as u64),
+            _ => Post::None,
+        };
+        if post != Post::None
+            && readers[arg] == 1
+            && !pinned(arg)
+            && let Some(p) = producer[arg]
+            && !steps[p].wide
+            && steps[p].post == Post::None
+            && !matches!(steps[p].kind, Kind::Const(_))
+        {
+            steps[p].post = post;
+            steps[p].dst = steps[i].dst;
+            producer[steps[i].dst] = Some(p);
+            removed[i] = true;
+            continue;
+        }
+        producer[steps[i].dst] = Some(i);
+    }
+    let mut k = 0;
+    steps.retain(|_| {
+        k += 1;
+        !removed[k - 1]
+    });
 }
 
 /// Picks the fastest form of a u64 step that computes the same bits: products by their
@@ -433,6 +513,7 @@ fn specialize(step: &mut Step, held: &[u32]) {
 
 /// One step applied to u64 or u128 columns: `out[i]` from `a[i]`, `b[i]`, `c[i]`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(super) fn kernel<T: super::word::Word>(
     kind: &Kind,
     mask: u128,
@@ -441,6 +522,7 @@ pub(super) fn kernel<T: super::word::Word>(
     a: &[T],
     b: &[T],
     c: &[T],
+    post: impl Fn(T) -> T,
 ) {
     let m = T::from_u128(mask);
     let len = out.len();
@@ -448,14 +530,14 @@ pub(super) fn kernel<T: super::word::Word>(
     macro_rules! map1 {
         (|$x:ident| $e:expr) => {
             for (o, &$x) in out.iter_mut().zip(a) {
-                *o = $e;
+                *o = post($e);
             }
         };
     }
     macro_rules! map2 {
         (|$x:ident, $y:ident| $e:expr) => {
             for ((o, &$x), &$y) in out.iter_mut().zip(a).zip(b) {
-                *o = $e;
+                *o = post($e);
             }
         };
     }
@@ -487,7 +569,7 @@ pub(super) fn kernel<T: super::word::Word>(
         Kind::NonZero => map1!(|x| op::non_zero(x)),
         Kind::Select => {
             for (((o, &s), &y), &n) in out.iter_mut().zip(a).zip(b).zip(c) {
-                *o = op::select(s, y, n, m);
+                *o = post(op::select(s, y, n, m));
             }
         }
         Kind::Concat(k) => map2!(|h, l| op::concat(h, l, k, m)),

@@ -2,7 +2,7 @@
 //! loop over the batch in the word it was compiled for, so its dispatch is paid once per
 //! batch and the loop vectorizes (with AVX2 where the processor has it).
 
-use super::plan::{Kind, Lane, Plan, kernel};
+use super::plan::{Kind, Lane, Plan, Post, Step, kernel};
 use super::word::op;
 use crate::datapath::graph::Port;
 
@@ -118,6 +118,39 @@ unsafe fn execute_avx2(plan: &Plan, cols: &mut Columns, len: usize) {
     execute_steps(plan, cols, len);
 }
 
+/// One u64 step over the batch, `post` applied to each result before it is stored.
+#[inline(always)]
+fn narrow_step(
+    plan: &Plan,
+    step: &Step,
+    out: &mut [u64],
+    a: &[u64],
+    b: &[u64],
+    c: &[u64],
+    post: impl Fn(u64) -> u64,
+) {
+    let m = step.mask as u64;
+    macro_rules! map2 {
+        (|$x:ident, $y:ident| $e:expr) => {
+            for ((o, &$x), &$y) in out.iter_mut().zip(a).zip(b) {
+                *o = post($e);
+            }
+        };
+    }
+    match step.kind {
+        Kind::MulShr { pm, k, half } => map2!(|x, y| op::mul_shr(x, y, pm, k, half, m)),
+        Kind::MulShrSplit { k, half_hi } => map2!(|x, y| op::mul_shr_split(x, y, k, half_hi, m)),
+        Kind::Mul32 => map2!(|x, y| op::mul32(x, y, m)),
+        Kind::MulNarrow => map2!(|x, y| op::mul_narrow(x, y, m)),
+        Kind::LeadingZerosSmall(frac, int_bits) => {
+            for (o, &x) in out.iter_mut().zip(a) {
+                *o = post(op::leading_zeros_small(x, frac, int_bits));
+            }
+        }
+        _ => kernel::<u64>(&step.kind, step.mask, &plan.tables, out, a, b, c, post),
+    }
+}
+
 /// Seconds each step takes over `reps` batches of [`BATCH`] inputs from c = 0 (a tuning aid).
 #[doc(hidden)]
 pub fn profile(plan: &Plan, reps: usize) -> Vec<f64> {
@@ -165,37 +198,17 @@ fn execute_steps(plan: &Plan, cols: &mut Columns, len: usize) {
                 Lane::Narrow(i) => &before[i * s..i * s + len],
                 _ => unreachable!("a u64 step reads u64 columns"),
             };
-            let m = step.mask as u64;
-            if let Kind::MulShr { pm, k, half } = step.kind {
-                for ((o, &x), &y) in out.iter_mut().zip(col(0)).zip(col(1)) {
-                    *o = op::mul_shr(x, y, pm, k, half, m);
+            let (a, b, c) = (col(0), col(1), col(2));
+            match step.post {
+                Post::None => narrow_step(plan, step, out, a, b, c, |v| v),
+                Post::Shr(k, m) => narrow_step(plan, step, out, a, b, c, |v| op::shr(v, k, m)),
+                Post::RoundNearest(k, half, m) => narrow_step(plan, step, out, a, b, c, |v| {
+                    op::round_nearest(v, k, half, m)
+                }),
+                Post::Xor(x, m) => narrow_step(plan, step, out, a, b, c, |v| op::xor(v, x, m)),
+                Post::Saturate(max) => {
+                    narrow_step(plan, step, out, a, b, c, |v| op::saturate(v, max))
                 }
-            } else if let Kind::MulShrSplit { k, half_hi } = step.kind {
-                for ((o, &x), &y) in out.iter_mut().zip(col(0)).zip(col(1)) {
-                    *o = op::mul_shr_split(x, y, k, half_hi, m);
-                }
-            } else if let Kind::Mul32 = step.kind {
-                for ((o, &x), &y) in out.iter_mut().zip(col(0)).zip(col(1)) {
-                    *o = op::mul32(x, y, m);
-                }
-            } else if let Kind::MulNarrow = step.kind {
-                for ((o, &x), &y) in out.iter_mut().zip(col(0)).zip(col(1)) {
-                    *o = op::mul_narrow(x, y, m);
-                }
-            } else if let Kind::LeadingZerosSmall(frac, int_bits) = step.kind {
-                for (o, &x) in out.iter_mut().zip(col(0)) {
-                    *o = op::leading_zeros_small(x, frac, int_bits);
-                }
-            } else {
-                kernel::<u64>(
-                    &step.kind,
-                    step.mask,
-                    &plan.tables,
-                    out,
-                    col(0),
-                    col(1),
-                    col(2),
-                );
             }
             continue;
         }
@@ -227,6 +240,7 @@ fn execute_steps(plan: &Plan, cols: &mut Columns, len: usize) {
                     col(0),
                     col(1),
                     col(2),
+                    |v| v,
                 );
             }
             Lane::Narrow(j) => {
@@ -243,6 +257,7 @@ fn execute_steps(plan: &Plan, cols: &mut Columns, len: usize) {
                     col(0),
                     col(1),
                     col(2),
+                    |v| v,
                 );
                 for (n, &v) in narrow[j * s..j * s + len].iter_mut().zip(out.iter()) {
                     *n = v as u64;
