@@ -584,11 +584,114 @@ impl Spec {
         config.validate()?;
         let ov = &config.overrides;
         let w = config.bits;
+        let ranges = Ranges::analyze(config);
+        let c = Format::new(1, w);
+        let n = Format::new(int_bits_for(config.n_max as f64), config.n_frac);
+        let coef = coef_format(config, ranges.coef_exact_max);
+        let out = Format::new(
+            ov.out_int.unwrap_or_else(|| int_bits_for(ranges.out_max)),
+            w,
+        );
+        let targets = Targets::new(config, &ranges);
+        let recip = ReciprocalChoice::new(config, &targets)?;
+        let fm = Formats::new(config, &ranges, n, &targets, &recip.method);
+
+        // The float output's layout and widths.
+        let float = if config.output.is_float() {
+            Some(float_path(
+                config,
+                targets.p,
+                (-targets.rel_log2) as u32 - targets.p,
+                coef,
+                ranges.out_max,
+                reference::lobe(config.form, (-(w as f64)).exp2(), config.n_max as f64),
+            )?)
+        } else {
+            None
+        };
+        // A float's raw word is the output port: `out` holds its width (as an integer code).
+        let (out, encoding) = match float {
+            Some(path) => (
+                Format::new(path.layout.width(), 0),
+                Encoding::Float(path.layout),
+            ),
+            None => (out, Encoding::Fixed(out)),
+        };
+        check_products(n, coef, &fm)?;
+        let budget = error_budget(w, &ranges, &targets, &recip, float);
+        let Method {
+            table_bits,
+            newton_steps,
+            digit_bits,
+            ..
+        } = recip.method;
+        Ok(Spec {
+            config: config.clone(),
+            c,
+            n,
+            coef,
+            s: fm.s,
+            u: fm.u,
+            a: fm.a,
+            b: fm.b,
+            d: fm.d,
+            e_bits: fm.e_bits,
+            max_exponent: fm.max_exponent,
+            m: fm.m,
+            y0: fm.y0,
+            q: fm.q,
+            y: fm.y,
+            r: fm.r,
+            f: fm.f,
+            out,
+            encoding,
+            float,
+            digit_bits,
+            table_bits,
+            table: recip.table,
+            newton_steps,
+            newton_offset_bits: recip.newton_offset_bits,
+            ranges,
+            budget,
+        })
+    }
+
+    /// The format of any signal.
+    pub fn format(&self, signal: Signal) -> Format {
+        match signal {
+            Signal::S => self.s,
+            Signal::U => self.u,
+            Signal::A => self.a,
+            Signal::B => self.b,
+            Signal::D => self.d,
+            Signal::E => Format::new(self.e_bits, 0),
+            Signal::M => self.m,
+            Signal::Y0 => self.y0,
+            Signal::Q(_) => self.q,
+            Signal::Y(_) => self.y,
+            Signal::R => self.r,
+            Signal::F => self.f,
+            Signal::Out => self.out,
+        }
+    }
+
+    /// The last Newton estimate (or the table entry when there are no steps).
+    pub fn final_estimate(&self) -> Signal {
+        if self.newton_steps == 0 {
+            Signal::Y0
+        } else {
+            Signal::Y(self.newton_steps as u8)
+        }
+    }
+}
+
+impl Ranges {
+    /// The range analysis: exact bounds over all legal inputs of `config`, and the largest
+    /// coefficient and output its coefficient format allows.
+    fn analyze(config: &Config) -> Ranges {
         let form = config.form;
         let n_min = config.n_min as f64;
         let n_max = config.n_max as f64;
-
-        // ---- range analysis ---------------------------------------------------------------
         // d(c) is concave in c and increasing in n: its minimum sits at c ∈ {0, 1}, n = n_min;
         // its maximum at n = n_max, c* = 0.625/n (the vertex), clipped to [0, 1].
         let d_min =
@@ -601,21 +704,56 @@ impl Spec {
         // coef(n) rises with n.
         let coef_exact_max =
             reference::coef_exact(form, n_max).max(reference::coef_exact(form, n_min));
-
-        let c = Format::new(1, w);
-        let n = Format::new(int_bits_for(n_max), config.n_frac);
-        let coef_int = ov
-            .coef_int
-            .unwrap_or_else(|| int_bits_for(coef_exact_max * COEF_HEADROOM));
-        let coef = Format::new(coef_int, ov.coef_frac.unwrap_or(w + 2));
+        let coef = coef_format(config, coef_exact_max);
         let coef_max = coef.value(coef.max_raw());
-        let out_max = coef_max * f_max;
-        let out = Format::new(ov.out_int.unwrap_or_else(|| int_bits_for(out_max)), w);
+        Ranges {
+            d_min,
+            d_max,
+            b_max,
+            f_max,
+            coef_exact_max,
+            coef_max,
+            out_max: coef_max * f_max,
+        }
+    }
+}
 
-        // ---- error budget ----------------------------------------------------------------
-        // Fixed point: each approximation held to 1/8 ulp of 2^−W. A float output of p
-        // fraction bits: each held to 2^−(p+5) relative (docs/math.md §8), so with the final
-        // rounding the output is one of the two floats bracketing the exact value.
+/// The coefficient's input format: enough integer bits for the exact coefficient with
+/// headroom, W + 2 fraction bits (either overridable).
+fn coef_format(config: &Config, coef_exact_max: f64) -> Format {
+    let ov = &config.overrides;
+    let coef_int = ov
+        .coef_int
+        .unwrap_or_else(|| int_bits_for(coef_exact_max * COEF_HEADROOM));
+    Format::new(coef_int, ov.coef_frac.unwrap_or(config.bits + 2))
+}
+
+/// What the error budget asks of each approximation. Fixed point: each held to 1/8 ulp of
+/// 2^−W. A float output of p fraction bits: each held to 2^−(p+5) relative (docs/math.md §8),
+/// so with the final rounding the output is one of the two floats bracketing the exact value.
+struct Targets {
+    /// Fraction bits of the output (W for fixed point).
+    p: u32,
+    /// d = κ·b: 1.25 (integral) or 1 (printed, whose n/4 is exact).
+    kappa: f64,
+    /// log2 of the relative target of each term of a float output.
+    rel_log2: i64,
+    /// Fraction bits G of a = n·u.
+    scale_frac: u32,
+    /// Fraction bits of f = s·r.
+    product_frac: u32,
+    /// The reciprocal's relative error target.
+    recip_target: f64,
+    /// The Newton iterates' working fraction bits before the search adds one.
+    newton_frac_base: u32,
+}
+
+impl Targets {
+    /// The targets for `config` over `ranges`.
+    fn new(config: &Config, ranges: &Ranges) -> Targets {
+        let ov = &config.overrides;
+        let w = config.bits;
+        let (d_min, coef_max, out_max) = (ranges.d_min, ranges.coef_max, ranges.out_max);
         let float_out = config.output.is_float();
         let p = match config.output {
             OutputFormat::Fixed | OutputFormat::Float => w,
@@ -623,9 +761,9 @@ impl Spec {
             OutputFormat::Binary32 => 23,
         };
         let eighth_ulp_log2 = -(w as i64) - 3;
-        // d = κ·b with κ = 1.25 (integral) or 1 (printed, whose n/4 is exact): an error δa in a
-        // moves the output by at most coef·s·κ·δa/d² ≤ coef_max·κ·δa/d_min², and d by κ·δa.
-        let kappa = match form {
+        // An error δa in a moves the output by at most coef·s·κ·δa/d² ≤ coef_max·κ·δa/d_min²,
+        // and d by κ·δa.
+        let kappa = match config.form {
             Form::Integral => 1.25,
             Form::Printed => 1.0,
         };
@@ -652,7 +790,45 @@ impl Spec {
             (eighth_ulp_log2 as f64).exp2() / out_max
         };
         let newton_frac_base = ((-recip_target.log2()).ceil() as u32) + 3;
-        let method = choose_method(config.reciprocal, ov, newton_frac_base, recip_target, w, p)?;
+        Targets {
+            p,
+            kappa,
+            rel_log2,
+            scale_frac,
+            product_frac,
+            recip_target,
+            newton_frac_base,
+        }
+    }
+}
+
+/// The reciprocal as chosen for the configuration: its parameters, its table, its error
+/// bounds and the Newton steps' narrow offsets.
+struct ReciprocalChoice {
+    /// Table, Newton and digit parameters.
+    method: Method,
+    /// The seed table's entries (empty without a table).
+    table: Vec<u64>,
+    /// The table's worst relative error (0 without a table).
+    table_error: f64,
+    /// Bound on the reciprocal's relative error.
+    recip_error: f64,
+    /// Per Newton step, the narrow offset's width ([`Spec::newton_offset_bits`]).
+    newton_offset_bits: Vec<Option<u32>>,
+}
+
+impl ReciprocalChoice {
+    /// Chooses the method's widths to meet the target, refusing overrides that cannot be
+    /// built (m no wider than the index, entries that round up to 1 or overflow u64).
+    fn new(config: &Config, targets: &Targets) -> Result<ReciprocalChoice, InputError> {
+        let method = choose_method(
+            config.reciprocal,
+            &config.overrides,
+            targets.newton_frac_base,
+            targets.recip_target,
+            config.bits,
+            targets.p,
+        )?;
         let Method {
             table_bits,
             entry_frac,
@@ -698,119 +874,73 @@ impl Spec {
             (err, reciprocal_bound(err, newton_steps, newton_frac))
         };
         let newton_offset_bits = newton_offsets(table_error, newton_steps, newton_frac);
+        Ok(ReciprocalChoice {
+            method,
+            table,
+            table_error,
+            recip_error,
+            newton_offset_bits,
+        })
+    }
+}
 
-        // ---- formats --------------------------------------------------------------------
+/// The internal signals' formats (the fields of [`Spec`] from s to f).
+struct Formats {
+    s: Format,
+    u: Format,
+    a: Format,
+    b: Format,
+    d: Format,
+    e_bits: u32,
+    max_exponent: u32,
+    m: Format,
+    y0: Format,
+    q: Format,
+    y: Format,
+    r: Format,
+    f: Format,
+}
+
+impl Formats {
+    /// The width rule: each signal just wide enough for its range and its error target.
+    fn new(
+        config: &Config,
+        ranges: &Ranges,
+        n: Format,
+        targets: &Targets,
+        method: &Method,
+    ) -> Formats {
+        let w = config.bits;
+        let scale_frac = targets.scale_frac;
         let two_w = 2 * w;
         let s = Format::new(1, two_w);
         let u = Format::new(1, two_w);
         let scale_ulp = (-(scale_frac as f64)).exp2();
         let a = Format::new(n.int_bits, scale_frac);
         let b_frac = scale_frac.max(w + 2);
-        let b = Format::new(int_bits_for(b_max + scale_ulp), b_frac);
-        let d_frac = match form {
+        let b = Format::new(int_bits_for(ranges.b_max + scale_ulp), b_frac);
+        let d_frac = match config.form {
             Form::Integral => b_frac + 2,
             Form::Printed => b_frac.max(config.n_frac + 2),
         };
-        let d = Format::new(int_bits_for(d_max + 2.0 * scale_ulp), d_frac);
+        let d = Format::new(int_bits_for(ranges.d_max + 2.0 * scale_ulp), d_frac);
         let max_exponent = d.int_bits - 1;
         let e_bits = int_bits_for(max_exponent as f64).max(1);
-        let m = Format::new(1, newton_frac);
+        let m = Format::new(1, method.newton_frac);
         // The reciprocal's estimate: a table entry below 1, or a quotient that is 1 at m = 1.
-        let y0 = if digit_bits > 0 {
-            Format::new(1, digit_bits)
+        let y0 = if method.digit_bits > 0 {
+            Format::new(1, method.digit_bits)
         } else {
-            Format::new(0, entry_frac)
+            Format::new(0, method.entry_frac)
         };
-        let q = Format::new(1, newton_frac);
+        let q = Format::new(1, method.newton_frac);
         // y can round up to exactly 1 when m is a power of two: one integer bit.
-        let y = Format::new(1, newton_frac);
-        let final_estimate = if newton_steps == 0 { y0 } else { y };
+        let y = Format::new(1, method.newton_frac);
+        let final_estimate = if method.newton_steps == 0 { y0 } else { y };
         // r = y·2^−e < 1 because d ≥ 1.25 keeps r ≤ 0.8; the shift is exact.
         let r = Format::new(0, final_estimate.frac_bits + max_exponent);
-        let f = Format::new(0, product_frac);
-
-        // The float output's layout and widths.
-        let float = if float_out {
-            Some(float_path(
-                config,
-                p,
-                (-rel_log2) as u32 - p,
-                coef,
-                out_max,
-                reference::lobe(form, (-(w as f64)).exp2(), n_max),
-            )?)
-        } else {
-            None
-        };
-        // A float's raw word is the output port: `out` holds its width (as an integer code).
-        let (out, encoding) = match float {
-            Some(path) => (
-                Format::new(path.layout.width(), 0),
-                Encoding::Float(path.layout),
-            ),
-            None => (out, Encoding::Fixed(out)),
-        };
-
-        // Every intermediate product must fit the model's 128-bit words.
-        let products = [
-            ("n·u", n.width() + u.width()),
-            ("s·r", s.width() + r.width()),
-            ("coef·f", coef.width() + f.width()),
-            ("m·y", m.width() + y.width().max(y0.width())),
-            ("y·(2−q)", y.width().max(y0.width()) + q.width()),
-        ];
-        for (what, width) in products {
-            if width > 127 {
-                return Err(InputError::new(
-                    "--override",
-                    format!("{what} needs {width} bits"),
-                    "products of at most 127 bits",
-                ));
-            }
-        }
-
-        let budget = if let Some(path) = float {
-            // In units of 2^−p relative to the exact value: δa, the reciprocal, truncating
-            // s (≥ 1) and t (≥ 1/2) at work_frac bits, the fraction kept below the output's,
-            // then the final rounding.
-            let unit = (-(p as f64)).exp2();
-            let work = (-(path.work_frac as f64)).exp2();
-            let scale = kappa * 0.5 * scale_ulp / d_min / unit;
-            let product = (work + 2.0 * work) / unit + (-(path.guard as f64)).exp2();
-            ErrorBudget {
-                scale_ulps: scale,
-                reciprocal_ulps: recip_error / unit,
-                product_ulps: product,
-                output_ulps: 0.5,
-                reciprocal_rel_error: recip_error,
-                table_rel_error: table_error,
-                total_ulps: 0.0,
-            }
-        } else {
-            let out_ulp = (-(w as f64)).exp2();
-            ErrorBudget {
-                scale_ulps: coef_max * kappa * 0.5 * scale_ulp / (d_min * d_min) / out_ulp,
-                reciprocal_ulps: out_max * recip_error / out_ulp,
-                product_ulps: coef_max * 0.5 * (-(product_frac as f64)).exp2() / out_ulp,
-                output_ulps: 0.5,
-                reciprocal_rel_error: recip_error,
-                table_rel_error: table_error,
-                total_ulps: 0.0,
-            }
-        };
-        let budget = ErrorBudget {
-            total_ulps: budget.scale_ulps
-                + budget.reciprocal_ulps
-                + budget.product_ulps
-                + budget.output_ulps,
-            ..budget
-        };
-
-        Ok(Spec {
-            config: config.clone(),
-            c,
-            n,
-            coef,
+        let f = Format::new(0, targets.product_frac);
+        Formats {
             s,
             u,
             a,
@@ -824,53 +954,78 @@ impl Spec {
             y,
             r,
             f,
-            out,
-            encoding,
-            float,
-            digit_bits,
-            table_bits,
-            table,
-            newton_steps,
-            newton_offset_bits,
-            ranges: Ranges {
-                d_min,
-                d_max,
-                b_max,
-                f_max,
-                coef_exact_max,
-                coef_max,
-                out_max,
-            },
-            budget,
-        })
-    }
-
-    /// The format of any signal.
-    pub fn format(&self, signal: Signal) -> Format {
-        match signal {
-            Signal::S => self.s,
-            Signal::U => self.u,
-            Signal::A => self.a,
-            Signal::B => self.b,
-            Signal::D => self.d,
-            Signal::E => Format::new(self.e_bits, 0),
-            Signal::M => self.m,
-            Signal::Y0 => self.y0,
-            Signal::Q(_) => self.q,
-            Signal::Y(_) => self.y,
-            Signal::R => self.r,
-            Signal::F => self.f,
-            Signal::Out => self.out,
         }
     }
+}
 
-    /// The last Newton estimate (or the table entry when there are no steps).
-    pub fn final_estimate(&self) -> Signal {
-        if self.newton_steps == 0 {
-            Signal::Y0
-        } else {
-            Signal::Y(self.newton_steps as u8)
+/// Every intermediate product must fit the model's 128-bit words.
+fn check_products(n: Format, coef: Format, fm: &Formats) -> Result<(), InputError> {
+    let products = [
+        ("n·u", n.width() + fm.u.width()),
+        ("s·r", fm.s.width() + fm.r.width()),
+        ("coef·f", coef.width() + fm.f.width()),
+        ("m·y", fm.m.width() + fm.y.width().max(fm.y0.width())),
+        ("y·(2−q)", fm.y.width().max(fm.y0.width()) + fm.q.width()),
+    ];
+    for (what, width) in products {
+        if width > 127 {
+            return Err(InputError::new(
+                "--override",
+                format!("{what} needs {width} bits"),
+                "products of at most 127 bits",
+            ));
         }
+    }
+    Ok(())
+}
+
+/// The error budget (docs/math.md §4): in ulps of 2^−W for fixed point; for a float in units
+/// of 2^−p relative to the exact value.
+fn error_budget(
+    w: u32,
+    ranges: &Ranges,
+    targets: &Targets,
+    recip: &ReciprocalChoice,
+    float: Option<FloatPath>,
+) -> ErrorBudget {
+    let (d_min, coef_max, out_max) = (ranges.d_min, ranges.coef_max, ranges.out_max);
+    let (kappa, p) = (targets.kappa, targets.p);
+    let (recip_error, table_error) = (recip.recip_error, recip.table_error);
+    let scale_ulp = (-(targets.scale_frac as f64)).exp2();
+    let budget = if let Some(path) = float {
+        // δa, the reciprocal, truncating s (≥ 1) and t (≥ 1/2) at work_frac bits, the
+        // fraction kept below the output's, then the final rounding.
+        let unit = (-(p as f64)).exp2();
+        let work = (-(path.work_frac as f64)).exp2();
+        let scale = kappa * 0.5 * scale_ulp / d_min / unit;
+        let product = (work + 2.0 * work) / unit + (-(path.guard as f64)).exp2();
+        ErrorBudget {
+            scale_ulps: scale,
+            reciprocal_ulps: recip_error / unit,
+            product_ulps: product,
+            output_ulps: 0.5,
+            reciprocal_rel_error: recip_error,
+            table_rel_error: table_error,
+            total_ulps: 0.0,
+        }
+    } else {
+        let out_ulp = (-(w as f64)).exp2();
+        ErrorBudget {
+            scale_ulps: coef_max * kappa * 0.5 * scale_ulp / (d_min * d_min) / out_ulp,
+            reciprocal_ulps: out_max * recip_error / out_ulp,
+            product_ulps: coef_max * 0.5 * (-(targets.product_frac as f64)).exp2() / out_ulp,
+            output_ulps: 0.5,
+            reciprocal_rel_error: recip_error,
+            table_rel_error: table_error,
+            total_ulps: 0.0,
+        }
+    };
+    ErrorBudget {
+        total_ulps: budget.scale_ulps
+            + budget.reciprocal_ulps
+            + budget.product_ulps
+            + budget.output_ulps,
+        ..budget
     }
 }
 
