@@ -11,7 +11,7 @@ mod word;
 
 pub use frozen::Frozen;
 pub use plan::Plan;
-pub use run::{BATCH, profile};
+pub use run::BATCH;
 pub use word::{Word, op};
 
 use crate::datapath::format::{Signal, SignalMap};

@@ -151,30 +151,6 @@ fn narrow_step(
     }
 }
 
-/// Seconds each step takes over `reps` batches of [`BATCH`] inputs from c = 0 (a tuning aid).
-#[doc(hidden)]
-pub fn profile(plan: &Plan, reps: usize) -> Vec<f64> {
-    let mut cols = Columns::new(plan, BATCH);
-    run(plan, &mut cols, BATCH, |port, i| match port {
-        Port::C => i as u64,
-        Port::N => 100,
-        Port::Coef => 1,
-    });
-    let mut times = vec![0.0; plan.steps.len()];
-    for (k, t) in times.iter_mut().enumerate() {
-        let one = Plan {
-            steps: vec![plan.steps[k].clone()],
-            ..plan.clone()
-        };
-        let start = std::time::Instant::now();
-        for _ in 0..reps {
-            execute(&one, &mut cols, BATCH);
-        }
-        *t = start.elapsed().as_secs_f64();
-    }
-    times
-}
-
 #[inline(always)]
 fn execute_steps(plan: &Plan, cols: &mut Columns, len: usize) {
     let s = cols.stride;
@@ -224,41 +200,25 @@ fn execute_steps(plan: &Plan, cols: &mut Columns, len: usize) {
                 }
             }
         }
+        // Formed in the result column, then stored in the node's own.
+        let out = &mut result[..len];
+        let col = |k: usize| match lane(step.args[k]) {
+            Lane::Wide(i) => &wide[i * s..i * s + len],
+            _ => &operands[k * s..k * s + len],
+        };
+        kernel::<u128>(
+            &step.kind,
+            step.mask,
+            &plan.tables,
+            out,
+            col(0),
+            col(1),
+            col(2),
+            |v| v,
+        );
         match lane(step.dst) {
-            Lane::Wide(j) => {
-                let (before, rest) = wide.split_at_mut(j * s);
-                let out = &mut rest[..len];
-                let col = |k: usize| match lane(step.args[k]) {
-                    Lane::Wide(i) => &before[i * s..i * s + len],
-                    _ => &operands[k * s..k * s + len],
-                };
-                kernel::<u128>(
-                    &step.kind,
-                    step.mask,
-                    &plan.tables,
-                    out,
-                    col(0),
-                    col(1),
-                    col(2),
-                    |v| v,
-                );
-            }
+            Lane::Wide(j) => wide[j * s..j * s + len].copy_from_slice(out),
             Lane::Narrow(j) => {
-                let out = &mut result[..len];
-                let col = |k: usize| match lane(step.args[k]) {
-                    Lane::Wide(i) => &wide[i * s..i * s + len],
-                    _ => &operands[k * s..k * s + len],
-                };
-                kernel::<u128>(
-                    &step.kind,
-                    step.mask,
-                    &plan.tables,
-                    out,
-                    col(0),
-                    col(1),
-                    col(2),
-                    |v| v,
-                );
                 for (n, &v) in narrow[j * s..j * s + len].iter_mut().zip(out.iter()) {
                     *n = v as u64;
                 }
