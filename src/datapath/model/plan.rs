@@ -101,6 +101,28 @@ pub(super) enum Post {
 }
 
 impl Step {
+    /// A step for node `dst` with its held bits' mask, in u128 when the node holds more than
+    /// 64 bits, an operand does (a fused product excepted), or a rounding's carry could leave
+    /// a full 64-bit word.
+    fn new(kind: Kind, args: &[usize], mask: u128, dst: usize, held: &[u32]) -> Step {
+        let mut full = [args.first().copied().unwrap_or(0); 3];
+        full[..args.len()].copy_from_slice(args);
+        let wide = held[dst] > 64
+            || args.iter().any(|&a| held[a] > 64) && !matches!(kind, Kind::MulShr { .. })
+            || matches!(kind, Kind::RoundNearest(_)) && held[args[0]] >= 64;
+        Step {
+            kind,
+            args: full,
+            arity: args.len(),
+            mask,
+            dst,
+            wide,
+            post: Post::None,
+        }
+    }
+}
+
+impl Step {
     fn operands(&self) -> &[usize] {
         &self.args[..self.arity]
     }
@@ -169,7 +191,43 @@ impl Plan {
         let held: Vec<u32> = (0..nodes.len())
             .map(|i| held_bits(graph, i, hold))
             .collect();
+        let mut plan = Plan {
+            output: graph.output,
+            lanes: vec![Lane::None; nodes.len()],
+            ..Plan::default()
+        };
+        let mut steps: Vec<Step> = Vec::new();
+        for (id, node) in nodes.iter().enumerate() {
+            if let Some((kind, args)) = plan.translate(graph, id, &held, fast) {
+                steps.push(Step::new(kind, &args, mask(held[id]), id, &held));
+            }
+            if let Some(signal) = node.signal {
+                plan.tags.push((signal, id));
+            }
+        }
+        let root = plan.alias_identities(&mut steps, &held, fast);
         let kept = |i: usize| nodes[i].signal.is_some() || i == graph.output;
+        let needed = plan.needed(&mut steps, &kept, fast);
+        if fast {
+            fuse_posts(&mut steps, &needed, &plan, &kept);
+        }
+        plan.lay_out(&mut steps, &root, &held);
+        plan.steps = steps;
+        plan
+    }
+
+    /// The step a node compiles to (its kind and operand slots), `None` for an input; notes
+    /// the output's saturation, d's leading-zero count and the tables on the way. A right
+    /// shift or rounding of a product too wide for u64 reads the product's operands instead.
+    fn translate(
+        &mut self,
+        graph: &Graph,
+        id: NodeId,
+        held: &[u32],
+        fast: bool,
+    ) -> Option<(Kind, Vec<usize>)> {
+        let nodes = &graph.nodes;
+        let node = &nodes[id];
         // A constant shift that does not cut its result (wires), folded into its readers.
         let shift = |i: usize| match nodes[i].op {
             Op::Shl(x, k) if fast && graph.natural_width(i) <= nodes[i].format.width() => {
@@ -182,127 +240,98 @@ impl Plan {
             Op::Mul(a, b) if fast && held[i] > 64 && held[a] <= 64 && held[b] <= 64 => Some((a, b)),
             _ => None,
         };
-        let mut plan = Plan {
-            output: graph.output,
-            lanes: vec![Lane::None; nodes.len()],
-            ..Plan::default()
+        let f = |i: NodeId| nodes[i].format;
+        let one = |kind: Kind, x: usize| (kind, vec![x]);
+        let two = |kind: Kind, a: usize, b: usize| (kind, vec![a, b]);
+        let (kind, args) = match &node.op {
+            Op::Input(port) => {
+                self.inputs.push((id, *port));
+                return None;
+            }
+            Op::Const(v) => (Kind::Const(*v & mask(f(id).width())), vec![]),
+            &Op::Mul(a, b) => two(Kind::Mul, a, b),
+            &Op::Add(a, b) | &Op::Sub(a, b) => {
+                let sub = matches!(node.op, Op::Sub(..));
+                match (shift(a), shift(b)) {
+                    (None, None) => two(if sub { Kind::Sub } else { Kind::Add }, a, b),
+                    (sa, sb) => {
+                        let ((a, ka), (b, kb)) = (sa.unwrap_or((a, 0)), sb.unwrap_or((b, 0)));
+                        let kind = if sub {
+                            Kind::SubShifted(ka, kb)
+                        } else {
+                            Kind::AddShifted(ka, kb)
+                        };
+                        two(kind, a, b)
+                    }
+                }
+            }
+            &Op::Shl(x, k) => one(Kind::Shl(k), x),
+            &Op::Xor(x, v) => one(Kind::Xor(v & mask(f(x).width())), x),
+            &Op::Slice(x, lo) => one(Kind::Shr(lo), x),
+            &Op::Round(x, mode) => {
+                let (from, to) = (f(x).frac_bits, node.format.frac_bits);
+                if to >= from {
+                    one(Kind::Shl(to - from), x)
+                } else if mode == RoundMode::Nearest {
+                    one(Kind::RoundNearest(from - to), x)
+                } else {
+                    one(Kind::Shr(from - to), x)
+                }
+            }
+            &Op::Saturate(x) => {
+                // The output's saturation (a float's subnormal shift clamps too).
+                if node.signal == Some(Signal::Out) {
+                    self.saturate = Some((x, node.format.max_raw()));
+                }
+                one(Kind::Saturate(node.format.max_raw()), x)
+            }
+            &Op::LeadingZeros(x) => {
+                // The exponent e of d; other normalizations count zeros of their own.
+                if graph.counts_d_zeros(id) {
+                    self.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
+                }
+                one(Kind::LeadingZeros(f(x).frac_bits, f(x).int_bits), x)
+            }
+            &Op::ShlBy { x, amount, .. } => two(Kind::ShlBy, x, amount),
+            &Op::ShrBy { x, amount, .. } => two(Kind::ShrBy, x, amount),
+            &Op::Ge(a, b) => two(Kind::Ge, a, b),
+            &Op::NonZero(x) => one(Kind::NonZero, x),
+            &Op::Select { sel, yes, no } => (Kind::Select, vec![sel, yes, no]),
+            &Op::Concat(hi, lo) => two(Kind::Concat(f(lo).width()), hi, lo),
+            Op::Table { index, entries } => {
+                self.tables.push(entries.clone());
+                one(Kind::Table(self.tables.len() - 1), *index)
+            }
         };
-        let mut steps: Vec<Step> = Vec::new();
-        for (id, node) in nodes.iter().enumerate() {
-            let m = mask(held[id]);
-            let f = |i: NodeId| nodes[i].format;
-            let one = |kind: Kind, x: usize| (kind, vec![x]);
-            let two = |kind: Kind, a: usize, b: usize| (kind, vec![a, b]);
-            let (kind, args) = match &node.op {
-                Op::Input(port) => {
-                    plan.inputs.push((id, *port));
-                    if let Some(signal) = node.signal {
-                        plan.tags.push((signal, id));
+        // A right shift or rounding of a fusable product reads the product's operands.
+        let (kind, args) = match (&kind, args.as_slice()) {
+            (Kind::Shr(k) | Kind::RoundNearest(k), &[x]) if held[id] <= 64 => {
+                match fusable_mul(x) {
+                    Some((a, b)) => {
+                        let half = if matches!(kind, Kind::RoundNearest(_)) {
+                            1u128 << (k - 1)
+                        } else {
+                            0
+                        };
+                        let pm = mask(held[x]);
+                        (Kind::MulShr { pm, k: *k, half }, vec![a, b])
                     }
-                    continue;
+                    None => (kind, args),
                 }
-                Op::Const(v) => (Kind::Const(*v & mask(f(id).width())), vec![]),
-                &Op::Mul(a, b) => two(Kind::Mul, a, b),
-                &Op::Add(a, b) | &Op::Sub(a, b) => {
-                    let sub = matches!(node.op, Op::Sub(..));
-                    match (shift(a), shift(b)) {
-                        (None, None) => two(if sub { Kind::Sub } else { Kind::Add }, a, b),
-                        (sa, sb) => {
-                            let ((a, ka), (b, kb)) = (sa.unwrap_or((a, 0)), sb.unwrap_or((b, 0)));
-                            let kind = if sub {
-                                Kind::SubShifted(ka, kb)
-                            } else {
-                                Kind::AddShifted(ka, kb)
-                            };
-                            two(kind, a, b)
-                        }
-                    }
-                }
-                &Op::Shl(x, k) => one(Kind::Shl(k), x),
-                &Op::Xor(x, v) => one(Kind::Xor(v & mask(f(x).width())), x),
-                &Op::Slice(x, lo) => one(Kind::Shr(lo), x),
-                &Op::Round(x, mode) => {
-                    let (from, to) = (f(x).frac_bits, node.format.frac_bits);
-                    if to >= from {
-                        one(Kind::Shl(to - from), x)
-                    } else if mode == RoundMode::Nearest {
-                        one(Kind::RoundNearest(from - to), x)
-                    } else {
-                        one(Kind::Shr(from - to), x)
-                    }
-                }
-                &Op::Saturate(x) => {
-                    // The output's saturation (a float's subnormal shift clamps too).
-                    if node.signal == Some(Signal::Out) {
-                        plan.saturate = Some((x, node.format.max_raw()));
-                    }
-                    one(Kind::Saturate(node.format.max_raw()), x)
-                }
-                &Op::LeadingZeros(x) => {
-                    // The exponent e of d; other normalizations count zeros of their own.
-                    if graph.counts_d_zeros(id) {
-                        plan.exponent = Some((id, f(x).int_bits.saturating_sub(1)));
-                    }
-                    one(Kind::LeadingZeros(f(x).frac_bits, f(x).int_bits), x)
-                }
-                &Op::ShlBy { x, amount, .. } => two(Kind::ShlBy, x, amount),
-                &Op::ShrBy { x, amount, .. } => two(Kind::ShrBy, x, amount),
-                &Op::Ge(a, b) => two(Kind::Ge, a, b),
-                &Op::NonZero(x) => one(Kind::NonZero, x),
-                &Op::Select { sel, yes, no } => (Kind::Select, vec![sel, yes, no]),
-                &Op::Concat(hi, lo) => two(Kind::Concat(f(lo).width()), hi, lo),
-                Op::Table { index, entries } => {
-                    plan.tables.push(entries.clone());
-                    one(Kind::Table(plan.tables.len() - 1), *index)
-                }
-            };
-            // A right shift or rounding of a fusable product reads the product's operands.
-            let (kind, args) = match (&kind, args.as_slice()) {
-                (Kind::Shr(k) | Kind::RoundNearest(k), &[x]) if held[id] <= 64 => {
-                    match fusable_mul(x) {
-                        Some((a, b)) => {
-                            let half = if matches!(kind, Kind::RoundNearest(_)) {
-                                1u128 << (k - 1)
-                            } else {
-                                0
-                            };
-                            let pm = mask(held[x]);
-                            (Kind::MulShr { pm, k: *k, half }, vec![a, b])
-                        }
-                        None => (kind, args),
-                    }
-                }
-                _ => (kind, args),
-            };
-            let mut full = [0usize; 3];
-            for (slot, &arg) in full.iter_mut().zip(&args) {
-                *slot = arg;
             }
-            for k in args.len()..3 {
-                full[k] = full[0];
-            }
-            // u128 when the node holds more than 64 bits, an operand does, or a rounding's
-            // carry could leave a full 64-bit word.
-            let wide = held[id] > 64
-                || args.iter().any(|&a| held[a] > 64) && !matches!(kind, Kind::MulShr { .. })
-                || matches!(kind, Kind::RoundNearest(_)) && held[args[0]] >= 64;
-            steps.push(Step {
-                kind,
-                args: full,
-                arity: args.len(),
-                mask: m,
-                dst: id,
-                wide,
-                post: Post::None,
-            });
-            if let Some(signal) = node.signal {
-                plan.tags.push((signal, id));
-            }
-        }
+            _ => (kind, args),
+        };
+        Some((kind, args))
+    }
+
+    /// Specializes each step and makes identities (a slice or a rounding that keeps every
+    /// held bit) read their operand's column; returns each node's root (itself, or the node
+    /// whose column it shares).
+    fn alias_identities(&mut self, steps: &mut Vec<Step>, held: &[u32], fast: bool) -> Vec<usize> {
         // Identities (a slice or a rounding that keeps every held bit) read their operand's
         // column; constants are written once per batch layout.
-        let mut root: Vec<usize> = (0..nodes.len()).collect();
-        for step in &mut steps {
+        let mut root: Vec<usize> = (0..self.lanes.len()).collect();
+        for step in steps.iter_mut() {
             for a in step.args.iter_mut() {
                 *a = root[*a];
             }
@@ -312,34 +341,40 @@ impl Plan {
             if fast && keeps_all {
                 root[step.dst] = step.args[0];
             }
-            specialize(step, &held);
+            specialize(step, held);
         }
         steps.retain(|s| root[s.dst] == s.dst);
-        for (_, slot) in plan.tags.iter_mut() {
+        for (_, slot) in self.tags.iter_mut() {
             *slot = root[*slot];
         }
-        plan.output = root[plan.output];
-        if let Some((x, _)) = plan.saturate.as_mut() {
+        self.output = root[self.output];
+        if let Some((x, _)) = self.saturate.as_mut() {
             *x = root[*x];
         }
-        if let Some((lz, _)) = plan.exponent.as_mut() {
+        if let Some((lz, _)) = self.exponent.as_mut() {
             *lz = root[*lz];
         }
+        root
+    }
+
+    /// Keeps only the steps something needs (a fast plan: the signals, the output and what
+    /// they read; every step otherwise); returns which nodes are needed.
+    fn needed(&self, steps: &mut Vec<Step>, kept: &dyn Fn(usize) -> bool, fast: bool) -> Vec<bool> {
         // Keep only the steps something needs: the kept nodes and what they read.
-        let mut needed = vec![!fast; nodes.len()];
+        let mut needed = vec![!fast; self.lanes.len()];
         for (i, need) in needed.iter_mut().enumerate() {
             if kept(i) {
                 *need = true;
             }
         }
-        for &(_, slot) in &plan.tags {
+        for &(_, slot) in &self.tags {
             needed[slot] = true;
         }
-        needed[plan.output] = true;
-        if let Some((x, _)) = plan.saturate {
+        needed[self.output] = true;
+        if let Some((x, _)) = self.saturate {
             needed[x] = true;
         }
-        if let Some((lz, _)) = plan.exponent {
+        if let Some((lz, _)) = self.exponent {
             needed[lz] = true;
         }
         for step in steps.iter().rev() {
@@ -350,38 +385,39 @@ impl Plan {
             }
         }
         steps.retain(|s| needed[s.dst]);
-        if fast {
-            fuse_posts(&mut steps, &needed, &plan, &kept);
-        }
+        needed
+    }
+
+    /// Gives every computed node a column in node order (so a step's operands always sit in
+    /// earlier columns), an identity its root's, and moves the constants out of the steps.
+    fn lay_out(&mut self, steps: &mut Vec<Step>, root: &[usize], held: &[u32]) {
         // Columns in node order, so a step's operands always sit in earlier columns.
-        let mut computed = vec![false; nodes.len()];
-        for &(slot, _) in &plan.inputs {
+        let mut computed = vec![false; self.lanes.len()];
+        for &(slot, _) in &self.inputs {
             computed[slot] = true;
         }
-        for s in &steps {
+        for s in steps.iter() {
             computed[s.dst] = true;
         }
-        for id in 0..nodes.len() {
-            plan.lanes[id] = if root[id] != id {
-                plan.lanes[root[id]]
+        for id in 0..self.lanes.len() {
+            self.lanes[id] = if root[id] != id {
+                self.lanes[root[id]]
             } else if !computed[id] {
                 Lane::None
             } else if held[id] > 64 {
-                plan.wide_cols += 1;
-                Lane::Wide(plan.wide_cols - 1)
+                self.wide_cols += 1;
+                Lane::Wide(self.wide_cols - 1)
             } else {
-                plan.narrow_cols += 1;
-                Lane::Narrow(plan.narrow_cols - 1)
+                self.narrow_cols += 1;
+                Lane::Narrow(self.narrow_cols - 1)
             };
         }
-        for s in &steps {
+        for s in steps.iter() {
             if let Kind::Const(v) = s.kind {
-                plan.consts.push((s.dst, v));
+                self.consts.push((s.dst, v));
             }
         }
         steps.retain(|s| !matches!(s.kind, Kind::Const(_)));
-        plan.steps = steps;
-        plan
     }
 
     /// One line per step: the node, what it computes and its word (for people tuning it).
