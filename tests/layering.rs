@@ -245,6 +245,18 @@ fn t(toks: &[Tok], i: usize) -> &str {
 }
 
 /// Index after the balanced group opening at `i` (`(`, `[` or `{`).
+/// The token after an optional `pub` or `pub(…)` at `k`.
+fn after_visibility(toks: &[Tok], k: usize) -> usize {
+    if t(toks, k) != "pub" {
+        return k;
+    }
+    if t(toks, k + 1) == "(" {
+        skip_group(toks, k + 1)
+    } else {
+        k + 1
+    }
+}
+
 fn skip_group(toks: &[Tok], mut i: usize) -> usize {
     let mut depth = 0i32;
     while i < toks.len() {
@@ -401,13 +413,7 @@ fn scan_file(src: &str, module: &ModPath) -> FileScan {
             }
             if test {
                 // a test-only `mod name;` still declares a file, to be left out
-                let mut k = j;
-                if t(&toks, k) == "pub" {
-                    k += 1;
-                    if t(&toks, k) == "(" {
-                        k = skip_group(&toks, k);
-                    }
-                }
+                let k = after_visibility(&toks, j);
                 if t(&toks, k) == "mod" && t(&toks, k + 2) == ";" {
                     let mut m = stack.last().unwrap().0.clone();
                     m.push(t(&toks, k + 1).to_string());
@@ -422,13 +428,7 @@ fn scan_file(src: &str, module: &ModPath) -> FileScan {
             }
             // a `#[path]` on a following `mod` is read there
             if !inner {
-                let mut k = j;
-                if t(&toks, k) == "pub" {
-                    k += 1;
-                    if t(&toks, k) == "(" {
-                        k = skip_group(&toks, k);
-                    }
-                }
+                let k = after_visibility(&toks, j);
                 if t(&toks, k) == "mod" && t(&toks, k + 2) == ";" {
                     let mut m = stack.last().unwrap().0.clone();
                     m.push(t(&toks, k + 1).to_string());
