@@ -218,7 +218,11 @@ impl Encoding {
     /// |out − exact| in units of the faithful bound ([`Encoding::unit`]); 0 for an exact zero
     /// delivered as zero, infinite for anything else at x = 0.
     pub fn error_units(&self, raw: u128, exact: f64) -> f64 {
-        let out = self.decode(raw);
+        self.decoded_error_units(self.decode(raw), exact)
+    }
+
+    /// [`Encoding::error_units`] of an output already decoded to `out`.
+    pub fn decoded_error_units(&self, out: f64, exact: f64) -> f64 {
         if exact == 0.0 {
             return if out == 0.0 { 0.0 } else { f64::INFINITY };
         }

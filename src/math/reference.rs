@@ -28,6 +28,11 @@ impl Form {
         }
     }
 
+    /// κ of the denominator κ·(…): an error δ in the scaled term n·u moves d by κ·δ.
+    pub fn kappa(self) -> f64 {
+        self.denominator_terms(1.0).0
+    }
+
     /// The denominator written as `κ·(n(1−t²) + β·t + γ′)` with every term non-negative:
     /// returns (κ, β, γ′) for exponent `n`.
     fn denominator_terms(self, n: f64) -> (f64, f64, f64) {

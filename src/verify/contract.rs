@@ -24,9 +24,7 @@ pub struct Input {
 
 /// The exact output F* = coef·f(c, n) for the quantized inputs, in f64.
 pub fn exact_output(dp: &Datapath, input: Input) -> f64 {
-    let c = dp.c.value(input.c as u128);
-    let n = dp.n.value(input.n as u128);
-    dp.coef.value(input.coef as u128) * reference::lobe(dp.config.form, c, n)
+    ExactRow::new(dp, input.n, input.coef).at(input.c)
 }
 
 /// |model − exact| in units of the output format's faithful bound for one input: ulps of
@@ -92,11 +90,7 @@ impl ErrorStats {
         // An illegal float code decodes to NaN: the worst possible error.
         let nan_worst = |x: f64| if x.is_nan() { f64::INFINITY } else { x };
         let decoded = dp.encoding.decode(out);
-        let err = nan_worst(if exact == 0.0 {
-            if decoded == 0.0 { 0.0 } else { f64::INFINITY }
-        } else {
-            (decoded - exact).abs() / dp.encoding.unit(exact)
-        });
+        let err = nan_worst(dp.encoding.decoded_error_units(decoded, exact));
         let abs = nan_worst((decoded - exact).abs());
         self.inputs += 1;
         self.sum_sq_ulps += err * err;

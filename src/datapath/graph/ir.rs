@@ -21,6 +21,16 @@ pub enum Port {
 }
 
 impl Port {
+    /// This port's value among the three inputs (c, n, coef).
+    #[inline(always)]
+    pub fn pick(self, c: u64, n: u64, coef: u64) -> u64 {
+        match self {
+            Port::C => c,
+            Port::N => n,
+            Port::Coef => coef,
+        }
+    }
+
     /// The port's column name in the vectors and its Verilog port (`<name>_in`).
     pub fn name(self) -> &'static str {
         match self {

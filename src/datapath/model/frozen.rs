@@ -108,10 +108,8 @@ impl Frozen {
                 cols.load_wide(&self.tail, *slot, &col[at..at + len]);
             }
             let n = self.n;
-            run::run(&self.tail, &mut cols, len, |port, i| match port {
-                Port::C => start + i as u64,
-                Port::N => n,
-                Port::Coef => coef,
+            run::run(&self.tail, &mut cols, len, |port, i| {
+                port.pick(start + i as u64, n, coef)
             });
             each(start, &Batch::new(&self.tail, &cols, len));
             start += len as u64;

@@ -15,7 +15,7 @@ pub use run::BATCH;
 pub use word::{Word, op};
 
 use crate::datapath::format::{Signal, SignalMap};
-use crate::datapath::graph::{Graph, NodeId, Op, Port};
+use crate::datapath::graph::{Graph, NodeId, Op};
 use run::Columns;
 
 /// The named signals of one evaluation, as raw codes in the formats the datapath gives
@@ -177,10 +177,8 @@ impl Plan {
         let mut start = lo;
         while start < hi {
             let len = ((hi - start) as usize).min(BATCH);
-            run::run(self, &mut cols, len, |port, i| match port {
-                Port::C => start + i as u64,
-                Port::N => n,
-                Port::Coef => coef,
+            run::run(self, &mut cols, len, |port, i| {
+                port.pick(start + i as u64, n, coef)
             });
             each(
                 start,
@@ -224,11 +222,7 @@ impl Plan {
         for (k, chunk) in inputs.chunks(BATCH).enumerate() {
             run::run(self, &mut cols, chunk.len(), |port, i| {
                 let (c, n, coef) = chunk[i];
-                match port {
-                    Port::C => c,
-                    Port::N => n,
-                    Port::Coef => coef,
-                }
+                port.pick(c, n, coef)
             });
             each(
                 k * BATCH,
@@ -263,11 +257,7 @@ impl Plan {
             } else {
                 *cols = Columns::new(self, 1);
             }
-            run::run(self, &mut cols, 1, |port, _| match port {
-                Port::C => c,
-                Port::N => n,
-                Port::Coef => coef,
-            });
+            run::run(self, &mut cols, 1, |port, _| port.pick(c, n, coef));
             read(&Batch {
                 plan: self,
                 cols: &cols,
