@@ -17,7 +17,8 @@
 //!   ([`sweep::baselines`], [`sweep::baseline_sim`]) and the plots ([`sweep::plots`]);
 //! * [`scene`]: pictures; [`compare`](mod@compare) measures the lobe against Phong, Schlick
 //!   and Gauss;
-//! * `cli`: thin commands over the above; [`error`] and [`fsutil`] are shared by all.
+//! * `cli`: thin commands over the above; [`error`], [`fsutil`] and [`formats`] (the public
+//!   formats' versions and schemas) are shared by all.
 
 #![warn(missing_docs)]
 
@@ -26,6 +27,7 @@ pub mod compare;
 pub mod datapath;
 pub mod eda;
 pub mod error;
+pub mod formats;
 pub mod fsutil;
 pub mod math;
 pub mod rtl;

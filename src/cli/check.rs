@@ -30,6 +30,28 @@ const DEFAULT_RANDOM: u64 = 10_000_000;
 /// Widest W checked exhaustively.
 const EXHAUSTIVE_MAX_BITS: u32 = 16;
 
+/// What `check --json` prints.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct Report {
+    /// W.
+    bits: u32,
+    /// The lobe's form.
+    form: &'static str,
+    /// The configuration hash.
+    config_hash: String,
+    /// The error budget's total, ulps.
+    error_budget_ulps: f64,
+    /// The bound on the error that holds for the output format, ulps.
+    error_bound_ulps: f64,
+    /// The contract check.
+    report: CheckReport,
+}
+
+impl crate::formats::PublicFormat for Report {
+    const NAME: &'static str = "check";
+    const VERSION: u32 = 1;
+}
+
 /// Runs `check`; exit status 1 when the contract fails.
 pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
@@ -55,14 +77,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         contract::check_random(&dp, k, args.seed, &contract::model_eval)
     };
     if args.json {
-        print_json(&serde_json::json!({
-            "bits": dp.config.bits,
-            "form": dp.config.form.name(),
-            "config_hash": dp.hash,
-            "error_budget_ulps": dp.budget.total_ulps,
-            "error_bound_ulps": report.bound_ulps,
-            "report": report,
-        }));
+        print_json(&Report {
+            bits: dp.config.bits,
+            form: dp.config.form.name(),
+            config_hash: dp.hash.clone(),
+            error_budget_ulps: dp.budget.total_ulps,
+            error_bound_ulps: report.bound_ulps,
+            report: report.clone(),
+        });
     } else {
         let e = &report.errors;
         println!(

@@ -27,7 +27,7 @@ pub struct Args {
     json: bool,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, schemars::JsonSchema)]
 struct Unit {
     bits: u32,
     config_hash: String,
@@ -37,7 +37,7 @@ struct Unit {
     fit_clamped: bool,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, schemars::JsonSchema)]
 struct Row {
     n: f64,
     int_closed: f64,
@@ -55,7 +55,7 @@ struct Row {
     quantized: Option<Unit>,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, schemars::JsonSchema)]
 struct Summary {
     max_int_rel_diff: f64,
     fit_max_abs_error: f64,
@@ -72,11 +72,17 @@ struct Summary {
     continuous_rho_q_max: Option<f64>,
 }
 
-#[derive(Serialize)]
-struct Report {
+/// What `coef --json` prints: the coefficient and energy of each n.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct Report {
     form: &'static str,
     rows: Vec<Row>,
     summary: Summary,
+}
+
+impl crate::formats::PublicFormat for Report {
+    const NAME: &'static str = "coef";
+    const VERSION: u32 = 1;
 }
 
 /// Runs `coef`.

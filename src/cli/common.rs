@@ -249,9 +249,9 @@ pub fn parse_n_list(text: &str, dp: &Datapath) -> Result<Vec<u64>, InputError> {
 }
 
 /// Prints a value as pretty JSON.
-pub fn print_json(value: &impl serde::Serialize) {
+pub fn print_json<T: crate::formats::PublicFormat>(value: &T) {
     println!(
         "{}",
-        serde_json::to_string_pretty(value).expect("report serializes")
+        serde_json::to_string_pretty(&crate::formats::versioned(value)).expect("report serializes")
     );
 }

@@ -35,13 +35,19 @@ pub struct Args {
     json: bool,
 }
 
-#[derive(Serialize)]
-struct Report<'a> {
+/// What `compare --json` prints: the lobes side by side at each n.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct Report<'a> {
     form: &'static str,
     angle: &'static str,
     rows: &'a [Row],
     #[serde(skip_serializing_if = "Vec::is_empty")]
     files: Vec<String>,
+}
+
+impl crate::formats::PublicFormat for Report<'_> {
+    const NAME: &'static str = "compare";
+    const VERSION: u32 = 1;
 }
 
 /// What the angle is, in words (also in the JSON).

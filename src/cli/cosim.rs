@@ -207,6 +207,26 @@ fn xml(text: &str) -> String {
 }
 
 /// A JUnit XML report of one co-simulation: one test case, failed when any vector failed.
+/// The version of the JUnit report: bumped whenever [`JUNIT_TEMPLATE`] changes.
+pub const JUNIT_VERSION: u32 = 1;
+
+/// The JUnit report, each varying value as `{name}` (`{failure}` is empty or one `<failure>`
+/// line); its schema is this text.
+pub const JUNIT_TEMPLATE: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<testsuites tests="1" failures="{failures}" time="{time}">
+  <testsuite name="schlick-rtl cosim" tests="1" failures="{failures}" time="{time}">
+    <properties>
+      <property name="format" value="schlick-rtl-junit"/>
+      <property name="format_version" value="{format_version}"/>
+      <property name="config_hash" value="{config_hash}"/>
+    </properties>
+    <testcase classname="schlick-rtl.cosim.{simulator}" name="{name}" time="{time}">
+{failure}      <system-out>{summary}</system-out>
+    </testcase>
+  </testsuite>
+</testsuites>
+"#;
+
 fn junit(dp: &Datapath, report: &CosimReport, wall: f64) -> String {
     let name = format!(
         "W={} form={} hash={} ({} vectors)",
@@ -215,25 +235,81 @@ fn junit(dp: &Datapath, report: &CosimReport, wall: f64) -> String {
         dp.hash,
         report.vectors
     );
-    let failed = u8::from(!report.ok());
-    let mut body = String::new();
-    if !report.ok() {
-        body.push_str(&format!(
+    let failure = if report.ok() {
+        String::new()
+    } else {
+        format!(
             "      <failure message=\"{}\">{}</failure>\n",
             xml(&report.summary()),
             xml(&report.lines.join("\n"))
-        ));
-    }
-    format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-         <testsuites tests=\"1\" failures=\"{failed}\" time=\"{wall:.3}\">\n  \
-         <testsuite name=\"schlick-rtl cosim\" tests=\"1\" failures=\"{failed}\" time=\"{wall:.3}\">\n    \
-         <testcase classname=\"schlick-rtl.cosim.{}\" name=\"{}\" time=\"{wall:.3}\">\n{body}\
-         <system-out>{}</system-out>\n    </testcase>\n  </testsuite>\n</testsuites>\n",
-        report.simulator.name(),
-        xml(&name),
-        xml(&report.summary())
-    )
+        )
+    };
+    [
+        ("{failures}", u8::from(!report.ok()).to_string()),
+        ("{time}", format!("{wall:.3}")),
+        ("{format_version}", JUNIT_VERSION.to_string()),
+        ("{config_hash}", xml(&dp.hash)),
+        ("{simulator}", report.simulator.name().to_string()),
+        ("{name}", xml(&name)),
+        ("{summary}", xml(&report.summary())),
+        ("{failure}", failure),
+    ]
+    .iter()
+    .fold(JUNIT_TEMPLATE.to_string(), |text, (key, value)| {
+        text.replace(key, value)
+    })
+}
+
+/// What `cosim --json` prints.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct Report {
+    /// `verilator` or `icarus`.
+    simulator: &'static str,
+    /// W.
+    bits: u32,
+    /// The lobe's form.
+    form: &'static str,
+    /// The configuration hash.
+    config_hash: String,
+    /// Pipeline latency, cycles.
+    latency: u32,
+    /// The top module.
+    top: String,
+    /// `pipeline` or `axis`.
+    interface: &'static str,
+    /// The `--rtl` directory simulated, if not the generated design.
+    rtl_dir: Option<String>,
+    /// Vectors simulated.
+    vectors: u64,
+    /// Vectors that passed every stage.
+    passed: u64,
+    /// Vectors that failed.
+    failed: u64,
+    /// Whether every vector passed.
+    ok: bool,
+    /// Clock cycles simulated.
+    cycles: u64,
+    /// Whether the simulation build came from the cache.
+    build_cached: bool,
+    /// Seconds spent building (0 when cached).
+    build_seconds: f64,
+    /// Seconds of the simulation loop.
+    sim_seconds: f64,
+    /// Vectors per second of the simulation loop.
+    vectors_per_second: f64,
+    /// Seconds of the whole command.
+    wall_seconds: f64,
+    /// The waveform file, if one was asked for.
+    trace: Option<String>,
+    /// The JUnit report, if one was asked for.
+    junit: Option<String>,
+    /// The testbench's output, line by line.
+    lines: Vec<String>,
+}
+
+impl crate::formats::PublicFormat for Report {
+    const NAME: &'static str = "cosim";
+    const VERSION: u32 = 1;
 }
 
 /// Runs `cosim`; with `--vectors` the file's header supplies the configuration flags left out.
@@ -331,29 +407,32 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         fsutil::write_atomic(path, junit(&dp, &report, wall).as_bytes())?;
     }
     if args.json {
-        print_json(&serde_json::json!({
-            "simulator": sim.name(),
-            "bits": dp.config.bits,
-            "form": dp.config.form.name(),
-            "config_hash": dp.hash,
-            "latency": dp.latency(),
-            "top": options.top,
-            "interface": match options.interface { Interface::Pipeline => "pipeline", Interface::Axis => "axis" },
-            "rtl_dir": args.rtl.as_ref().map(|p| p.display().to_string()),
-            "vectors": report.vectors,
-            "passed": report.passed,
-            "failed": report.failed,
-            "ok": report.ok(),
-            "cycles": report.cycles,
-            "build_cached": report.cached,
-            "build_seconds": report.build_seconds,
-            "sim_seconds": report.sim_seconds,
-            "vectors_per_second": report.vectors_per_second,
-            "wall_seconds": wall,
-            "trace": args.trace.as_ref().map(|p| p.display().to_string()),
-            "junit": args.junit.as_ref().map(|p| p.display().to_string()),
-            "lines": report.lines,
-        }));
+        print_json(&Report {
+            simulator: sim.name(),
+            bits: dp.config.bits,
+            form: dp.config.form.name(),
+            config_hash: dp.hash.clone(),
+            latency: dp.latency(),
+            top: options.top.clone(),
+            interface: match options.interface {
+                Interface::Pipeline => "pipeline",
+                Interface::Axis => "axis",
+            },
+            rtl_dir: args.rtl.as_ref().map(|p| p.display().to_string()),
+            vectors: report.vectors,
+            passed: report.passed,
+            failed: report.failed,
+            ok: report.ok(),
+            cycles: report.cycles,
+            build_cached: report.cached,
+            build_seconds: report.build_seconds,
+            sim_seconds: report.sim_seconds,
+            vectors_per_second: report.vectors_per_second,
+            wall_seconds: wall,
+            trace: args.trace.as_ref().map(|p| p.display().to_string()),
+            junit: args.junit.as_ref().map(|p| p.display().to_string()),
+            lines: report.lines.clone(),
+        });
     } else {
         if kit_run {
             for line in report

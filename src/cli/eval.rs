@@ -32,28 +32,45 @@ pub struct Args {
     json: bool,
 }
 
-#[derive(Serialize)]
-struct StageValue {
+/// One named quantity of the graph, at the stage that computes it.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct StageValue {
+    /// `stage<k>`: the stage that computes it.
     stage: String,
+    /// The graph node's name.
     signal: String,
     /// The register that first holds it, if the schedule registers it.
     register: Option<String>,
+    /// Its fixed-point format (`UQ<i>.<f>`).
     format: String,
+    /// Its raw bits, hex.
     raw_hex: String,
+    /// Its value.
     value: f64,
 }
 
-#[derive(Serialize)]
-struct Report {
+/// What `eval --json` prints: one input through the model, stage by stage.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct Report {
+    /// W.
     bits: u32,
+    /// The lobe's form.
     form: &'static str,
+    /// The configuration hash.
     config_hash: String,
+    /// c, as its code reads.
     c: f64,
+    /// c's code, hex.
     c_code_hex: String,
+    /// n, as its code reads.
     n: f64,
+    /// The coefficient, as its code reads.
     coef: f64,
+    /// Where the coefficient came from: `given`, `unit` or `continuous`.
     coef_kind: &'static str,
+    /// The exact lobe at (c, n).
     f_exact: f64,
+    /// The exact output the unit approximates (the coefficient applied).
     out_exact: f64,
     /// The decoded output.
     out_model: f64,
@@ -63,10 +80,19 @@ struct Report {
     reciprocal: &'static str,
     /// The raw output bits.
     out_hex: String,
+    /// The output's error, in units of the output's last place.
     error_ulps: f64,
+    /// Whether a step saturated.
     saturated: bool,
+    /// Pipeline latency, cycles.
     latency: u32,
+    /// Every named quantity, in graph order.
     stages: Vec<StageValue>,
+}
+
+impl crate::formats::PublicFormat for Report {
+    const NAME: &'static str = "eval";
+    const VERSION: u32 = 1;
 }
 
 fn parse_coef(text: &str, dp: &Datapath) -> Result<u64, InputError> {

@@ -6,6 +6,7 @@ use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::fsutil::OutputDir;
 use crate::rtl;
+use crate::rtl::manifest::{KitInfo, Manifest, VectorsInfo};
 use crate::verify::{kit, vectors};
 use std::path::PathBuf;
 
@@ -27,6 +28,21 @@ pub struct Args {
     json: bool,
 }
 
+/// What `gen --json` prints: the manifest and the files written.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct Report {
+    /// The manifest, as `manifest.json` holds it.
+    #[serde(flatten)]
+    manifest: Manifest,
+    /// Every file written, with its path.
+    written: Vec<String>,
+}
+
+impl crate::formats::PublicFormat for Report {
+    const NAME: &'static str = "gen";
+    const VERSION: u32 = 1;
+}
+
 /// Runs `gen`.
 pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
@@ -44,29 +60,32 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let vectors_name = "vectors.txt";
     out.write_with(vectors_name, |w| vectors::write_to(&dp, &inputs, w))?;
     let mut manifest = design.manifest.clone();
-    manifest["vectors"] = serde_json::json!({
-        "file": vectors_name,
-        "memh": kit_files.iter().filter(|(n, _)| n.ends_with(".memh")).map(|(n, _)| n.clone()).collect::<Vec<_>>(),
-        "selection": args.selection.label(),
-        "count": inputs.len(),
-        "columns": vectors::columns(&dp).iter().map(|c| format!("{}:{}", c.name, c.format.notation())).collect::<Vec<_>>(),
+    manifest.vectors = Some(VectorsInfo {
+        file: vectors_name.into(),
+        memh: kit_files
+            .iter()
+            .filter(|(n, _)| n.ends_with(".memh"))
+            .map(|(n, _)| n.clone())
+            .collect(),
+        selection: args.selection.label().into(),
+        count: inputs.len(),
+        columns: vectors::columns(&dp)
+            .iter()
+            .map(|c| format!("{}:{}", c.name, c.format.notation()))
+            .collect(),
     });
-    manifest["kit"] = serde_json::json!({
-        "testbench": format!("{}.v", kit::tb_name(&options.top)),
-        "cocotb_test": format!("test_{}.py", options.top),
-        "makefile": "Makefile",
+    manifest.kit = Some(KitInfo {
+        testbench: format!("{}.v", kit::tb_name(&options.top)),
+        cocotb_test: format!("test_{}.py", options.top),
+        makefile: "Makefile".into(),
     });
-    let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes") + "\n";
-    out.write("manifest.json", text.as_bytes())?;
+    out.write("manifest.json", manifest.text().as_bytes())?;
     let written = out.commit()?;
     if args.json {
-        let mut report = manifest;
-        report["written"] = written
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .into();
-        print_json(&report);
+        print_json(&Report {
+            manifest,
+            written: written.iter().map(|p| p.display().to_string()).collect(),
+        });
         return Ok(0);
     }
     println!(

@@ -10,6 +10,7 @@ mod eval;
 mod gen_cmd;
 mod render;
 mod rtlargs;
+mod schemas;
 mod sweep;
 mod synth;
 mod vectors;
@@ -50,6 +51,8 @@ enum Command {
     Cosim(cosim::Args),
     /// The lobe beside Phong, Schlick and Gauss: half-width, tail, shape error, Phong n.
     Compare(compare::Args),
+    /// Write the schema of every public format (vectors, manifest, each --json, CSV, JUnit).
+    Schemas(schemas::Args),
 }
 
 /// A failure of a subcommand: bad input or an I/O error (exit 2) or anything else (exit 1).
@@ -122,6 +125,7 @@ pub fn run() -> i32 {
         Command::Vectors(args) => vectors::run(args),
         Command::Cosim(args) => cosim::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Schemas(args) => schemas::run(args),
     };
     match result {
         Ok(code) => code,

@@ -229,13 +229,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         let estimate = sweep::estimate_plan(&options).map_err(Failure::Other)?;
         let wall = estimate.wall_seconds(args.machines);
         if args.json {
-            print_json(&serde_json::json!({
-                "plan": file,
-                "jobs": jobs.iter().map(|j| j.describe()).collect::<Vec<_>>(),
-                "estimate": estimate,
-                "machines": args.machines,
-                "wall_seconds": wall,
-            }));
+            print_json(&PlanReport {
+                plan: file.display().to_string(),
+                jobs: jobs.iter().map(|j| j.describe()).collect(),
+                estimate,
+                machines: args.machines,
+                wall_seconds: wall,
+            });
         } else {
             println!(
                 "sweep: {} jobs missing from {} -> {}",
@@ -261,11 +261,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     if args.collect {
         let (summary, missing) = sweep::collect(&options).map_err(Failure::Other)?;
         if args.json {
-            print_json(&serde_json::json!({
-                "rows": summary.rows.len(),
-                "report": options.out.join("report.md"),
-                "missing": missing.iter().map(|j| j.describe()).collect::<Vec<_>>(),
-            }));
+            print_json(&CollectReport {
+                rows: summary.rows.len(),
+                report: options.out.join("report.md").display().to_string(),
+                missing: missing.iter().map(|j| j.describe()).collect(),
+            });
         } else {
             for j in &missing {
                 println!("missing: {}", j.describe());
@@ -283,13 +283,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     crate::eda::interrupt::install("rerun the same command to resume");
     let summary = sweep::run(&options).map_err(Failure::Other)?;
     if args.json {
-        print_json(&serde_json::json!({
-            "rows": summary.rows,
-            "computed": summary.computed,
-            "cached": summary.cached,
-            "longest_runs": summary.longest,
-            "report": options.out.join("report.md"),
-        }));
+        print_json(&RunReport {
+            rows: summary.rows,
+            computed: summary.computed,
+            cached: summary.cached,
+            longest_runs: summary.longest,
+            report: options.out.join("report.md").display().to_string(),
+        });
     } else {
         println!(
             "sweep: {} rows over {} widths ({} results computed, {} from cache) -> {}",
@@ -365,9 +365,79 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
     crate::eda::interrupt::install("no cache entry was written; rerun the job");
     let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
     if args.json {
-        print_json(&serde_json::json!({ "entry": path }));
+        print_json(&JobReport {
+            entry: path.display().to_string(),
+        });
     } else {
         println!("sweep-job: {}", path.display());
     }
     Ok(0)
+}
+
+/// What `sweep --plan --json` prints.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct PlanReport {
+    /// The plan file written.
+    plan: String,
+    /// The jobs missing from the cache, one line each.
+    jobs: Vec<String>,
+    /// The estimate of their tool time.
+    estimate: sweep::PlanEstimate,
+    /// The machines the wall time is estimated for.
+    machines: usize,
+    /// The estimated wall time on those machines, seconds.
+    wall_seconds: f64,
+}
+
+impl crate::formats::PublicFormat for PlanReport {
+    const NAME: &'static str = "sweep-plan";
+    const VERSION: u32 = 1;
+}
+
+/// What `sweep --collect --json` prints.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct CollectReport {
+    /// Rows assembled from the cache.
+    rows: usize,
+    /// The report written.
+    report: String,
+    /// The jobs whose results are missing, one line each.
+    missing: Vec<String>,
+}
+
+impl crate::formats::PublicFormat for CollectReport {
+    const NAME: &'static str = "sweep-collect";
+    const VERSION: u32 = 1;
+}
+
+/// What `sweep --json` prints.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct RunReport {
+    /// The rows of `sweep.csv`.
+    rows: Vec<sweep::row::Row>,
+    /// Results computed by this run.
+    computed: usize,
+    /// Results taken from the cache.
+    cached: usize,
+    /// The longest tool runs: seconds and what ran.
+    longest_runs: Vec<(f64, String)>,
+    /// The report written.
+    report: String,
+}
+
+impl crate::formats::PublicFormat for RunReport {
+    const NAME: &'static str = "sweep-run";
+    const VERSION: u32 = 1;
+}
+
+/// What `sweep-job --json` prints.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct JobReport {
+    /// The cache entry written.
+    entry: String,
+}
+
+impl crate::formats::PublicFormat for JobReport {
+    const NAME: &'static str = "sweep-job";
+    const VERSION: u32 = 1;
 }

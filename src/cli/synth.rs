@@ -35,8 +35,8 @@ pub struct Args {
 }
 
 /// What `synth --json` prints.
-#[derive(Serialize)]
-struct Report {
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct Report {
     design: String,
     target: String,
     flow: String,
@@ -66,6 +66,11 @@ struct Report {
     pnr_s: Option<f64>,
     note: String,
     tools: Vec<String>,
+}
+
+impl crate::formats::PublicFormat for Report {
+    const NAME: &'static str = "synth";
+    const VERSION: u32 = 1;
 }
 
 /// Runs `synth`.

@@ -21,6 +21,32 @@ pub struct Args {
     json: bool,
 }
 
+/// What `vectors --json` prints.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct Report {
+    /// The file written.
+    file: String,
+    /// Vectors written.
+    count: usize,
+    /// The selection, in words.
+    selection: &'static str,
+    /// W.
+    bits: u32,
+    /// The lobe's form.
+    form: &'static str,
+    /// The configuration hash.
+    config_hash: String,
+    /// Pipeline latency, cycles.
+    latency: u32,
+    /// The file's columns, `name:format`.
+    columns: Vec<String>,
+}
+
+impl crate::formats::PublicFormat for Report {
+    const NAME: &'static str = "vectors-json";
+    const VERSION: u32 = 1;
+}
+
 /// Runs `vectors`.
 pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
@@ -32,16 +58,16 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .map(|c| format!("{}:{}", c.name, c.format.notation()))
         .collect();
     if args.json {
-        print_json(&serde_json::json!({
-            "file": args.out.display().to_string(),
-            "count": inputs.len(),
-            "selection": args.selection.label(),
-            "bits": dp.config.bits,
-            "form": dp.config.form.name(),
-            "config_hash": dp.hash,
-            "latency": dp.latency(),
-            "columns": columns,
-        }));
+        print_json(&Report {
+            file: args.out.display().to_string(),
+            count: inputs.len(),
+            selection: args.selection.label(),
+            bits: dp.config.bits,
+            form: dp.config.form.name(),
+            config_hash: dp.hash.clone(),
+            latency: dp.latency(),
+            columns,
+        });
         return Ok(0);
     }
     println!(

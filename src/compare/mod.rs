@@ -47,7 +47,18 @@ pub const EPICENTRE_SAMPLES: usize = 4096;
 
 /// Which lobe.
 #[derive(
-    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Default,
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    PartialOrd,
+    Ord,
+    Serialize,
+    schemars::JsonSchema,
+    Deserialize,
+    Default,
 )]
 #[serde(rename_all = "lowercase")]
 pub enum LobeModel {
@@ -237,7 +248,7 @@ pub fn maximize(e: impl Fn(f64) -> f64, a: f64, b: f64, samples: usize) -> (f64,
 }
 
 /// One lobe measured at one exponent.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Row {
     /// The exponent.
     pub n: f64,
@@ -299,7 +310,7 @@ pub fn compare(form: Form, ns: &[f64]) -> Vec<Row> {
 }
 
 /// The answer to "which exponent of the unit looks like Phong's cosᴺψ?".
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PhongMatch {
     /// The lobe's form.
     pub form: &'static str,
@@ -318,6 +329,11 @@ pub struct PhongMatch {
     pub within_range: bool,
     /// Largest exponent searched.
     pub n_max: u32,
+}
+
+impl crate::formats::PublicFormat for PhongMatch {
+    const NAME: &'static str = "compare-phong";
+    const VERSION: u32 = 1;
 }
 
 /// The integer exponent in 1..=n_max of the modified lobe whose half-width is closest to

@@ -29,7 +29,7 @@ pub fn hex_prefix(digest: &[u8], bytes: usize) -> String {
 /// The whole datapath: its specification (every format, the table, the budget; read through
 /// `Deref`), the graph of one variant scheduled for one device, the compiled model and the
 /// hash of it all.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Datapath {
     /// The specification (flattened: the hash reads it as the fields it always had).
     #[serde(flatten)]

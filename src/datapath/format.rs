@@ -24,7 +24,7 @@ pub fn binade(x: f64) -> i32 {
 }
 
 /// An unsigned fixed-point format UQ`int_bits`.`frac_bits`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize)]
 pub struct Format {
     /// Integer bits.
     pub int_bits: u32,
@@ -93,7 +93,7 @@ pub const MAX_NEWTON_STEPS: u32 = 4;
 pub const SIGNAL_COUNT: usize = 11 + 2 * MAX_NEWTON_STEPS as usize;
 
 /// A named quantity of the datapath (a node of its graph carries it).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Signal {
     /// s = c².

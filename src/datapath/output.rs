@@ -7,7 +7,9 @@ use crate::error::InputError;
 use serde::{Deserialize, Serialize};
 
 /// How the one reciprocal unit forms y ≈ 1/m for the normalized denominator m ∈ [1, 2).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Reciprocal {
     /// A small seed table refined by Newton–Raphson steps (two products per step).
@@ -48,7 +50,9 @@ impl Reciprocal {
 }
 
 /// The number format of the output port.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum OutputFormat {
     /// Unsigned fixed point UQk.W: faithful to 2^−W absolute.
@@ -120,7 +124,7 @@ fn parse_list<T: PartialEq>(
 
 /// The bit layout of a floating output: `[sign][exponent][fraction]`, the sign bit (always 0)
 /// present only in the IEEE layouts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize)]
 pub struct FloatLayout {
     /// Fraction bits p below the hidden one.
     pub frac_bits: u32,
@@ -153,7 +157,7 @@ impl FloatLayout {
 }
 
 /// How a raw output code is read: fixed point, or a floating layout.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Encoding {
     /// UQk.W.

@@ -17,7 +17,7 @@ use crate::error::InputError;
 use serde::Serialize;
 
 /// What a device holds; `None` where it sets no limit (the gate-level proxy).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub struct Capacity {
     /// LUT4 sites (iCE40: logic cells, each one LUT4 + one flip-flop).
     pub luts: Option<u64>,

@@ -53,7 +53,7 @@ pub fn tool_works(tool: &str) -> bool {
 }
 
 /// Which external tools are installed.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema, PartialEq, Eq)]
 pub struct Tools {
     /// `yosys`.
     pub yosys: bool,

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Which reading of the article's formula (docs/math.md §1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize, Default,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Form {
     /// `c² / ((1+1/4)·(n − n·c² + (1+1/4)·c))`, as in the normalization integral (default).

@@ -15,13 +15,13 @@
 //! the valid it travels with is high, so bubbles do not toggle the datapath.
 
 pub mod emit;
+pub mod manifest;
 
 use crate::datapath::graph::{CoefSource, Graph, NodeId, Op, Variant};
 use crate::datapath::output::{Encoding, Reciprocal};
 use crate::datapath::{Datapath, Format};
 use askama::Template;
 use emit::{Line, StageView, lit, range};
-use serde_json::json;
 
 /// How the per-material coefficient enters the unit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -208,7 +208,7 @@ pub struct RtlDesign {
     /// Verilog files in dependency order (leaf modules first), as (file name, text).
     pub files: Vec<(String, String)>,
     /// Widths per stage, latency, table size, ports, configuration hash.
-    pub manifest: serde_json::Value,
+    pub manifest: manifest::Manifest,
 }
 
 /// The name of the top module of every generated design.
@@ -512,7 +512,7 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
             ports
         }
     };
-    let manifest = manifest(dp, options, &files, &ports);
+    let manifest = manifest::build(dp, options, &files, &ports);
     RtlDesign {
         top: top.to_string(),
         files,
@@ -614,99 +614,6 @@ fn axis_wrapper(dp: &Datapath, options: &RtlOptions) -> (String, Vec<String>) {
     .expect("axis template renders")
         + "\n";
     (text, ports)
-}
-
-fn manifest(
-    dp: &Datapath,
-    options: &RtlOptions,
-    files: &[(String, String)],
-    ports: &[String],
-) -> serde_json::Value {
-    let fmt = |f: Format| json!({"notation": f.notation(), "int_bits": f.int_bits, "frac_bits": f.frac_bits, "width": f.width()});
-    let graph = &dp.graph;
-    let levels = emit::register_levels(graph);
-    let stages: Vec<_> = (1..=graph.latency())
-        .map(|s| {
-            json!({
-                "index": s,
-                "nodes": graph.nodes.iter().enumerate()
-                    .filter(|&(id, n)| graph.schedule.stage[id] == s && !n.op.operands().is_empty())
-                    .map(|(_, n)| n.name.clone()).collect::<Vec<_>>(),
-                "registers": graph.nodes.iter().enumerate()
-                    .filter(|&(id, _)| levels[id].contains(&s))
-                    .map(|(id, n)| json!({
-                        "register": emit::register_name(graph, id, s),
-                        "node": n.name,
-                        "format": fmt(n.format),
-                        "carried": levels[id].start != s,
-                    })).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    let nodes: Vec<_> = graph
-        .nodes
-        .iter()
-        .enumerate()
-        .map(|(id, n)| {
-            json!({
-                "name": n.name,
-                "op": n.op.kind(),
-                "inputs": n.op.operands().iter().map(|&o| graph.nodes[o].name.clone()).collect::<Vec<_>>(),
-                "format": fmt(n.format),
-                "stage": graph.schedule.stage[id],
-                "arrival": graph.schedule.arrival_ps[id] as f64 / 1000.0,
-                "signal": n.signal.map(|s| s.name()),
-            })
-        })
-        .collect();
-    let coef_mode = match (options.normalize, options.coef) {
-        (false, _) => json!({"mode": "none"}),
-        (true, CoefMode::Input) => json!({"mode": "input"}),
-        (true, CoefMode::Constant(raw)) => {
-            json!({"mode": "constant", "raw": raw, "value": dp.coef.value(raw as u128)})
-        }
-    };
-    json!({
-        "generator": "schlick-rtl",
-        "top": options.top,
-        "core": options.core(),
-        "interface": match options.interface {
-            Interface::Pipeline => json!({"kind": "pipeline"}),
-            Interface::Axis => json!({
-                "kind": "axi4-stream",
-                "s_axis_tdata": axis_fields(dp, options).iter().map(|(n, w, lo)| json!({"field": n, "width": w, "lsb": lo})).collect::<Vec<_>>(),
-                "s_axis_tdata_width": axis_width(dp, options).0,
-                "m_axis_tdata_width": axis_width(dp, options).1,
-            }),
-        },
-        "config_hash": dp.hash,
-        "design_hash": options.design_hash(dp),
-        "config": dp.config,
-        "latency_cycles": graph.latency(),
-        "schedule": {
-            "target": dp.config.target.name(),
-            "pipeline": dp.config.pipeline.describe(),
-            "budget": graph.schedule.budget(),
-            "estimated_slowest_stage": graph.schedule.critical(),
-            "unit": delay_unit(dp.config.target),
-        },
-        "formats": {
-            "c": fmt(dp.c), "n": fmt(dp.n), "coef": fmt(dp.coef), "s": fmt(dp.s), "u": fmt(dp.u),
-            "a": fmt(dp.a), "b": fmt(dp.b), "d": fmt(dp.d), "e": fmt(Format::new(dp.e_bits, 0)),
-            "m": fmt(dp.m), "y0": fmt(dp.y0), "q": fmt(dp.q), "y": fmt(dp.y), "r": fmt(dp.r),
-            "f": fmt(dp.f), "out": fmt(dp.out),
-        },
-        "table": {"index_bits": dp.table_bits, "entries": dp.table.len(), "entry_format": dp.y0.notation(), "bits": dp.table.len() as u64 * dp.y0.width() as u64},
-        "newton_steps": dp.newton_steps,
-        "max_exponent": dp.max_exponent,
-        "stages": stages,
-        "nodes": nodes,
-        "ports": ports,
-        "coef": coef_mode,
-        "constant_n": options.constant_n,
-        "normalize": options.normalize,
-        "files": files.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>(),
-    })
 }
 
 /// The model output the RTL must produce for an input under these options (the coefficient

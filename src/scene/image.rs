@@ -92,7 +92,7 @@ pub fn tonemap(image: &Image, radiance: &[Rgb]) -> Rgb8 {
 }
 
 /// Error of one 8-bit image against a reference.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct ErrorStats {
     /// Largest |difference| over every channel, in 8-bit levels.
     pub max_levels: u8,

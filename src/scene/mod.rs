@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 pub const STRIP_ERROR_SCALE: u8 = 4;
 
 /// Which simulator runs the RTL.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Simulator {
     /// Verilator (the default; compiled, fast).
@@ -73,7 +73,7 @@ impl From<std::io::Error> for RenderError {
 }
 
 /// One material as the unit sees it at one width.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct MaterialSummary {
     /// Name.
     pub name: String,
@@ -93,7 +93,7 @@ pub struct MaterialSummary {
 }
 
 /// Counts of the sparse, deduplicated evaluation.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct Counts {
     /// Pixels in the image.
     pub pixels: u64,
@@ -116,7 +116,7 @@ pub struct Counts {
 }
 
 /// The RTL image against the model image.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct RtlCheck {
     /// The simulator used.
     pub simulator: Simulator,
@@ -129,7 +129,7 @@ pub struct RtlCheck {
 }
 
 /// Everything the summary says about one width.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct WidthSummary {
     /// W.
     pub bits: u32,
@@ -155,10 +155,8 @@ pub struct WidthSummary {
 }
 
 /// The whole summary (`summary.json`).
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct Summary {
-    /// Summary format version.
-    pub summary_version: u32,
     /// The scene file as given.
     pub scene: String,
     /// Image width.
@@ -357,9 +355,7 @@ pub fn render(
                     &mut written,
                 );
             }
-            let mut manifest =
-                serde_json::to_vec_pretty(&design.manifest).expect("manifest serializes");
-            manifest.push(b'\n');
+            let manifest = design.manifest.text().into_bytes();
             push("rtl/manifest.json", manifest, &mut written);
         } else if options.evals.contains(&Evaluation::Rtl) {
             // Nothing specular to simulate: the RTL image is the model image by construction.
@@ -472,7 +468,6 @@ pub fn render(
     .map(|(_, name)| *name)
     .collect();
     let summary = Summary {
-        summary_version: 1,
         scene: scene_name.to_string(),
         width: scene.image.width,
         height: scene.image.height,
@@ -483,10 +478,17 @@ pub fn render(
         strip: strip_name,
         strip_crop: multi.then_some(crop),
     };
-    let mut json = serde_json::to_vec_pretty(&summary).expect("summary serializes");
+    let mut json = serde_json::to_vec_pretty(&crate::formats::versioned(&summary))
+        .expect("summary serializes");
     json.push(b'\n');
     files.push((PathBuf::from("summary.json"), json));
     Ok(Rendered { summary, files })
+}
+
+impl crate::formats::PublicFormat for Summary {
+    const NAME: &'static str = "render";
+    // Version 1 carried `summary_version: 1` instead of the format keys.
+    const VERSION: u32 = 2;
 }
 
 /// The files an earlier render left in `dir`, as its `summary.json` lists them (relative paths,
@@ -498,7 +500,12 @@ fn previous_outputs(dir: &Path) -> Vec<PathBuf> {
     let Ok(old) = serde_json::from_str::<serde_json::Value>(&text) else {
         return Vec::new();
     };
-    if old.get("summary_version").is_none() {
+    // Version 1 wrote `summary_version`; later versions name their format.
+    let ours = old["format"].as_str()
+        == Some(&crate::formats::full_name(
+            <Summary as crate::formats::PublicFormat>::NAME,
+        ));
+    if !ours && old.get("summary_version").is_none() {
         return Vec::new();
     }
     let mut owned = vec![PathBuf::from("summary.json")];

@@ -24,7 +24,9 @@ use std::collections::{BTreeSet, HashMap};
 pub const UNIT_COEF_MAX_BITS: u32 = 20;
 
 /// Which evaluation of the lobe.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Evaluation {
     /// f64 with the continuous cosine and the exact coef(n): the ideal picture.
@@ -47,7 +49,7 @@ impl Evaluation {
 }
 
 /// What the scene asks of the hardware: the design is specialized to it.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub struct Specialization {
     /// Whether any material is normalized (otherwise no coefficient multiplier at all).
     pub normalize: bool,

@@ -27,7 +27,9 @@ use askama::Template;
 use serde::Serialize;
 
 /// The baseline designs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, PartialOrd, Ord,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Baseline {
     /// (a) the same function with a plain `/`.
@@ -86,7 +88,7 @@ impl Baseline {
 }
 
 /// Exact integer widths and shifts of the divide baselines (see the templates).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub struct DivideShape {
     /// Fraction bits of s (2W exact, W for the naive square).
     pub sf: u32,

@@ -39,7 +39,7 @@ use crate::error::InputError;
 use crate::fsutil::write_atomic;
 use crate::math::reference::{self, Form};
 use crate::sweep::baselines::Baseline;
-use crate::sweep::row::{COLUMNS, DESIGNS, Row};
+use crate::sweep::row::{DESIGNS, Row};
 use crate::verify::contract::{
     self, ErrorStats, Input, Worst, check_codes, check_inputs, model_eval,
 };
@@ -197,7 +197,9 @@ impl SweepOptions {
 }
 
 /// One configuration of the unit a sweep computes: how it forms 1/m and its output format.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize,
+)]
 pub struct UnitChoice {
     /// The reciprocal method.
     pub reciprocal: Reciprocal,
@@ -250,7 +252,7 @@ pub fn parse_bits(text: &str) -> Result<Vec<u32>, InputError> {
 }
 
 /// Accuracy of one design at one width.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct Accuracy {
     /// `exhaustive` or `sampled`.
     pub mode: String,
@@ -278,7 +280,7 @@ pub struct Accuracy {
 }
 
 /// The worst input, as values (JSON-friendly copy of [`Worst`]).
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct WorstInput {
     /// c.
     pub c: f64,
@@ -297,7 +299,7 @@ pub struct WorstInput {
 }
 
 /// ρ_q over the exponents of the energy plan.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct EnergyRecord {
     /// Exponents evaluated.
     pub n_count: u64,
@@ -320,7 +322,7 @@ pub struct EnergyRecord {
 }
 
 /// The naive square's lost bits at one exponent, beside the unit and the naive divide.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct LostBits {
     /// The exponent.
     pub n: u32,
@@ -337,7 +339,7 @@ pub struct LostBits {
 }
 
 /// Everything the accuracy side measured at one width.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct WidthAccuracy {
     /// W.
     pub bits: u32,
@@ -364,7 +366,7 @@ pub struct WidthAccuracy {
 
 /// What the accuracy side measured for one unit configuration other than the default at one
 /// width (the default's is [`WidthAccuracy::unit`]; the baselines do not depend on it).
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct UnitAccuracy {
     /// W.
     pub bits: u32,
@@ -743,7 +745,7 @@ fn summarize_energy(
 }
 
 /// Synthesis and place-and-route of one design at one width on one target.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct Cost {
     /// Yosys (and nextpnr) results.
     pub synth: Option<SynthReport>,
@@ -759,7 +761,7 @@ pub struct Cost {
 }
 
 /// Verilator build and throughput of one design at one width (target-independent).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, schemars::JsonSchema, Deserialize, PartialEq)]
 pub struct SimCost {
     /// Verilator results.
     pub sim: Option<SimReport>,
@@ -875,7 +877,7 @@ fn load_cached<T: for<'de> Deserialize<'de>>(path: &Path) -> Option<T> {
 }
 
 /// What a sweep did.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct SweepSummary {
     /// Rows written.
     pub rows: Vec<Row>,
@@ -1000,7 +1002,7 @@ fn estimate_seconds(cache: &Path, tasks: &[CostTask]) -> Option<(f64, usize)> {
 
 /// What a plan is expected to cost, from the cache's own measured runs (see
 /// [`SweepOptions::cache_dir`]).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct PlanEstimate {
     /// Synthesis jobs in the plan.
     pub synth_jobs: usize,
@@ -2131,20 +2133,89 @@ fn csv_field(v: &serde_json::Value) -> String {
     }
 }
 
-/// The CSV text of rows (header = [`COLUMNS`] without the JSON-only `from_cache`).
+/// The CSV text of rows: the format version, then [`row::columns`] — the [`Row`] type's fields.
 pub fn to_csv(rows: &[Row]) -> String {
-    let names: Vec<&str> = COLUMNS
-        .iter()
-        .map(|c| c.0)
-        .filter(|&n| n != "from_cache")
-        .collect();
-    let mut text = names.join(",") + "\n";
-    for row in rows {
-        let value = serde_json::to_value(row).expect("row serializes");
-        let fields: Vec<String> = names.iter().map(|n| csv_field(&value[*n])).collect();
-        text += &(fields.join(",") + "\n");
+    let names: Vec<String> = row::columns().into_iter().map(|(n, _)| n).collect();
+    let mut text = format!("{},{}\n", row::CSV_VERSION_COLUMN, names.join(","));
+    for r in rows {
+        let fields: Vec<String> = crate::formats::ordered_fields(r)
+            .iter()
+            .map(|(_, v)| csv_field(v))
+            .collect();
+        text += &format!("{},{}\n", row::CSV_VERSION, fields.join(","));
     }
     text
+}
+
+/// One element of `rows` in `sweep.json`: a [`Row`] and where it came from.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct JsonRow {
+    /// The row, as `sweep.csv` holds it.
+    #[serde(flatten)]
+    pub row: Row,
+    /// True when the row was loaded from the cache.
+    pub from_cache: bool,
+}
+
+/// One column of `sweep.csv`, as `sweep.json` describes it.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct ColumnInfo {
+    /// The column's name.
+    pub name: String,
+    /// What it holds.
+    pub meaning: String,
+}
+
+/// The options a sweep ran with, as `sweep.json` records them.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct OptionsInfo {
+    /// The widths.
+    pub bits: Vec<u32>,
+    /// The lobe's form.
+    pub form: &'static str,
+    /// The largest exponent.
+    pub n_max: u32,
+    /// Whether synthesis ran.
+    pub synth: bool,
+    /// The widest W checked exhaustively.
+    pub exhaustive_max_bits: u32,
+    /// Random inputs above that width.
+    pub random_inputs: u64,
+    /// Their seed.
+    pub seed: u64,
+    /// Cycles of the simulation-rate run.
+    pub sim_cycles: u64,
+    /// The widest W whose energy is checked.
+    pub energy_max_bits: u32,
+    /// The reciprocal methods swept.
+    pub reciprocals: Vec<Reciprocal>,
+    /// The output formats swept.
+    pub outputs: Vec<OutputFormat>,
+}
+
+/// `sweep.json`: the rows, their columns, the options, tools and accuracy details.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct SweepFile {
+    /// The CSV's columns and their meanings.
+    pub columns: Vec<ColumnInfo>,
+    /// The options.
+    pub options: OptionsInfo,
+    /// The synthesis flow's version.
+    pub flow: &'static str,
+    /// The tools and their versions.
+    pub tools: String,
+    /// The rows.
+    pub rows: Vec<JsonRow>,
+    /// Per-width accuracy details.
+    pub widths: Vec<WidthAccuracy>,
+    /// The accuracy of every other unit configuration measured.
+    pub unit_accuracy: Vec<UnitAccuracy>,
+}
+
+impl crate::formats::PublicFormat for SweepFile {
+    const NAME: &'static str = "sweep";
+    // Version 2 named itself with `"schema": "schlick-rtl sweep v2"`.
+    const VERSION: u32 = 3;
 }
 
 fn write_outputs(
@@ -2155,39 +2226,40 @@ fn write_outputs(
     let out = &options.out;
     let err = |e: std::io::Error| e.to_string();
     write_atomic(&out.join("sweep.csv"), to_csv(&summary.rows).as_bytes()).map_err(err)?;
-    let rows: Vec<serde_json::Value> = summary
-        .rows
-        .iter()
-        .zip(&summary.from_cache)
-        .map(|(r, &c)| {
-            let mut v = serde_json::to_value(r).expect("row serializes");
-            v["from_cache"] = serde_json::Value::Bool(c);
-            v
-        })
-        .collect();
-    let json = serde_json::json!({
-        "schema": SCHEMA,
-        "columns": COLUMNS.iter().map(|(n, d)| serde_json::json!({"name": n, "meaning": d})).collect::<Vec<_>>(),
-        "options": {
-            "bits": options.bits,
-            "form": options.form.name(),
-            "n_max": options.n_max,
-            "synth": options.synth,
-            "exhaustive_max_bits": options.exhaustive_max_bits,
-            "random_inputs": options.random_inputs,
-            "seed": options.seed,
-            "sim_cycles": options.sim_cycles,
-            "energy_max_bits": ENERGY_MAX_BITS,
-            "reciprocals": options.reciprocals,
-            "outputs": options.outputs,
+    let file = SweepFile {
+        columns: row::columns()
+            .into_iter()
+            .map(|(name, meaning)| ColumnInfo { name, meaning })
+            .collect(),
+        options: OptionsInfo {
+            bits: options.bits.clone(),
+            form: options.form.name(),
+            n_max: options.n_max,
+            synth: options.synth,
+            exhaustive_max_bits: options.exhaustive_max_bits,
+            random_inputs: options.random_inputs,
+            seed: options.seed,
+            sim_cycles: options.sim_cycles,
+            energy_max_bits: ENERGY_MAX_BITS,
+            reciprocals: options.reciprocals.clone(),
+            outputs: options.outputs.clone(),
         },
-        "flow": synth::FLOW_VERSION,
-        "tools": tool_versions,
-        "rows": rows,
-        "widths": summary.widths,
-        "unit_accuracy": summary.units,
-    });
-    let text = serde_json::to_vec_pretty(&json).map_err(|e| e.to_string())?;
+        flow: synth::FLOW_VERSION,
+        tools: tool_versions.to_string(),
+        rows: summary
+            .rows
+            .iter()
+            .zip(&summary.from_cache)
+            .map(|(r, &from_cache)| JsonRow {
+                row: r.clone(),
+                from_cache,
+            })
+            .collect(),
+        widths: summary.widths.clone(),
+        unit_accuracy: summary.units.clone(),
+    };
+    let text =
+        serde_json::to_vec_pretty(&crate::formats::versioned(&file)).map_err(|e| e.to_string())?;
     write_atomic(&out.join("sweep.json"), &text).map_err(err)?;
     let plots = crate::sweep::plots::write_all(&summary.rows, out)?;
     let report = report_markdown(options, summary, &plots, tool_versions);

@@ -12,7 +12,9 @@ use serde::Serialize;
 use std::time::Instant;
 
 /// One input to the unit, as raw codes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, PartialOrd, Ord)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, PartialOrd, Ord,
+)]
 pub struct Input {
     /// c in UQ1.W.
     pub c: u64,
@@ -36,7 +38,7 @@ pub fn error_ulps(dp: &Datapath, input: Input, trace: &Trace) -> f64 {
 }
 
 /// The worst input found.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct Worst {
     /// The input.
     pub input: Input,
@@ -53,7 +55,7 @@ pub struct Worst {
 }
 
 /// Accumulated error statistics over a set of inputs.
-#[derive(Clone, Copy, Debug, Default, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct ErrorStats {
     /// Inputs seen.
     pub inputs: u64,
@@ -150,7 +152,7 @@ fn rms(sum_sq: f64, count: u64) -> f64 {
 }
 
 /// ρ_q over the n range with the unit's coefficient and with the continuous one.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct EnergySummary {
     /// Smallest ρ_q with the unit's coefficient, and its n.
     pub unit_rho_min: (f64, f64),
@@ -165,7 +167,7 @@ pub struct EnergySummary {
 }
 
 /// The result of a contract check.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct CheckReport {
     /// `exhaustive` or `random`.
     pub mode: String,

@@ -338,6 +338,14 @@ struct IcarusTemplate<'a> {
     trace: String,
 }
 
+/// The RTL register a stage column holds.
+fn register_of(column: &Column) -> String {
+    column
+        .register
+        .clone()
+        .expect("stage columns hold registers")
+}
+
 /// The generated testbench files for Verilator: (name, text).
 fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, String)> {
     let dp = &options.datapath(dp);
@@ -366,7 +374,7 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
                 .iter()
                 .enumerate()
                 .filter(|(_, c)| c.stage == i as i64)
-                .map(|(ci, c)| (c.name.clone(), c.offset, ci))
+                .map(|(ci, c)| (register_of(&cols[ci]), c.offset, ci))
                 .collect(),
         })
         .collect();
@@ -400,7 +408,7 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
     let mut public: Vec<String> = cols
         .iter()
         .filter(|c| c.stage.is_some())
-        .map(|c| c.name.clone())
+        .map(register_of)
         .collect();
     public.extend((1..=dp.latency()).map(|s| format!("p{s}_valid")));
     let vlt = VltTemplate {
@@ -510,10 +518,7 @@ pub fn build_verilator(
         .tempdir_in(&options.build_dir)?;
     write_files(tmp.path(), &design.files)?;
     write_files(tmp.path(), &tb)?;
-    std::fs::write(
-        tmp.path().join("manifest.json"),
-        serde_json::to_string_pretty(&design.manifest).expect("manifest serializes") + "\n",
-    )?;
+    std::fs::write(tmp.path().join("manifest.json"), design.manifest.text())?;
     // Verilator's runtime objects (verilated.o, ...) depend only on the tool and the flags:
     // reuse them from an earlier build so `make` compiles only this design and the testbench.
     let runtime_key = {
@@ -692,10 +697,7 @@ fn checked_count(dp: &Datapath, path: &Path) -> Result<u64, CosimError> {
             "a vectors file of the design's configuration",
         )));
     }
-    let expected: Vec<String> = vectors::columns(dp)
-        .iter()
-        .map(|c| format!("{}:{}", c.name, c.format.notation()))
-        .collect();
+    let expected = vectors::column_list(dp, header.version);
     if header.columns != expected {
         return Err(CosimError::Input(InputError::new(
             format!("--vectors {}", path.display()),
@@ -860,7 +862,7 @@ fn icarus_tb(
             regs: cols
                 .iter()
                 .filter(|c| c.stage == Some(i))
-                .map(|c| (c.name.clone(), c.format.notation()))
+                .map(|c| (register_of(c), c.format.notation()))
                 .collect(),
         })
         .collect();

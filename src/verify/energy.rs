@@ -17,7 +17,7 @@ use std::f64::consts::PI;
 const CHUNK: u64 = 1 << 14;
 
 /// A coefficient code with the reflectance it gives.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct LoadedCoef {
     /// Raw code in the datapath's coefficient format.
     pub raw: u64,
@@ -28,7 +28,7 @@ pub struct LoadedCoef {
 }
 
 /// The unit's coefficient beside the continuous one, for one n.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema, PartialEq)]
 pub struct UnitCoefficient {
     /// The exponent.
     pub n: f64,

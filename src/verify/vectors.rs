@@ -22,11 +22,17 @@ pub const MAX_EXHAUSTIVE_BITS: u32 = 20;
 /// exponents.
 const EXHAUSTIVE_DEFAULT_LIMIT: u64 = 1 << 20;
 
+/// The name of the output's column, whatever the schedule (the output's register is named
+/// after its stage in the RTL).
+pub const OUT_COLUMN: &str = "out";
+
 /// One column of a vectors file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Column {
-    /// `c`, `n`, `coef`, or the register name `<stage>_<signal>`.
+    /// `c`, `n`, `coef`, `out` (the output), or a stage register's name `<stage>_<signal>`.
     pub name: String,
+    /// The RTL register it holds, for register columns (the output's is `p<L>_out`).
+    pub register: Option<String>,
     /// The graph node it holds, for register columns.
     pub node: Option<crate::datapath::graph::NodeId>,
     /// The 0-based stage that registers it, for stage columns.
@@ -41,26 +47,35 @@ pub fn columns(dp: &Datapath) -> Vec<Column> {
     let mut cols = vec![
         Column {
             name: "c".into(),
+            register: None,
             node: None,
             stage: None,
             format: dp.c,
         },
         Column {
             name: "n".into(),
+            register: None,
             node: None,
             stage: None,
             format: dp.n,
         },
         Column {
             name: "coef".into(),
+            register: None,
             node: None,
             stage: None,
             format: dp.coef,
         },
     ];
-    for (name, node, format, level) in crate::rtl::registers(&dp.graph) {
+    for (register, node, format, level) in crate::rtl::registers(&dp.graph) {
+        let name = if node == dp.graph.output {
+            OUT_COLUMN.to_string()
+        } else {
+            register.clone()
+        };
         cols.push(Column {
             name,
+            register: Some(register),
             node: Some(node),
             stage: Some(level as usize - 1),
             format,
@@ -146,32 +161,98 @@ pub fn apply_options(dp: &Datapath, options: &RtlOptions, inputs: &mut [Input]) 
     }
 }
 
+/// The version of the vectors format this build writes. Version 1 named the output's column
+/// after its register (`p<L>_out`); version 2 names it [`OUT_COLUMN`].
+pub const VERSION: u32 = 2;
+
+/// The versions this build reads.
+pub const READS: [u32; 2] = [1, 2];
+
+/// The fields of the header line, in the order written: `KEY=VALUE` tokens after
+/// `# schlick-rtl-vectors v<VERSION>`, a string's value as is, any other value as compact JSON.
+/// The header's schema (`schemas/vectors.v<N>.schema.json`) is generated from this type.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
+pub struct HeaderFields {
+    /// The configuration hash.
+    pub hash: String,
+    /// W.
+    pub bits: u32,
+    /// The lobe's form: `integral` or `printed`.
+    pub form: String,
+    /// The smallest exponent.
+    pub n_min: u32,
+    /// The largest exponent.
+    pub n_max: u32,
+    /// Fraction bits of n.
+    pub n_frac_bits: u32,
+    /// The width overrides, as compact JSON (`null` for the width rule's own).
+    pub overrides: String,
+    /// The target whose delays scheduled the design.
+    pub target: String,
+    /// The pipeline choice: `auto`, `min` or `<F>MHz`.
+    pub pipeline: String,
+    /// The reciprocal method.
+    pub reciprocal: String,
+    /// The output format.
+    pub output: String,
+    /// The design variant: `n=port|<code>,coef=port|<code>|none`.
+    pub variant: String,
+    /// Pipeline latency, cycles.
+    pub latency: u32,
+    /// Vector lines that follow.
+    pub count: usize,
+    /// The columns in line order, `name:format`, comma-separated: `c`, `n`, `coef`, the stage
+    /// registers, `out` last.
+    pub columns: String,
+}
+
+/// The header's fields for a datapath and a vector count.
+pub fn header_fields(dp: &Datapath, count: usize) -> HeaderFields {
+    let cfg = &dp.config;
+    HeaderFields {
+        hash: dp.hash.clone(),
+        bits: cfg.bits,
+        form: cfg.form.name().into(),
+        n_min: cfg.n_min,
+        n_max: cfg.n_max,
+        n_frac_bits: cfg.n_frac,
+        overrides: serde_json::to_string(&cfg.overrides).expect("overrides serialize"),
+        target: cfg.target.name().into(),
+        pipeline: cfg.pipeline.token(),
+        reciprocal: cfg.reciprocal.name().into(),
+        output: cfg.output.name().into(),
+        variant: dp.graph.variant.token(),
+        latency: dp.latency(),
+        count,
+        columns: column_list(dp, VERSION).join(","),
+    }
+}
+
 /// The header line (without newline).
 pub fn header(dp: &Datapath, count: usize) -> String {
-    let cfg = &dp.config;
-    let ov = serde_json::to_string(&cfg.overrides).expect("overrides serialize");
-    let cols: Vec<String> = columns(dp)
+    let mut line = format!("{MAGIC} v{VERSION}");
+    for (key, value) in crate::formats::ordered_fields(&header_fields(dp, count)) {
+        let text = match value {
+            serde_json::Value::String(s) => s,
+            other => other.to_string(),
+        };
+        line += &format!(" {key}={text}");
+    }
+    line
+}
+
+/// The columns as a header of `version` names them, `name:format`.
+pub fn column_list(dp: &Datapath, version: u32) -> Vec<String> {
+    columns(dp)
         .iter()
-        .map(|c| format!("{}:{}", c.name, c.format.notation()))
-        .collect();
-    format!(
-        "# schlick-rtl-vectors v1 hash={} bits={} form={} n_min={} n_max={} n_frac_bits={} overrides={} target={} pipeline={} reciprocal={} output={} variant={} latency={} count={} columns={}",
-        dp.hash,
-        cfg.bits,
-        cfg.form.name(),
-        cfg.n_min,
-        cfg.n_max,
-        cfg.n_frac,
-        ov,
-        cfg.target.name(),
-        cfg.pipeline.token(),
-        cfg.reciprocal.name(),
-        cfg.output.name(),
-        dp.graph.variant.token(),
-        dp.latency(),
-        count,
-        cols.join(",")
-    )
+        .map(|c| {
+            let name = match (&c.register, version) {
+                (Some(register), 1) => register,
+                _ => &c.name,
+            };
+            format!("{name}:{}", c.format.notation())
+        })
+        .collect()
 }
 
 /// A model value that does not fit its own format: the range analysis is wrong.
@@ -303,12 +384,14 @@ pub fn read(path: &Path) -> std::io::Result<(String, Vec<Vec<u128>>)> {
     Ok((header, rows))
 }
 
-/// The first word of a vectors file: the format and its version.
-pub const MAGIC: &str = "# schlick-rtl-vectors v1";
+/// The first words of a vectors file, before ` v<version>`.
+pub const MAGIC: &str = "# schlick-rtl-vectors";
 
 /// The first line of a vectors file, parsed: the configuration it was written for.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Header {
+    /// The format version the file is written in (one of [`READS`]).
+    pub version: u32,
     /// The configuration hash the file claims.
     pub hash: String,
     /// The configuration (bits, form, n range, overrides).
@@ -328,8 +411,19 @@ impl Header {
     pub fn parse(line: &str) -> Result<Header, String> {
         let rest = line
             .strip_prefix(MAGIC)
-            .filter(|r| r.starts_with(' '))
-            .ok_or_else(|| format!("the first line does not start with `{MAGIC}`"))?;
+            .and_then(|r| r.strip_prefix(" v"))
+            .ok_or_else(|| format!("the first line does not start with `{MAGIC} v{VERSION}`"))?;
+        let (version, rest) = rest.split_once(' ').unwrap_or((rest, ""));
+        let version: u32 = version
+            .parse()
+            .ok()
+            .filter(|v| READS.contains(v))
+            .ok_or_else(|| {
+                format!(
+                    "the file is vectors format v{version}; this build reads v{}",
+                    READS.map(|v| v.to_string()).join(" and v")
+                )
+            })?;
         let mut fields = std::collections::BTreeMap::new();
         for token in rest.split_whitespace() {
             let (k, v) = token
@@ -360,6 +454,7 @@ impl Header {
             u32::try_from(num(k)?).map_err(|_| format!("header {k}= is out of range"))
         };
         Ok(Header {
+            version,
             hash: get("hash")?.to_string(),
             config: Config {
                 bits: small("bits")?,
@@ -440,10 +535,7 @@ pub fn check_file(path: &Path) -> Result<(Header, Datapath), InputError> {
         )));
     }
     let cols = columns(&dp);
-    let expect: Vec<String> = cols
-        .iter()
-        .map(|c| format!("{}:{}", c.name, c.format.notation()))
-        .collect();
+    let expect = column_list(&dp, header.version);
     if expect != header.columns {
         return Err(bad(format!(
             "header columns ({}) differ from its configuration's ({})",

@@ -9,7 +9,7 @@ use serde::Serialize;
 pub type NodeId = usize;
 
 /// A data input port of the unit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Port {
     /// c = N·H, UQ1.W.
@@ -42,7 +42,7 @@ impl Port {
 }
 
 /// How bits below the new binary point are dropped.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RoundMode {
     /// Round to nearest, ties up: add half an ulp, then truncate.
@@ -54,7 +54,7 @@ pub enum RoundMode {
 /// One operation on raw codes. Operand widths are those of their nodes; the result is formed
 /// at its natural width ([`Graph::natural_width`]) and then held in the node's format, whose
 /// dropped top bits are zero for every legal input (range analysis).
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Op {
     /// A data input.
@@ -171,7 +171,7 @@ impl Op {
 }
 
 /// One operation with its output format and its name in the model and the Verilog.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 pub struct Node {
     /// Name of the value (the Verilog wire; registers are `p<level>_<name>`).
     pub name: String,
@@ -187,7 +187,7 @@ pub struct Node {
 
 /// The design variant the graph is built for: where the exponent and the coefficient come
 /// from.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 pub struct Variant {
     /// A constant exponent (raw code): its product becomes shift-and-add terms.
     pub constant_n: Option<u64>,
@@ -229,7 +229,7 @@ impl Variant {
 }
 
 /// The source of the coefficient.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CoefSource {
     /// The `coef_in` port.
@@ -243,7 +243,7 @@ pub enum CoefSource {
 
 /// The datapath's operations in topological order, with the schedule that places them in
 /// pipeline stages.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 pub struct Graph {
     /// Every node; operands always precede their users.
     pub nodes: Vec<Node>,

@@ -16,7 +16,7 @@ use crate::datapath::target::Target;
 use serde::Serialize;
 
 /// Per-target delay estimates in nanoseconds (gate levels on `gates`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct DelayModel {
     /// The target.
     pub target: Target,
@@ -171,7 +171,7 @@ fn is_const(graph: &Graph, id: NodeId) -> bool {
 }
 
 /// The stage of every node and the resulting latency.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema)]
 pub struct Schedule {
     /// Stage of each node (1-based: computed between register levels s − 1 and s; inputs and
     /// constants 0).

@@ -5,7 +5,7 @@ use super::super::output::Encoding;
 use serde::{Deserialize, Serialize};
 
 /// The error budget in output ulps (docs/math.md §4): the sum must stay below 1.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema, Deserialize)]
 pub struct ErrorBudget {
     /// From rounding a = n·u to G fraction bits.
     pub scale_ulps: f64,

@@ -27,7 +27,9 @@ pub(super) const COEF_HEADROOM: f64 = 1.0625;
 
 /// Per-stage width overrides for exploration (`--override name=value`). Unset fields follow
 /// the width rule.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize,
+)]
 pub struct Overrides {
     /// G: fraction bits of `a = n·u`.
     pub scale_frac: Option<u32>,
@@ -122,7 +124,9 @@ impl Overrides {
 }
 
 /// How the scheduler cuts stages.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Pipeline {
     /// No stage slower than the target's lone W×W multiplier (the default).
@@ -183,7 +187,7 @@ impl Pipeline {
 }
 
 /// What the user chooses; everything else is derived from it.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize)]
 pub struct Config {
     /// W: the input c is UQ1.W and the output has W fraction bits.
     pub bits: u32,

@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 /// multiplied by the reciprocal's y (not shifted by d's exponent), then by the coefficient;
 /// the product is normalized, its exponent formed from the three shift counts, and the
 /// exponent and fraction rounded together so the rounding's carry moves into the exponent.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, schemars::JsonSchema, Deserialize)]
 pub struct FloatPath {
     /// The output's bit layout.
     pub layout: FloatLayout,
@@ -52,7 +52,7 @@ pub struct FloatPath {
 }
 
 /// Bounds from the range analysis (exact values over all legal inputs, before headroom).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema, Deserialize)]
 pub struct Ranges {
     /// Smallest d over all legal inputs.
     pub d_min: f64,
@@ -93,7 +93,7 @@ impl Spec {
 /// The datapath's specification: the configuration and everything the width rule derives
 /// from it (every signal's format, the table, the reciprocal's schedule, the ranges and the
 /// error budget). It knows no graph, no plan and no device.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Spec {
     /// The configuration it was derived from.
     pub config: Config,
