@@ -87,9 +87,11 @@ pub fn schema<T: PublicFormat>() -> Value {
 /// The schema of a type whose objects carry no format keys of their own (one row of a CSV):
 /// closed objects as in [`schema`].
 pub fn object_schema<T: JsonSchema>() -> Value {
-    let generator = schemars::generate::SchemaSettings::draft2020_12()
-        .with_transform(schemars::transform::RecursiveTransform(close_objects))
-        .into_generator();
+    // The schemas describe what the tool writes: a field skipped when empty is optional.
+    let mut settings = schemars::generate::SchemaSettings::draft2020_12()
+        .with_transform(schemars::transform::RecursiveTransform(close_objects));
+    settings.contract = schemars::generate::Contract::Serialize;
+    let generator = settings.into_generator();
     let mut root = generator.into_root_schema_for::<T>().to_value();
     sort_required(&mut root);
     root

@@ -114,7 +114,8 @@ void load(const char* path) {
     size_t eol = text.find('\n');
     if (eol == std::string::npos) die("vectors file has no header line: ", path);
     std::string header = text.substr(0, eol);
-    if (header.rfind("# schlick-rtl-vectors v1 ", 0) != 0) die("not a schlick-rtl vectors file: ", path);
+    // The Rust side has checked the file (its version among them) before the harness runs.
+    if (header.rfind("# schlick-rtl-vectors v", 0) != 0) die("not a schlick-rtl vectors file: ", path);
     std::string want = std::string(" hash=") + TB_HASH + " ";
     if (header.find(want) == std::string::npos) {
         die("vectors are for another configuration; this build is hash=", TB_HASH);

@@ -86,10 +86,10 @@ module cosim_tb;
                     stop = 1;
                 end
 {%- for r in s.regs %}
-                else if (j >= 0 && dut.{{ r.0 }} !== v_{{ r.0 }}[j]) begin
+                else if (j >= 0 && dut.{{ r.0 }} !== v_{{ r.2 }}[j]) begin
                     $display("MISMATCH at vector %0d (cycle %0d): first differing stage {{ s.index }} of %0d, {{ s.name }}", j, cycle, LAT);
                     show_inputs(j);
-                    $display("  {{ r.0 }} ({{ r.1 }}): expected 0x%0h actual 0x%0h", v_{{ r.0 }}[j], dut.{{ r.0 }});
+                    $display("  {{ r.0 }} ({{ r.1 }}): expected 0x%0h actual 0x%0h", v_{{ r.2 }}[j], dut.{{ r.0 }});
                     stop = 1;
                 end
 {%- endfor %}

@@ -62,7 +62,7 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
     assert!(manifest["latency_cycles"].as_u64().unwrap() >= 11);
     assert!(manifest["vectors"]["count"].as_u64().unwrap() > 100);
     let vectors = String::from_utf8(outputs[0][8].1.clone()).unwrap();
-    assert!(vectors.starts_with("# schlick-rtl-vectors v1 hash="));
+    assert!(vectors.starts_with("# schlick-rtl-vectors v2 hash="));
     assert!(vectors.lines().next().unwrap().contains("form=printed"));
 }
 
@@ -119,7 +119,10 @@ fn vectors_are_byte_identical_and_hold_every_stage() {
     assert!(header.contains("count=771"));
     // The registers of the schedule have their columns, from the first level to the output.
     assert!(header.contains(",p1_"), "{header}");
-    assert!(header.contains("_out:UQ"), "{header}");
+    assert!(
+        header.contains(",out:UQ"),
+        "the output's column is `out`: {header}"
+    );
     assert!(header.contains("variant=n=port,coef=port"));
 }
 

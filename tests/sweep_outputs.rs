@@ -2,7 +2,6 @@
 //! the plots, resuming from the cache, and recomputing a changed configuration.
 
 use schlick_rtl::math::reference::Form;
-use schlick_rtl::sweep::row::COLUMNS;
 use schlick_rtl::sweep::{self, SweepOptions};
 use std::path::Path;
 
@@ -34,14 +33,17 @@ fn schema_report_and_plots() {
     let summary = sweep::run(&options(out)).unwrap();
     assert_eq!(summary.rows.len(), 2 * sweep::row::DESIGNS.len());
 
-    // CSV: header is exactly the documented columns (JSON-only from_cache excluded).
+    // CSV: header is its version column, then exactly the row type's documented columns.
     let (header, rows) = csv_rows(out);
-    let documented: Vec<&str> = COLUMNS
-        .iter()
-        .map(|c| c.0)
-        .filter(|&c| c != "from_cache")
+    let columns = sweep::row::columns();
+    let documented: Vec<&str> = std::iter::once("format_version")
+        .chain(columns.iter().map(|c| c.0.as_str()))
         .collect();
     assert_eq!(header, documented);
+    assert!(
+        columns.iter().all(|(_, meaning)| !meaning.is_empty()),
+        "every column is documented"
+    );
     assert_eq!(rows.len(), 10);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     for r in &rows {
@@ -82,12 +84,12 @@ fn schema_report_and_plots() {
     // JSON: the same rows, documented columns, per-width details.
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
-    assert_eq!(json["schema"], sweep::SCHEMA);
-    assert_eq!(json["columns"].as_array().unwrap().len(), COLUMNS.len());
+    assert_eq!(json["format"], "schlick-rtl-sweep");
+    assert_eq!(json["columns"].as_array().unwrap().len(), columns.len());
     let jrows = json["rows"].as_array().unwrap();
     assert_eq!(jrows.len(), 10);
     for r in jrows {
-        for (name, _) in COLUMNS {
+        for (name, _) in &columns {
             assert!(r.get(name).is_some(), "row lacks {name}");
         }
         assert_eq!(r["from_cache"], false);

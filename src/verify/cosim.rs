@@ -311,8 +311,8 @@ struct IcarusColumn {
 struct IcarusStage {
     index: usize,
     name: String,
-    /// (register, format)
-    regs: Vec<(String, String)>,
+    /// (register, format, vectors column)
+    regs: Vec<(String, String, String)>,
 }
 
 #[derive(Template)]
@@ -862,7 +862,7 @@ fn icarus_tb(
             regs: cols
                 .iter()
                 .filter(|c| c.stage == Some(i))
-                .map(|c| (register_of(c), c.format.notation()))
+                .map(|c| (register_of(c), c.format.notation(), c.name.clone()))
                 .collect(),
         })
         .collect();
