@@ -68,6 +68,8 @@ module baseline_tb;
         if (got == COUNT || cycle > LIMIT) begin
             if (got != COUNT) failed = failed + (COUNT - got);
             $display("%0d passed, %0d failed", passed, failed);
+            // The exit status counts: non-zero on any mismatch or missing result.
+            if (failed != 0) $fatal(1, "%0d vectors failed", failed);
             $finish;
         end
     end

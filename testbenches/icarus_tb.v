@@ -112,6 +112,7 @@ module cosim_tb;
         if (fd == 0) begin
             $display("error: cannot open {{ vectors }}");
             $display("0 passed, 0 failed");
+            $fatal(1, "cannot open {{ vectors }}");
         end else begin
             r = $fgets(header, fd);
             for (i = 0; i < COUNT; i = i + 1) begin
@@ -178,6 +179,8 @@ module cosim_tb;
             if (fo != 0) $fclose(fo);
             $display("%0d passed, %0d failed", passed, failed);
             $fflush;
+            // The exit status counts: non-zero on any mismatch.
+            if (failed != 0) $fatal(1, "%0d vectors failed", failed);
         end
     end
 endmodule

@@ -9,7 +9,8 @@
 // and clock-enable stalls (ce low){% endif %}, and compares every result, in order, with the model's
 // output — whatever the latency, so an edited or wrapped copy of the design runs too. A lost
 // result shows as a shortfall, a duplicated or extra one as a mismatch. The vectors end at the
-// first line the files do not fill (at most MAX_VECTORS). Last line: `N passed, M failed`.
+// first line the files do not fill (at most MAX_VECTORS). Prints `N passed, M failed`, then
+// ends with $fatal (a non-zero exit status of vvp or a verilator --binary executable) when M > 0.
 //
 // Icarus:  iverilog -g2005 -s {{ tb }} -o {{ tb }}.vvp {{ tb }}.v{% for f in sources %} {{ f }}{% endfor %}
 //          vvp -n {{ tb }}.vvp
@@ -139,7 +140,7 @@ module {{ tb }};
         if (count == 0) begin
             $display("error: no vectors in %0sc.memh / %0sout.memh", VECTORS, VECTORS);
             $display("0 passed, 1 failed");
-            $finish;
+            $fatal(1, "no vectors");
         end
         $display("loaded %0d vectors", count);
         rng = SEED;
@@ -202,6 +203,8 @@ module {{ tb }};
             failed = failed + (count - rx);
         end
         $display("%0d passed, %0d failed", passed, failed);
+        // The exit status counts: non-zero on any mismatch or missing result.
+        if (failed != 0) $fatal(1, "%0d of %0d vectors failed", failed, count);
         $finish;
     end
 {%- if !trace.is_empty() %}

@@ -200,3 +200,40 @@ fn check_passes_and_reports_rate() {
     assert!(text.contains("evaluations/s"));
     assert!(text.contains("1048575 inputs") || text.contains("inputs"));
 }
+
+#[test]
+fn top_names_that_break_a_flow_are_refused() {
+    let out = std::env::temp_dir().join(format!("schlick-names-{}", std::process::id()));
+    let dir = out.to_str().unwrap();
+    // Reserved in Verilog (module, wire), in VHDL (entity), in SystemVerilog (logic), VHDL
+    // ignoring case (ENTITY).
+    for (name, why) in [
+        ("module", "Verilog-2005"),
+        ("entity", "VHDL-2008"),
+        ("ENTITY", "VHDL-2008"),
+        ("wire", "Verilog-2005"),
+        ("logic", "SystemVerilog-2017"),
+    ] {
+        refused(&["gen", "--top", name, "--out", dir], "--top", why);
+    }
+    refused(
+        &["cosim", "--top", "wire", "--bits", "8"],
+        "--top",
+        "reserved word",
+    );
+    // Not an identifier of both languages.
+    for name in ["_lobe", "lobe_", "a__b", "9lobe", "a$b"] {
+        refused(&["gen", "--top", name, "--out", dir], "--top", "no __");
+    }
+    // The shape of a name the generator gives another configuration's modules.
+    for (name, why) in [
+        ("tb_lobe", "testbench"),
+        ("lobe_core", "AXI4-Stream"),
+        ("lobe_recip_rom", "seed table"),
+        ("lobe_lzc", "leading-zero"),
+        ("cosim_tb", "co-simulation"),
+    ] {
+        refused(&["gen", "--top", name, "--out", dir], "--top", why);
+    }
+    assert!(!out.exists(), "nothing written for a refused name");
+}

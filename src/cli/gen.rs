@@ -1,12 +1,13 @@
 //! `schlick-rtl gen`: the Verilog, a vectors file, a JSON manifest and the verification kit
-//! (a self-checking testbench, a cocotb test and a Makefile) of one configuration.
+//! (a self-checking testbench, a cocotb test, a Makefile and a FuseSoC core file) of one
+//! configuration.
 
 use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::fsutil::OutputDir;
 use crate::rtl;
-use crate::verify::{kit, vectors};
+use crate::verify::{fusesoc, kit, vectors};
 use std::path::PathBuf;
 
 /// Arguments of `gen`.
@@ -36,7 +37,24 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     vectors::apply_options(&dp, &options, &mut inputs);
     let design = rtl::generate(&dp, &options);
     let sources: Vec<String> = design.files.iter().map(|(n, _)| n.clone()).collect();
-    let kit_files = kit::files(&dp, &options, &inputs, &sources);
+    let mut kit_files = kit::files(&dp, &options, &inputs, &sources);
+    let memh: Vec<String> = kit_files
+        .iter()
+        .filter(|(n, _)| n.ends_with(".memh"))
+        .map(|(n, _)| n.clone())
+        .collect();
+    let tb = kit::tb_name(&options.top);
+    let core = fusesoc::core(
+        &options.top,
+        &tb,
+        &dp.hash,
+        &options.describe(),
+        &sources,
+        &memh,
+        &[format!("{tb}.v")],
+    );
+    let core_name = core.0.clone();
+    kit_files.push(core);
     let mut out = OutputDir::create(&args.out)?;
     for (name, text) in design.files.iter().chain(&kit_files) {
         out.write(name, text.as_bytes())?;
@@ -46,7 +64,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let mut manifest = design.manifest.clone();
     manifest["vectors"] = serde_json::json!({
         "file": vectors_name,
-        "memh": kit_files.iter().filter(|(n, _)| n.ends_with(".memh")).map(|(n, _)| n.clone()).collect::<Vec<_>>(),
+        "memh": memh,
         "selection": args.selection.label(),
         "count": inputs.len(),
         "columns": vectors::columns(&dp).iter().map(|c| format!("{}:{}", c.name, c.format.notation())).collect::<Vec<_>>(),
@@ -55,6 +73,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         "testbench": format!("{}.v", kit::tb_name(&options.top)),
         "cocotb_test": format!("test_{}.py", options.top),
         "makefile": "Makefile",
+        "fusesoc_core": core_name,
+        "vlnv": fusesoc::vlnv(&options.top),
     });
     let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes") + "\n";
     out.write("manifest.json", text.as_bytes())?;

@@ -115,7 +115,7 @@ pub fn register_name(graph: &Graph, id: NodeId, level: u32) -> String {
 }
 
 /// Names of the top module's ports, which no wire may take.
-const PORTS: [&str; 9] = [
+pub(crate) const PORTS: [&str; 9] = [
     "clk",
     "rst",
     "ce",

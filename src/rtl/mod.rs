@@ -15,6 +15,7 @@
 //! the valid it travels with is high, so bubbles do not toggle the datapath.
 
 pub mod emit;
+pub mod names;
 
 use crate::datapath::graph::{CoefSource, Graph, NodeId, Op, Variant};
 use crate::datapath::output::{Encoding, Reciprocal};
@@ -112,20 +113,7 @@ impl RtlOptions {
                 ),
             ));
         }
-        let ident = |t: &str| {
-            let mut chars = t.chars();
-            chars
-                .next()
-                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-                && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        };
-        if !ident(&self.top) || self.top.len() > 48 {
-            return Err(crate::error::InputError::new(
-                "--top",
-                &self.top,
-                "a Verilog identifier of at most 48 characters: a letter or _, then letters, digits or _",
-            ));
-        }
+        names::check("--top", &self.top)?;
         if let Some(n) = self.constant_n {
             let lo = (dp.config.n_min as u64) << dp.config.n_frac;
             let hi = (dp.config.n_max as u64) << dp.config.n_frac;

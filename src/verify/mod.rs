@@ -5,5 +5,6 @@
 pub mod contract;
 pub mod cosim;
 pub mod energy;
+pub mod fusesoc;
 pub mod kit;
 pub mod vectors;
