@@ -219,7 +219,7 @@ fn top_names_that_break_a_flow_are_refused() {
     refused(
         &["cosim", "--top", "wire", "--bits", "8"],
         "--top",
-        "reserved word",
+        "reserved in Verilog-2005",
     );
     // Not an identifier of both languages.
     for name in ["_lobe", "lobe_", "a__b", "9lobe", "a$b"] {
