@@ -1,7 +1,8 @@
 //! The verification kit `gen` writes beside the Verilog, for a user's own flow with no Rust:
 //! the vectors as `$readmemh` files (`vectors_<column>.memh`), a self-checking Verilog
-//! testbench `tb_<top>.v` that ends with `N passed, M failed`, a cocotb test `test_<top>.py`
-//! driving the same vectors, and a `Makefile` running both. [`run`] runs the same testbench on
+//! testbench `tb_<top>.v` that prints `N passed, M failed` and exits non-zero (`$fatal`) when
+//! M > 0, a cocotb test `test_<top>.py` driving the same vectors, and a `Makefile` running
+//! them, which relies on their exit status. [`run`] runs the same testbench on
 //! a design (the generated one, an AXI4-Stream wrapper, or a user's edited copy) against the
 //! model.
 
