@@ -71,7 +71,8 @@ impl SelectionArgs {
 #[derive(clap::Args, Debug, Clone)]
 pub struct CoefArgs {
     /// Name of the top module; submodules take it as their prefix (`NAME_lzc`, …), so two
-    /// configurations fit in one design.
+    /// configurations fit in one design. An identifier of both Verilog and VHDL, no reserved
+    /// word of either (or of SystemVerilog), not shaped like a generated name (docs/rtl.md).
     #[arg(long, value_name = "NAME", default_value = crate::rtl::TOP)]
     pub top: String,
     /// `pipeline`: in_valid/ce/out_valid; `axis`: an AXI4-Stream wrapper (s_axis_*, m_axis_*,
