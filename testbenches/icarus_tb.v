@@ -4,8 +4,8 @@
 // The second, independent simulator: the same vectors file, streamed at one per clock with
 // random bubbles (in_valid low) and clock-enable stalls (ce low); every stage register of the
 // design is compared (by hierarchical reference) at the cycle its vector sits in it, with the
-// valid beside it, and the output port at the latency. Stops at the first mismatch. Last line:
-// `N passed, M failed`.
+// valid beside it, and the output port at the latency. Stops at the first mismatch. Prints
+// `N passed, M failed`, then ends with $fatal (a non-zero exit status) when M > 0.
 `timescale 1ns/1ps
 `default_nettype none
 

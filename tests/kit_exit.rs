@@ -114,6 +114,17 @@ fn fusesoc(dir: &Path, target: &str, tool_name: Option<&str>) -> Output {
     c.arg(vlnv).output().unwrap()
 }
 
+/// A copy of a kit folder (its files).
+fn copy_kit(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        if entry.file_type().unwrap().is_file() {
+            std::fs::copy(entry.path(), to.join(entry.file_name())).unwrap();
+        }
+    }
+}
+
 #[test]
 fn the_exit_status_counts_in_every_flow() {
     let tmp = tempfile::tempdir().unwrap();
@@ -123,72 +134,74 @@ fn the_exit_status_counts_in_every_flow() {
     let manifest: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["kit"]["fusesoc_core"], format!("{TOP}.core"));
+    // One bit of the RTL flipped (the output's least significant bit), in a copy.
+    let flipped = tmp.path().join("flipped");
+    copy_kit(&dir, &flipped);
+    edit_output(&flipped, |x| format!("{x} ^ 1'b1"));
+    let broken = format!("0 passed, {count} failed");
+
+    // The two Verilator builds dominate: FuseSoC's of the clean kit (in its own copy, so two
+    // FuseSoC runs never share a build folder) runs beside everything else.
+    let verilator_dir = tmp.path().join("verilator");
+    copy_kit(&dir, &verilator_dir);
+    let want = clean.clone();
+    let fusesoc_verilator = std::thread::spawn(move || {
+        passes(
+            fusesoc(&verilator_dir, "sim", Some("verilator")),
+            "fusesoc sim --tool verilator",
+            &want,
+        );
+        // FuseSoC's Verilator build is a `verilator --binary` executable: run it alone.
+        let exe = verilator_dir.join(format!(
+            "build/schlick-rtl_generated_{TOP}_{}/sim-verilator/Vtb_{TOP}",
+            env!("CARGO_PKG_VERSION")
+        ));
+        passes(
+            tool(exe.to_str().unwrap(), exe.parent().unwrap())
+                .output()
+                .unwrap(),
+            "the verilator --binary executable",
+            &want,
+        );
+    });
 
     // The clean RTL: every flow exits 0.
     passes(vvp(&dir), "vvp", &clean);
-    passes(
-        tool("make", &dir).args(["-s", "icarus"]).output().unwrap(),
-        "make icarus",
-        &clean,
-    );
-    passes(
-        tool("make", &dir).args(["-s", "cocotb"]).output().unwrap(),
-        "make cocotb",
-        &clean,
-    );
+    let make = |d: &Path, target: &str| tool("make", d).args(["-s", target]).output().unwrap();
+    passes(make(&dir, "icarus"), "make icarus", &clean);
+    passes(make(&dir, "cocotb"), "make cocotb", &clean);
     passes(fusesoc(&dir, "sim", None), "fusesoc sim (icarus)", &clean);
     passes(fusesoc(&dir, "lint", None), "fusesoc lint", "");
-    passes(
-        fusesoc(&dir, "sim", Some("verilator")),
-        "fusesoc sim --tool verilator",
-        &clean,
-    );
-    // FuseSoC's Verilator build is a `verilator --binary` executable: run it alone.
-    let exe = dir.join(format!(
-        "build/schlick-rtl_generated_{TOP}_{}/sim-verilator/Vtb_{TOP}",
-        env!("CARGO_PKG_VERSION")
-    ));
-    passes(
-        tool(exe.to_str().unwrap(), exe.parent().unwrap())
-            .output()
-            .unwrap(),
-        "the verilator --binary executable",
-        &clean,
-    );
 
-    // One bit of the RTL flipped (the output's least significant bit): every flow fails.
-    edit_output(&dir, |x| format!("{x} ^ 1'b1"));
-    let broken = format!("0 passed, {count} failed");
-    fails(vvp(&dir), "vvp, a flipped bit", &broken);
+    // The flipped bit: every flow fails.
+    fails(vvp(&flipped), "vvp, a flipped bit", &broken);
     fails(
-        tool("make", &dir).args(["-s", "icarus"]).output().unwrap(),
+        make(&flipped, "icarus"),
         "make icarus, a flipped bit",
         &broken,
     );
     fails(
-        tool("make", &dir).args(["-s", "cocotb"]).output().unwrap(),
+        make(&flipped, "cocotb"),
         "make cocotb, a flipped bit",
         &broken,
     );
     fails(
-        fusesoc(&dir, "sim", None),
+        fusesoc(&flipped, "sim", None),
         "fusesoc sim, a flipped bit",
         &broken,
     );
     fails(
-        tool("make", &dir)
-            .args(["-s", "verilator"])
-            .output()
-            .unwrap(),
+        make(&flipped, "verilator"),
         "make verilator, a flipped bit",
         &broken,
     );
-    let exe = dir.join(format!("obj_dir/tb_{TOP}"));
+    let exe = flipped.join(format!("obj_dir/tb_{TOP}"));
     fails(
-        tool(exe.to_str().unwrap(), &dir).output().unwrap(),
+        tool(exe.to_str().unwrap(), &flipped).output().unwrap(),
         "the verilator --binary executable, a flipped bit",
         &broken,
     );
+    fusesoc_verilator.join().expect("the FuseSoC Verilator run");
 
     // A result that never comes out (out_valid never high): the watchdog ends the run, failed.
     let tb = tmp.path().join("silent");

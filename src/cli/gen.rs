@@ -103,10 +103,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         println!("  {}", path.display());
     }
     println!(
-        "  ({} {} vectors; `make -C {}` runs the testbench and the cocotb test)",
+        "  ({} {} vectors; `make -C {dir}` runs the testbench and the cocotb test, \
+         `fusesoc --cores-root {dir} run --target sim {}` the testbench)",
         inputs.len(),
         args.selection.label(),
-        args.out.display()
+        fusesoc::vlnv(&options.top),
+        dir = args.out.display()
     );
     Ok(0)
 }
