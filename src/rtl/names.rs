@@ -165,6 +165,18 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_lists_are_the_standards_sizes() {
+        // 1364-2005 Annex B; 1800-2017 Annex B (248 with 1364's); 1076-2008 §15.10.
+        assert_eq!(VERILOG_2005.len(), 124);
+        assert_eq!(VERILOG_2005.len() + SYSTEMVERILOG_2017.len(), 248);
+        assert_eq!(VHDL_2008.len(), 115);
+        for list in [VERILOG_2005, SYSTEMVERILOG_2017, VHDL_2008] {
+            assert!(list.windows(2).all(|w| w[0] < w[1]), "sorted, no duplicate");
+        }
+        assert!(SYSTEMVERILOG_2017.iter().all(|w| !VERILOG_2005.contains(w)));
+    }
+
+    #[test]
     fn keywords_identifiers_and_generated_names() {
         for bad in [
             "module",
