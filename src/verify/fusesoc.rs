@@ -3,7 +3,8 @@
 //! <vlnv>`. Its VLNV is `schlick-rtl:generated:<top>:<version>` ([`vlnv`]). Every file list
 //! comes from the design's and the kit's file names, and each file's type and the tools of the
 //! `sim` and `lint` targets from the files' language, so a VHDL design drops in: its files
-//! select GHDL ([`ghdl_sim_tool`], the hook a VHDL design uses).
+//! select GHDL ([`ghdl_sim_tool`], the hook a VHDL design uses; until a VHDL emitter writes
+//! `.vhd` files, only this module's unit test renders that branch).
 
 use askama::Template;
 
