@@ -46,6 +46,7 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
             "Makefile",
             "cocotb.mk",
             "manifest.json",
+            "schlick_unit.core",
             "schlick_unit.v",
             "schlick_unit_lzc.v",
             "schlick_unit_recip_rom.v",
@@ -61,7 +62,7 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
     let manifest: serde_json::Value = serde_json::from_slice(&outputs[0][2].1).unwrap();
     assert!(manifest["latency_cycles"].as_u64().unwrap() >= 11);
     assert!(manifest["vectors"]["count"].as_u64().unwrap() > 100);
-    let vectors = String::from_utf8(outputs[0][8].1.clone()).unwrap();
+    let vectors = String::from_utf8(outputs[0][9].1.clone()).unwrap();
     assert!(vectors.starts_with("# schlick-rtl-vectors v1 hash="));
     assert!(vectors.lines().next().unwrap().contains("form=printed"));
 }
