@@ -1,8 +1,8 @@
 //! The README cannot go stale: every command of its tour (the `$ …` lines of its ```console
 //! blocks) runs, in order, in a scratch folder, and every other line of a block must appear in
 //! that command's output; every command of its measurement table runs and every number in the
-//! table's figure column must appear in its output as a number. The page stays a front page:
-//! at most about 150 lines.
+//! table's figure column must appear in its output as a number; its map names every doc in
+//! docs/. The page stays a front page: at most about 150 lines.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -195,4 +195,22 @@ fn numbers_are_whole_numbers() {
     assert!(!has_number("stage25 p25_out", "25"));
     assert!(!has_number("hash=e03d87 25x", "87") && !has_number("25x", "25"));
     assert!(has_number("(25 cycles) n=1000", "25") && has_number("n=1000", "1000"));
+}
+
+#[test]
+fn the_map_lists_every_doc() {
+    let text = readme();
+    let map = text
+        .split("## Where to read on")
+        .nth(1)
+        .expect("a map of docs/");
+    for entry in std::fs::read_dir(Path::new(ROOT).join("docs")).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().to_string();
+        if name.ends_with(".md") {
+            assert!(
+                map.contains(&format!("`docs/{name}`")),
+                "the README's map of docs/ leaves out docs/{name}"
+            );
+        }
+    }
 }
