@@ -4,8 +4,8 @@
 // The second, independent simulator: the same vectors file, streamed at one per clock with
 // random bubbles (in_valid low) and clock-enable stalls (ce low); every stage register of the
 // design is compared (by hierarchical reference) at the cycle its vector sits in it, with the
-// valid beside it, and the output port at the latency. Stops at the first mismatch. Last line:
-// `N passed, M failed`.
+// valid beside it, and the output port at the latency. Stops at the first mismatch. Prints
+// `N passed, M failed`, then ends with $fatal (a non-zero exit status) when M > 0.
 `timescale 1ns/1ps
 `default_nettype none
 
@@ -112,6 +112,7 @@ module cosim_tb;
         if (fd == 0) begin
             $display("error: cannot open {{ vectors }}");
             $display("0 passed, 0 failed");
+            $fatal(1, "cannot open {{ vectors }}");
         end else begin
             r = $fgets(header, fd);
             for (i = 0; i < COUNT; i = i + 1) begin
@@ -178,6 +179,8 @@ module cosim_tb;
             if (fo != 0) $fclose(fo);
             $display("%0d passed, %0d failed", passed, failed);
             $fflush;
+            // The exit status counts: non-zero on any mismatch.
+            if (failed != 0) $fatal(1, "%0d vectors failed", failed);
         end
     end
 endmodule

@@ -1,5 +1,6 @@
 //! `schlick-rtl gen`: the Verilog, a vectors file, a JSON manifest and the verification kit
-//! (a self-checking testbench, a cocotb test and a Makefile) of one configuration.
+//! (a self-checking testbench, a cocotb test, a Makefile and a FuseSoC core file) of one
+//! configuration.
 
 use super::Failure;
 use super::common::{DatapathArgs, print_json};
@@ -7,7 +8,7 @@ use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::fsutil::OutputDir;
 use crate::rtl;
 use crate::rtl::manifest::{KitInfo, Manifest, VectorsInfo};
-use crate::verify::{kit, vectors};
+use crate::verify::{fusesoc, kit, vectors};
 use std::path::PathBuf;
 
 /// Arguments of `gen`.
@@ -52,7 +53,24 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     vectors::apply_options(&dp, &options, &mut inputs);
     let design = rtl::generate(&dp, &options);
     let sources: Vec<String> = design.files.iter().map(|(n, _)| n.clone()).collect();
-    let kit_files = kit::files(&dp, &options, &inputs, &sources);
+    let mut kit_files = kit::files(&dp, &options, &inputs, &sources);
+    let memh: Vec<String> = kit_files
+        .iter()
+        .filter(|(n, _)| n.ends_with(".memh"))
+        .map(|(n, _)| n.clone())
+        .collect();
+    let tb = kit::tb_name(&options.top);
+    let core = fusesoc::core(
+        &options.top,
+        &tb,
+        &dp.hash,
+        &options.describe(),
+        &sources,
+        &memh,
+        &[format!("{tb}.v")],
+    );
+    let core_name = core.0.clone();
+    kit_files.push(core);
     let mut out = OutputDir::create(&args.out)?;
     for (name, text) in design.files.iter().chain(&kit_files) {
         out.write(name, text.as_bytes())?;
@@ -62,11 +80,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let mut manifest = design.manifest.clone();
     manifest.vectors = Some(VectorsInfo {
         file: vectors_name.into(),
-        memh: kit_files
-            .iter()
-            .filter(|(n, _)| n.ends_with(".memh"))
-            .map(|(n, _)| n.clone())
-            .collect(),
+        memh,
         selection: args.selection.label().into(),
         count: inputs.len(),
         columns: vectors::columns(&dp)
@@ -78,6 +92,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         testbench: format!("{}.v", kit::tb_name(&options.top)),
         cocotb_test: format!("test_{}.py", options.top),
         makefile: "Makefile".into(),
+        fusesoc_core: core_name,
+        vlnv: fusesoc::vlnv(&options.top),
     });
     out.write("manifest.json", manifest.text().as_bytes())?;
     let written = out.commit()?;
@@ -102,10 +118,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         println!("  {}", path.display());
     }
     println!(
-        "  ({} {} vectors; `make -C {}` runs the testbench and the cocotb test)",
+        "  ({} {} vectors; `make -C {dir}` runs the testbench and the cocotb test, \
+         `fusesoc --cores-root {dir} run --target sim {}` the testbench)",
         inputs.len(),
         args.selection.label(),
-        args.out.display()
+        fusesoc::vlnv(&options.top),
+        dir = args.out.display()
     );
     Ok(0)
 }

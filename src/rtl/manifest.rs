@@ -173,6 +173,10 @@ pub struct KitInfo {
     pub cocotb_test: String,
     /// The Makefile running both.
     pub makefile: String,
+    /// The FuseSoC core file.
+    pub fusesoc_core: String,
+    /// The core's VLNV (`fusesoc run --target sim <vlnv>`).
+    pub vlnv: String,
 }
 
 /// The manifest of a generated design.
