@@ -147,7 +147,9 @@ fn yosys_synthesizes_small_designs_of_both_forms() {
 #[test]
 fn manifest_reports_widths_latency_table_and_hash() {
     let d = dp(12, Form::Integral);
-    let m = rtl::generate(&d, &RtlOptions::default()).manifest;
+    let manifest = rtl::generate(&d, &RtlOptions::default()).manifest;
+    let m: serde_json::Value = serde_json::from_str(&manifest.text()).unwrap();
+    assert_eq!(m["format"], "schlick-rtl-manifest");
     assert_eq!(m["config_hash"], d.hash);
     assert_eq!(m["latency_cycles"], d.latency());
     assert_eq!(m["table"]["entries"], d.table.len());

@@ -110,7 +110,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let entries = all();
     for e in &entries {
         out.write(
-            &formats::schema_file(e.name, e.version),
+            formats::schema_file(e.name, e.version),
             formats::schema_text(&e.schema).as_bytes(),
         )?;
     }

@@ -292,7 +292,7 @@ pub(super) fn build(
             format: n.format.into(),
             stage: graph.schedule.stage[id],
             arrival: graph.schedule.arrival_ps[id] as f64 / 1000.0,
-            signal: n.signal.map(|s| s.name().into()),
+            signal: n.signal.map(|s| s.name()),
         })
         .collect();
     let coef = match (options.normalize, options.coef) {
