@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 need=()
 command -v verilator      >/dev/null 2>&1 || need+=(verilator)
 command -v iverilog       >/dev/null 2>&1 || need+=(iverilog)
+# VHDL-2008 simulator: cosim --hdl vhdl --sim ghdl and the kit's VHDL testbench.
+command -v ghdl           >/dev/null 2>&1 || need+=(ghdl)
 command -v yosys          >/dev/null 2>&1 || need+=(yosys)
 command -v nextpnr-ice40  >/dev/null 2>&1 || need+=(nextpnr-ice40)
 command -v icepack        >/dev/null 2>&1 || need+=(fpga-icestorm)
