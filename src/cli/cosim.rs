@@ -24,7 +24,7 @@ pub struct Args {
     coef: CoefArgs,
     #[command(flatten)]
     selection: SelectionArgs,
-    /// verilator (default) or icarus.
+    /// verilator (default), icarus, or ghdl (the VHDL design, --hdl vhdl).
     #[arg(long, value_name = "SIM", default_value = "verilator")]
     sim: String,
     /// Run this vectors file instead of generating vectors (e.g. a hand-edited one). It is
@@ -241,7 +241,16 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let sim: Simulator = args
         .sim
         .parse()
-        .map_err(|_| InputError::new("--sim", &args.sim, "verilator or icarus"))?;
+        .map_err(|_| InputError::new("--sim", &args.sim, "verilator, icarus or ghdl"))?;
+    let hdl = args.coef.hdl(Some(sim));
+    if hdl != sim.hdl() {
+        return Err(InputError::new(
+            "--hdl",
+            hdl.name(),
+            format!("{} with --sim {}", sim.hdl().name(), sim.name()),
+        )
+        .into());
+    }
     let dp = match &args.vectors {
         Some(path) => {
             let (header, dp) = vectors::check_file(path)?;
@@ -264,7 +273,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     }
     let kit_run = args.rtl.is_some() || options.interface == Interface::Axis;
     // Only the Verilator testbench replays a failure window; everything else traces it all.
-    let trace_all = args.trace_all || sim == Simulator::Icarus || kit_run;
+    let trace_all = args.trace_all || sim != Simulator::Verilator || kit_run;
     let jobs = args.jobs.unwrap_or(0);
     if jobs > 64 {
         return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());

@@ -34,7 +34,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let selection = args.selection.selection(&dp)?;
     let mut inputs = vectors::inputs(&dp, &selection)?;
     vectors::apply_options(&dp, &options, &mut inputs);
-    let design = rtl::generate(&dp, &options);
+    let hdl = args.coef.hdl(None);
+    let design = rtl::generate_in(&dp, &options, hdl);
     let sources: Vec<String> = design.files.iter().map(|(n, _)| n.clone()).collect();
     let kit_files = kit::files(&dp, &options, &inputs, &sources);
     let mut out = OutputDir::create(&args.out)?;

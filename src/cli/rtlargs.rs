@@ -4,7 +4,7 @@
 use super::common::{parse_n, parse_n_list};
 use crate::datapath::Datapath;
 use crate::error::InputError;
-use crate::rtl::{CoefMode, Interface, RtlOptions};
+use crate::rtl::{CoefMode, Hdl, Interface, RtlOptions};
 use crate::verify::energy;
 use crate::verify::vectors::{self, Selection};
 
@@ -81,6 +81,10 @@ pub struct CoefArgs {
     /// `input`: a coef_in port (per-material value); `const`: a constant parameter.
     #[arg(long = "coef", value_name = "input|const", default_value = "input")]
     pub coef_mode: String,
+    /// The language of the design written or simulated: verilog (`*.v`) or vhdl (VHDL-2008,
+    /// `*.vhd`, simulated by `cosim --sim ghdl`) [default: vhdl with --sim ghdl, else verilog].
+    #[arg(long, value_enum, value_name = "HDL")]
+    pub hdl: Option<Hdl>,
     /// The constant coefficient (value, rounded toward zero into its format); default: the
     /// unit's coefficient of --coef-n.
     #[arg(long, value_name = "VALUE", allow_hyphen_values = true)]
@@ -91,6 +95,14 @@ pub struct CoefArgs {
 }
 
 impl CoefArgs {
+    /// The design's language: `--hdl`, else the one `simulator` reads (GHDL: VHDL).
+    pub fn hdl(&self, simulator: Option<crate::verify::cosim::Simulator>) -> Hdl {
+        self.hdl.unwrap_or(match simulator {
+            Some(sim) => sim.hdl(),
+            None => Hdl::Verilog,
+        })
+    }
+
     /// The design options.
     pub fn options(&self, dp: &Datapath) -> Result<RtlOptions, InputError> {
         let coef = match self.coef_mode.as_str() {
@@ -133,6 +145,13 @@ impl CoefArgs {
             "axis" => Interface::Axis,
             other => return Err(InputError::new("--interface", other, "pipeline or axis")),
         };
+        if interface == Interface::Axis && self.hdl == Some(Hdl::Vhdl) {
+            return Err(InputError::new(
+                "--interface",
+                "axis",
+                "pipeline with --hdl vhdl (the AXI4-Stream wrapper is Verilog only)",
+            ));
+        }
         let options = RtlOptions {
             coef,
             top: self.top.clone(),

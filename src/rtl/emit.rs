@@ -39,7 +39,7 @@ pub(crate) fn range(width: u32) -> String {
 #[derive(Clone, Debug)]
 pub(crate) enum Line {
     /// `wire dst = expr;`
-    Assign { dst: Net, expr: String },
+    Assign { dst: Net, expr: Expr },
     /// `{pieces} = src`: part selects, every dropped bit in a piece named `*unused*`.
     Split { pieces: Vec<Net>, src: String },
     /// A submodule instance: `module inst (.in_port(input), .out_port(output));`.
@@ -85,13 +85,127 @@ pub(crate) fn lit(value: u128, width: u32) -> String {
     format!("{width}'h{value:x}")
 }
 
-/// `expr` (of `width` bits) zero-extended to `to` bits.
-fn zext(expr: &str, width: u32, to: u32) -> String {
+/// A binary operator of an [`Expr`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum BinOp {
+    Mul,
+    Add,
+    Sub,
+    Xor,
+    /// Left shift by a variable amount.
+    Shl,
+    /// Right shift by a variable amount.
+    Shr,
+    /// Unsigned `>=`, one bit.
+    Ge,
+}
+
+/// An operation's right-hand side, independent of the language: the Verilog and the VHDL
+/// emitters render the same tree (`Display` is the Verilog, [`crate::rtl::vhdl`] the VHDL),
+/// so the two cannot compute different things.
+#[derive(Clone, Debug)]
+pub(crate) enum Expr {
+    /// A net, register, port or constant of a width.
+    Name(String, u32),
+    /// A sized literal.
+    Lit(u128, u32),
+    /// Zero-extended to a width (never to its own).
+    Zext(Box<Expr>, u32),
+    /// `a op b`.
+    Bin(BinOp, Box<Expr>, Box<Expr>),
+    /// The value followed by this many zero bits.
+    Append(Box<Expr>, u32),
+    /// `{hi, lo}`.
+    Concat(Box<Expr>, Box<Expr>),
+    /// One bit: any bit set.
+    AnyOne(Box<Expr>),
+    /// `sel ? yes : no` (sel one bit).
+    Select(Box<Expr>, Box<Expr>, Box<Expr>),
+}
+
+impl Expr {
+    /// The width of the value as written: a product is as wide as its operands together
+    /// (VHDL's rule; Verilog's assignment context truncates it to the net, which is the
+    /// operation's natural width either way).
+    pub(crate) fn width(&self) -> u32 {
+        match self {
+            Expr::Name(_, w) | Expr::Lit(_, w) | Expr::Zext(_, w) => *w,
+            Expr::Bin(BinOp::Mul, a, b) | Expr::Concat(a, b) => a.width() + b.width(),
+            Expr::Bin(BinOp::Ge, ..) | Expr::AnyOne(_) => 1,
+            Expr::Bin(BinOp::Shl | BinOp::Shr, a, _) => a.width(),
+            Expr::Bin(_, a, b) => a.width().max(b.width()),
+            Expr::Append(x, k) => x.width() + k,
+            Expr::Select(_, y, n) => y.width().max(n.width()),
+        }
+    }
+
+    fn bin(op: BinOp, a: Expr, b: Expr) -> Expr {
+        Expr::Bin(op, Box::new(a), Box::new(b))
+    }
+}
+
+impl std::fmt::Display for Expr {
+    /// The Verilog text.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Expr::Name(name, _) => write!(f, "{name}"),
+            Expr::Lit(v, w) => write!(f, "{}", lit(*v, *w)),
+            Expr::Zext(x, to) => write!(f, "{{{}'d0, {x}}}", to - x.width()),
+            Expr::Bin(op, a, b) => {
+                let op = match op {
+                    BinOp::Mul => "*",
+                    BinOp::Add => "+",
+                    BinOp::Sub => "-",
+                    BinOp::Xor => "^",
+                    BinOp::Shl => "<<",
+                    BinOp::Shr => ">>",
+                    BinOp::Ge => ">=",
+                };
+                write!(f, "{a} {op} {b}")
+            }
+            Expr::Append(x, k) => write!(f, "{{{x}, {k}'d0}}"),
+            Expr::Concat(hi, lo) => write!(f, "{{{hi}, {lo}}}"),
+            Expr::AnyOne(x) => write!(f, "|{x}"),
+            Expr::Select(sel, yes, no) => match **sel {
+                Expr::Name(..) => write!(f, "{sel} ? {yes} : {no}"),
+                _ => write!(f, "({sel}) ? {yes} : {no}"),
+            },
+        }
+    }
+}
+
+/// `expr` zero-extended to `to` bits.
+fn zext(expr: Expr, to: u32) -> Expr {
+    let width = expr.width();
     assert!(width <= to, "zext of {expr} ({width}) to {to}");
     if width == to {
-        expr.to_string()
+        expr
     } else {
-        format!("{{{}'d0, {expr}}}", to - width)
+        Expr::Zext(Box::new(expr), to)
+    }
+}
+
+/// A localparam: a constant node that some operation reads.
+#[derive(Clone, Debug)]
+pub(crate) struct Constant {
+    pub(crate) name: String,
+    pub(crate) width: u32,
+    pub(crate) value: u128,
+    /// Its value and format, for the comment.
+    pub(crate) comment: String,
+}
+
+impl std::fmt::Display for Constant {
+    /// The Verilog declaration.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "localparam {}{} = {}; // {}",
+            range(self.width),
+            self.name,
+            lit(self.value, self.width),
+            self.comment
+        )
     }
 }
 
@@ -166,18 +280,19 @@ pub fn register_levels(graph: &Graph) -> Vec<std::ops::Range<u32>> {
 }
 
 /// The stages and constants of a scheduled graph. `lzc` and `rom` name the submodules.
-pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<String>, Vec<StageView>) {
+pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<Constant>, Vec<StageView>) {
     let stage = &graph.schedule.stage;
     let levels = register_levels(graph);
     // How node `id` is read in stage `s`.
-    let read = |id: NodeId, s: u32| -> String {
-        match graph.nodes[id].op {
+    let read = |id: NodeId, s: u32| -> Expr {
+        let name = match graph.nodes[id].op {
             Op::Const(_) => const_name(graph, id),
             _ if stage[id] == s && !matches!(graph.nodes[id].op, Op::Input(_)) => {
                 wire_name(graph, id)
             }
             _ => register_name(graph, id, s - 1),
-        }
+        };
+        Expr::Name(name, graph.nodes[id].format.width())
     };
     let users = graph.users();
     let constants = graph
@@ -188,14 +303,12 @@ pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<String>, Vec<S
             // A constant no operation reads (a specialized exponent folded into
             // shift-and-add terms) is not declared.
             Op::Const(_) if users[id].is_empty() => None,
-            Op::Const(v) => Some(format!(
-                "localparam {}{} = {}; // {} ({})",
-                range(n.format.width()),
-                const_name(graph, id),
-                lit(v, n.format.width()),
-                n.format.value(v),
-                n.format.notation()
-            )),
+            Op::Const(v) => Some(Constant {
+                name: const_name(graph, id),
+                width: n.format.width(),
+                value: v,
+                comment: format!("{} ({})", n.format.value(v), n.format.notation()),
+            }),
             _ => None,
         })
         .collect();
@@ -263,7 +376,7 @@ pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<String>, Vec<S
 fn node_lines(
     graph: &Graph,
     id: NodeId,
-    read: &dyn Fn(NodeId) -> String,
+    read: &dyn Fn(NodeId) -> Expr,
     lzc: &str,
     rom: &str,
     out: &mut Vec<OpLine>,
@@ -276,35 +389,18 @@ fn node_lines(
     let w = |i: NodeId| graph.nodes[i].format.width();
     let note = node.note.clone();
     let mut push = |line: Line, comment: String| out.push(OpLine { line, comment });
+    let zread = |i: NodeId, to: u32| zext(read(i), to);
+    let bin = |op: BinOp, a: NodeId, b: NodeId| {
+        Expr::bin(op, zread(a, natural), zread(b, natural))
+    };
     // The natural result's expression and its lowest kept bit.
-    let (expr, lo): (String, u32) = match node.op {
+    let (expr, lo): (Expr, u32) = match node.op {
         Op::Input(_) | Op::Const(_) => return,
-        Op::Mul(a, b) => (
-            format!(
-                "{} * {}",
-                zext(&read(a), w(a), natural),
-                zext(&read(b), w(b), natural)
-            ),
-            0,
-        ),
-        Op::Add(a, b) => (
-            format!(
-                "{} + {}",
-                zext(&read(a), w(a), natural),
-                zext(&read(b), w(b), natural)
-            ),
-            0,
-        ),
-        Op::Sub(a, b) => (
-            format!(
-                "{} - {}",
-                zext(&read(a), w(a), natural),
-                zext(&read(b), w(b), natural)
-            ),
-            0,
-        ),
-        Op::Shl(x, k) => (format!("{{{}, {k}'d0}}", read(x)), 0),
-        Op::Xor(x, v) => (format!("{} ^ {}", read(x), lit(v, w(x))), 0),
+        Op::Mul(a, b) => (bin(BinOp::Mul, a, b), 0),
+        Op::Add(a, b) => (bin(BinOp::Add, a, b), 0),
+        Op::Sub(a, b) => (bin(BinOp::Sub, a, b), 0),
+        Op::Shl(x, k) => (Expr::Append(Box::new(read(x)), k), 0),
+        Op::Xor(x, v) => (Expr::bin(BinOp::Xor, read(x), Expr::Lit(v, w(x))), 0),
         Op::Slice(x, lo) => (read(x), lo),
         Op::Round(x, mode) => {
             let (from, to) = (graph.nodes[x].format.frac_bits, node.format.frac_bits);
@@ -313,7 +409,7 @@ fn node_lines(
                 let e = if k == 0 {
                     read(x)
                 } else {
-                    format!("{{{}, {k}'d0}}", read(x))
+                    Expr::Append(Box::new(read(x)), k)
                 };
                 (e, 0)
             } else if mode == RoundMode::Nearest {
@@ -322,21 +418,21 @@ fn node_lines(
                 push(
                     Line::Assign {
                         dst: sum.clone(),
-                        expr: format!(
-                            "{} + {}",
-                            zext(&read(x), w(x), w(x) + 1),
-                            zext(&lit(1u128 << (k - 1), k), k, w(x) + 1)
+                        expr: Expr::bin(
+                            BinOp::Add,
+                            zread(x, w(x) + 1),
+                            zext(Expr::Lit(1u128 << (k - 1), k), w(x) + 1),
                         ),
                     },
                     format!("round to nearest: add half an ulp of the {to}-bit fraction"),
                 );
-                (sum.name, k)
+                (Expr::Name(sum.name, sum.width), k)
             } else {
                 (read(x), from - to)
             }
         }
         Op::Saturate(x) => {
-            let src = read(x);
+            let src = read(x).to_string();
             let over = w(x) - width;
             let hi = Net::new(format!("{name}_overflow"), over);
             let value = Net::new(format!("{name}_value"), width);
@@ -350,11 +446,10 @@ fn node_lines(
             push(
                 Line::Assign {
                     dst: Net::new(name, width),
-                    expr: format!(
-                        "(|{}) ? {} : {}",
-                        hi.name,
-                        lit(node.format.max_raw(), width),
-                        value.name
+                    expr: Expr::Select(
+                        Box::new(Expr::AnyOne(Box::new(Expr::Name(hi.name, hi.width)))),
+                        Box::new(Expr::Lit(node.format.max_raw(), width)),
+                        Box::new(Expr::Name(value.name, value.width)),
                     ),
                 },
                 note,
@@ -371,7 +466,7 @@ fn node_lines(
             push(
                 Line::Split {
                     pieces,
-                    src: read(x),
+                    src: read(x).to_string(),
                 },
                 "integer part (the value is at least 1)".into(),
             );
@@ -389,39 +484,31 @@ fn node_lines(
             return;
         }
         Op::ShlBy { x, amount, .. } => (
-            format!("{} << {}", zext(&read(x), w(x), natural), read(amount)),
+            Expr::bin(BinOp::Shl, zread(x, natural), read(amount)),
             0,
         ),
-        Op::ShrBy { x, amount, .. } => (format!("{} >> {}", read(x), read(amount)), 0),
+        Op::ShrBy { x, amount, .. } => (Expr::bin(BinOp::Shr, read(x), read(amount)), 0),
         Op::Ge(a, b) => {
             let both = w(a).max(w(b));
-            (
-                format!(
-                    "{} >= {}",
-                    zext(&read(a), w(a), both),
-                    zext(&read(b), w(b), both)
-                ),
-                0,
-            )
+            (Expr::bin(BinOp::Ge, zread(a, both), zread(b, both)), 0)
         }
-        Op::NonZero(x) => (format!("|{}", read(x)), 0),
+        Op::NonZero(x) => (Expr::AnyOne(Box::new(read(x))), 0),
         Op::Select { sel, yes, no } => (
-            format!(
-                "{} ? {} : {}",
-                read(sel),
-                zext(&read(yes), w(yes), natural),
-                zext(&read(no), w(no), natural)
+            Expr::Select(
+                Box::new(read(sel)),
+                Box::new(zread(yes, natural)),
+                Box::new(zread(no, natural)),
             ),
             0,
         ),
-        Op::Concat(hi, lo) => (format!("{{{}, {}}}", read(hi), read(lo)), 0),
+        Op::Concat(hi, lo) => (Expr::Concat(Box::new(read(hi)), Box::new(read(lo))), 0),
         Op::Table { index, .. } => {
             push(
                 Line::Instance {
                     module: rom.into(),
                     instance: format!("{name}_rom"),
                     in_port: "index".into(),
-                    input: read(index),
+                    input: read(index).to_string(),
                     out_port: "y0".into(),
                     output: Net::new(name, width),
                 },
@@ -436,7 +523,7 @@ fn node_lines(
         Op::Round(x, RoundMode::Nearest) if lo > 0 => w(x) + 1,
         _ => natural,
     };
-    fit(name, &expr, src_width, lo, width, note, &mut push);
+    fit(name, expr, src_width, lo, width, note, &mut push);
 }
 
 /// Bits [lo, lo + width) of `expr` (`src_width` bits) into wire `name`, zero-extended when
@@ -444,7 +531,7 @@ fn node_lines(
 /// bits below are what rounding drops. Both go to `*_unused_*` wires.
 fn fit(
     name: &str,
-    expr: &str,
+    expr: Expr,
     src_width: u32,
     lo: u32,
     width: u32,
@@ -455,21 +542,20 @@ fn fit(
         push(
             Line::Assign {
                 dst: Net::new(name, width),
-                expr: expr.into(),
+                expr,
             },
             note,
         );
         return;
     }
-    let identifier = expr.chars().all(|ch| ch.is_alphanumeric() || ch == '_');
-    let src = if identifier {
-        expr.to_string()
+    let src = if let Expr::Name(identifier, _) = expr {
+        identifier
     } else {
         let full = Net::new(format!("{name}_full"), src_width);
         push(
             Line::Assign {
                 dst: full.clone(),
-                expr: expr.into(),
+                expr,
             },
             "at its natural width".into(),
         );
@@ -495,9 +581,9 @@ fn fit(
     push(Line::Split { pieces, src }, note.clone());
     if take < width {
         let expr = if take == 0 {
-            lit(0, width)
+            Expr::Lit(0, width)
         } else {
-            zext(&part, take, width)
+            zext(Expr::Name(part, take), width)
         };
         push(
             Line::Assign {

@@ -15,6 +15,7 @@
 //! the valid it travels with is high, so bubbles do not toggle the datapath.
 
 pub mod emit;
+pub mod vhdl;
 
 use crate::datapath::graph::{CoefSource, Graph, NodeId, Op, Variant};
 use crate::datapath::output::{Encoding, Reciprocal};
@@ -214,13 +215,166 @@ pub struct RtlDesign {
 /// The name of the top module of every generated design.
 pub const TOP: &str = "schlick_unit";
 
+/// The language of the generated design.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, clap::ValueEnum)]
+pub enum Hdl {
+    /// Verilog-2005 (`*.v`), every flow.
+    #[default]
+    Verilog,
+    /// VHDL-2008 (`*.vhd`): the same graph, names and header; simulated by GHDL.
+    Vhdl,
+}
+
+impl Hdl {
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Hdl::Verilog => "verilog",
+            Hdl::Vhdl => "vhdl",
+        }
+    }
+}
+
+/// The design in a language: [`generate`] (Verilog) or [`vhdl::generate`].
+pub fn generate_in(dp: &Datapath, options: &RtlOptions, hdl: Hdl) -> RtlDesign {
+    match hdl {
+        Hdl::Verilog => generate(dp, options),
+        Hdl::Vhdl => vhdl::generate(dp, options),
+    }
+}
+
+/// A leading-zero counter submodule (one per normalization), as both languages write it.
+pub(crate) struct LzcUnit {
+    /// Module (entity) name.
+    pub(crate) module: String,
+    /// Bits counted: the integer part of the normalized value.
+    pub(crate) width: u32,
+    /// Bits of the count.
+    pub(crate) count_bits: u32,
+    is_d: bool,
+    subject: String,
+}
+
+impl LzcUnit {
+    /// The header's first line.
+    pub(crate) fn title(&self) -> String {
+        format!("{}: leading-zero count of {}", self.module, self.subject)
+    }
+
+    /// The description after "Leading-zero count of", its second line after `leader`.
+    pub(crate) fn what(&self, leader: &str) -> String {
+        let iw = self.width;
+        if self.is_d {
+            format!(
+                "d's integer part ({iw} bits). d >= 1 for every legal input, so\n{leader} the all-zero input (default row) never occurs; it maps to the largest count."
+            )
+        } else {
+            format!(
+                "{} ({iw} bits). Its all-zero input (default row) maps to the largest\n{leader} count; the datapath selects zero for it.",
+                self.subject
+            )
+        }
+    }
+}
+
+/// The modules of a design and their names, shared by the Verilog and the VHDL emitters so
+/// the two cannot differ in what they contain.
+pub(crate) struct Parts<'a> {
+    dp: &'a Datapath,
+    core: String,
+    /// The base name of the leading-zero counters (`<top>_lzc`).
+    pub(crate) lzc_module: String,
+    /// The reciprocal ROM's name (`<top>_recip_rom`).
+    pub(crate) rom_module: String,
+    /// The leading-zero counters, in graph order, each once.
+    pub(crate) lzcs: Vec<LzcUnit>,
+    /// Whether the graph reads the reciprocal table.
+    pub(crate) has_table: bool,
+}
+
+impl<'a> Parts<'a> {
+    /// The parts of `dp` (already specialized to the options).
+    pub(crate) fn new(dp: &'a Datapath, options: &RtlOptions) -> Parts<'a> {
+        let graph = &dp.graph;
+        let top = options.top.as_str();
+        let lzc_module = format!("{top}_lzc");
+        let mut lzcs: Vec<LzcUnit> = Vec::new();
+        for (id, node) in graph.nodes.iter().enumerate() {
+            let Op::LeadingZeros(x) = node.op else {
+                continue;
+            };
+            let module = emit::lzc_module(graph, id, &lzc_module);
+            if lzcs.iter().any(|u| u.module == module) {
+                continue;
+            }
+            let is_d = graph.counts_d_zeros(id);
+            lzcs.push(LzcUnit {
+                module,
+                width: graph.nodes[x].format.int_bits,
+                count_bits: node.format.width(),
+                is_d,
+                subject: if is_d {
+                    "d's integer part".to_string()
+                } else {
+                    graph.nodes[x].name.clone()
+                },
+            });
+        }
+        Parts {
+            dp,
+            core: options.core(),
+            lzc_module,
+            rom_module: format!("{top}_recip_rom"),
+            lzcs,
+            has_table: graph
+                .nodes
+                .iter()
+                .any(|node| matches!(node.op, Op::Table { .. })),
+        }
+    }
+
+    /// The top's header title.
+    pub(crate) fn top_title(&self) -> String {
+        format!("{}: normalized modified Schlick lobe, pipelined", self.core)
+    }
+
+    /// The ROM's header title.
+    pub(crate) fn rom_title(&self) -> String {
+        format!(
+            "{}: reciprocal seed table, contents from datapath::reciprocal_table",
+            self.rom_module
+        )
+    }
+
+    /// The ROM's entries: (index, y0 code, the interval of m it serves and its value).
+    pub(crate) fn rom_entries(&self) -> Vec<(u128, u128, String)> {
+        let dp = self.dp;
+        dp.table
+            .iter()
+            .enumerate()
+            .map(|(i, &y)| {
+                let lo = 1.0 + i as f64 / dp.table.len() as f64;
+                (
+                    i as u128,
+                    y as u128,
+                    format!(
+                        "m in [{lo:.6}, {:.6}): y0 = {}",
+                        lo + 1.0 / dp.table.len() as f64,
+                        dp.y0.value(y as u128)
+                    ),
+                )
+            })
+            .collect()
+    }
+}
+
 #[derive(Template)]
 #[template(path = "schlick_unit.v", escape = "none")]
 struct TopTemplate<'a> {
     header: &'a [String],
     top: &'a str,
     ports: &'a [String],
-    constants: &'a [String],
+    constants: &'a [emit::Constant],
     stages: &'a [StageView],
     out_reg: &'a str,
     out_valid_reg: &'a str,
@@ -357,8 +511,8 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     let graph = &dp.graph;
     let top = options.top.as_str();
     let core = options.core();
-    let lzc_module = format!("{top}_lzc");
-    let rom_module = format!("{top}_recip_rom");
+    let parts = Parts::new(dp, options);
+    let (lzc_module, rom_module) = (&parts.lzc_module, &parts.rom_module);
 
     let mut ports = vec![
         "input  wire clk".to_string(),
@@ -371,17 +525,12 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     }
     ports.push("output wire out_valid".to_string());
     ports.push(format!("output wire {}out", range(dp.out.width())));
-    let (constants, stages) = emit::stages(graph, &lzc_module, &rom_module);
+    let (constants, stages) = emit::stages(graph, lzc_module, rom_module);
     let latency = graph.latency();
     let out_reg = emit::register_name(graph, graph.output, latency);
     let out_valid_reg = format!("p{latency}_valid");
 
-    let header = header_lines(
-        dp,
-        graph,
-        options,
-        &format!("{core}: normalized modified Schlick lobe, pipelined"),
-    );
+    let header = header_lines(dp, graph, options, &parts.top_title());
     let top_text = TopTemplate {
         header: &header,
         top: &core,
@@ -397,19 +546,8 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
 
     // One leading-zero counter per normalization (d's, and the float output's).
     let mut lzc_files = Vec::new();
-    for (id, node) in graph.nodes.iter().enumerate() {
-        let Op::LeadingZeros(x) = node.op else {
-            continue;
-        };
-        let module = emit::lzc_module(graph, id, &lzc_module);
-        if lzc_files
-            .iter()
-            .any(|(name, _)| *name == format!("{module}.v"))
-        {
-            continue;
-        }
-        let iw = graph.nodes[x].format.int_bits;
-        let count_bits = node.format.width();
+    for unit in &parts.lzcs {
+        let iw = unit.width;
         let rows = (0..iw)
             .map(|j| {
                 let pattern: String = (0..iw)
@@ -419,73 +557,35 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
                         std::cmp::Ordering::Greater => '?',
                     })
                     .collect();
-                (format!("{iw}'b{pattern}"), lit(j as u128, count_bits))
+                (format!("{iw}'b{pattern}"), lit(j as u128, unit.count_bits))
             })
             .collect();
-        let is_d = graph.counts_d_zeros(id);
-        let what = if is_d {
-            format!(
-                "d's integer part ({iw} bits). d >= 1 for every legal input, so\n// the all-zero input (default row) never occurs; it maps to the largest count."
-            )
-        } else {
-            format!(
-                "{} ({iw} bits). Its all-zero input (default row) maps to the largest\n// count; the datapath selects zero for it.",
-                graph.nodes[x].name
-            )
-        };
-        let subject = if is_d {
-            "d's integer part".to_string()
-        } else {
-            graph.nodes[x].name.clone()
-        };
-        let lzc_header = header_lines(
-            dp,
-            graph,
-            options,
-            &format!("{module}: leading-zero count of {subject}"),
-        );
+        let lzc_header = header_lines(dp, graph, options, &unit.title());
         let text = LzcTemplate {
             header: &lzc_header[..6],
-            module: &module,
-            what: &what,
+            module: &unit.module,
+            what: &unit.what("//"),
             in_range: range(iw),
-            out_range: range(count_bits),
+            out_range: range(unit.count_bits),
             rows,
-            default: lit(iw.saturating_sub(1) as u128, count_bits),
+            default: lit(iw.saturating_sub(1) as u128, unit.count_bits),
         }
         .render()
         .expect("lzc template renders")
             + "\n";
-        lzc_files.push((format!("{module}.v"), text));
+        lzc_files.push((format!("{}.v", unit.module), text));
     }
 
     let t = dp.table_bits;
-    let entries = dp
-        .table
-        .iter()
-        .enumerate()
-        .map(|(i, &y)| {
-            let lo = 1.0 + i as f64 / dp.table.len() as f64;
-            (
-                lit(i as u128, t),
-                lit(y as u128, dp.y0.width()),
-                format!(
-                    "m in [{lo:.6}, {:.6}): y0 = {}",
-                    lo + 1.0 / dp.table.len() as f64,
-                    dp.y0.value(y as u128)
-                ),
-            )
-        })
+    let entries = parts
+        .rom_entries()
+        .into_iter()
+        .map(|(i, y, comment)| (lit(i, t), lit(y, dp.y0.width()), comment))
         .collect();
-    let rom_header = header_lines(
-        dp,
-        graph,
-        options,
-        &format!("{rom_module}: reciprocal seed table, contents from datapath::reciprocal_table"),
-    );
+    let rom_header = header_lines(dp, graph, options, &parts.rom_title());
     let rom_text = RomTemplate {
         header: &rom_header[..6],
-        module: &rom_module,
+        module: rom_module,
         index_range: range(t),
         out_range: range(dp.y0.width()),
         entries,
@@ -495,12 +595,8 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     .expect("rom template renders")
         + "\n";
 
-    let has_table = graph
-        .nodes
-        .iter()
-        .any(|node| matches!(node.op, Op::Table { .. }));
     let mut files = lzc_files;
-    if has_table {
+    if parts.has_table {
         files.push((format!("{rom_module}.v"), rom_text));
     }
     files.push((format!("{core}.v"), top_text));

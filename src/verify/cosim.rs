@@ -10,7 +10,7 @@
 use crate::datapath::{Datapath, hex_prefix};
 use crate::eda::tools::{find_on_path, tool_version};
 use crate::error::InputError;
-use crate::rtl::{self, RtlDesign, RtlOptions};
+use crate::rtl::{self, Hdl, RtlDesign, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::vectors::{self, Column, VectorsError};
 use askama::Template;
@@ -32,6 +32,8 @@ pub enum Simulator {
     Verilator,
     /// Icarus Verilog: event-driven interpreter, the independent cross-check.
     Icarus,
+    /// GHDL: the VHDL-2008 design (`--hdl vhdl`) under a generated VHDL testbench.
+    Ghdl,
 }
 
 impl Simulator {
@@ -40,6 +42,15 @@ impl Simulator {
         match self {
             Simulator::Verilator => "verilator",
             Simulator::Icarus => "icarus",
+            Simulator::Ghdl => "ghdl",
+        }
+    }
+
+    /// The language of the design the simulator runs.
+    pub fn hdl(self) -> Hdl {
+        match self {
+            Simulator::Verilator | Simulator::Icarus => Hdl::Verilog,
+            Simulator::Ghdl => Hdl::Vhdl,
         }
     }
 
@@ -48,6 +59,7 @@ impl Simulator {
         match self {
             Simulator::Verilator => &["verilator"],
             Simulator::Icarus => &["iverilog", "vvp"],
+            Simulator::Ghdl => &["ghdl"],
         }
     }
 }
@@ -58,7 +70,8 @@ impl std::str::FromStr for Simulator {
         match s {
             "verilator" => Ok(Simulator::Verilator),
             "icarus" | "iverilog" => Ok(Simulator::Icarus),
-            _ => Err("simulator must be one of: verilator, icarus".into()),
+            "ghdl" => Ok(Simulator::Ghdl),
+            _ => Err("simulator must be one of: verilator, icarus, ghdl".into()),
         }
     }
 }
@@ -224,6 +237,7 @@ pub fn require(sim: Simulator) -> Result<(), CosimError> {
             let package = match sim {
                 Simulator::Verilator => "verilator",
                 Simulator::Icarus => "iverilog",
+                Simulator::Ghdl => "ghdl",
             };
             return Err(CosimError::MissingSimulator(InputError::new(
                 "--sim",
@@ -336,6 +350,186 @@ struct IcarusTemplate<'a> {
     outputs: String,
     keep_going: bool,
     trace: String,
+}
+
+struct GhdlStage {
+    index: usize,
+    name: String,
+    valid_probe: String,
+    /// (probe port, register, column index, width, format)
+    regs: Vec<(String, String, usize, u32, String)>,
+}
+
+#[derive(Template)]
+#[template(path = "ghdl_tb.vhd", escape = "none")]
+struct GhdlTemplate<'a> {
+    hash: &'a str,
+    options: &'a str,
+    top: &'a str,
+    count: usize,
+    latency: u32,
+    columns: &'a [Column],
+    max_width: u32,
+    bubble_thr: u32,
+    stall_thr: u32,
+    seed: u32,
+    keep_going: bool,
+    /// (port, width, column index)
+    drives: &'a [(String, u32, usize)],
+    out_width: u32,
+    /// (probe port, VHDL type)
+    probes: &'a [(String, String)],
+    stages: &'a [GhdlStage],
+    vectors: String,
+    outputs: String,
+}
+
+/// The GHDL testbench (VHDL-2008) of the probed design: as [`icarus_tb`], on the probe ports.
+fn ghdl_tb(
+    dp: &Datapath,
+    rtl_options: &RtlOptions,
+    vectors_path: &Path,
+    count: usize,
+    options: &CosimOptions,
+    outputs: Option<&Path>,
+) -> String {
+    use crate::rtl::vhdl::{probe_port, ty};
+    let dp = &rtl_options.datapath(dp);
+    let cols: Vec<Column> = vectors::columns(dp);
+    let col = |name: &str| cols.iter().position(|c| c.name == name).expect("column");
+    let stages: Vec<GhdlStage> = (0..dp.latency() as usize)
+        .map(|i| GhdlStage {
+            index: i + 1,
+            name: format!("p{}", i + 1),
+            valid_probe: probe_port(&format!("p{}_valid", i + 1)),
+            regs: cols
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.stage == Some(i))
+                .map(|(k, c)| {
+                    (
+                        probe_port(&c.name),
+                        c.name.clone(),
+                        k,
+                        c.format.width(),
+                        c.format.notation(),
+                    )
+                })
+                .collect(),
+        })
+        .collect();
+    let mut probes = Vec::new();
+    for st in &stages {
+        probes.push((st.valid_probe.clone(), "std_logic".to_string()));
+        probes.extend(st.regs.iter().map(|r| (r.0.clone(), ty(r.3))));
+    }
+    let drives: Vec<(String, u32, usize)> = rtl::input_ports(rtl_options)
+        .iter()
+        .map(|(port, column)| {
+            let k = col(column);
+            (port.to_string(), cols[k].format.width(), k)
+        })
+        .collect();
+    let describe = rtl_options.describe();
+    let thr = |p: f64| (p * 4294967295.0) as u32;
+    GhdlTemplate {
+        hash: &dp.hash,
+        options: &describe,
+        top: &rtl_options.top,
+        count,
+        latency: dp.latency(),
+        columns: &cols,
+        max_width: cols.iter().map(|c| c.format.width()).max().unwrap_or(1).max(4),
+        bubble_thr: thr(options.bubbles),
+        stall_thr: thr(options.stalls),
+        seed: (options.seed as u32).max(1),
+        keep_going: options.keep_going,
+        drives: &drives,
+        out_width: dp.out.width(),
+        probes: &probes,
+        stages: &stages,
+        vectors: vectors_path.display().to_string(),
+        outputs: outputs.map(|p| p.display().to_string()).unwrap_or_default(),
+    }
+    .render()
+    .expect("ghdl testbench renders")
+        + "\n"
+}
+
+/// Analyses the probed VHDL design and the testbench with GHDL in a fresh directory under
+/// `build_dir`, then runs it; returns the report.
+fn cosim_ghdl(
+    dp: &Datapath,
+    rtl_options: &RtlOptions,
+    vectors_path: &Path,
+    count: u64,
+    options: &CosimOptions,
+    echo: bool,
+    outputs: Option<&Path>,
+) -> Result<CosimReport, CosimError> {
+    rtl_options.validate(dp)?;
+    if rtl_options.interface != rtl::Interface::Pipeline {
+        return Err(InputError::new(
+            "--interface",
+            "axis",
+            "pipeline with --sim ghdl (the AXI4-Stream wrapper is Verilog only)",
+        )
+        .into());
+    }
+    let design = rtl::vhdl::generate_probed(dp, rtl_options, true);
+    std::fs::create_dir_all(&options.build_dir)?;
+    let dir = tempfile::Builder::new()
+        .prefix(&format!(".ghdl-{}-", dp.hash))
+        .tempdir_in(&options.build_dir)?;
+    write_files(dir.path(), &design.files)?;
+    let tb = ghdl_tb(dp, rtl_options, vectors_path, count as usize, options, outputs);
+    std::fs::write(dir.path().join("cosim_tb.vhd"), tb)?;
+    let start = Instant::now();
+    let out = Command::new("ghdl")
+        .args(["-a", "--std=08"])
+        .args(design.files.iter().map(|(n, _)| n.as_str()))
+        .arg("cosim_tb.vhd")
+        .current_dir(dir.path())
+        .output()?;
+    if !out.status.success() {
+        return Err(CosimError::Build(format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )));
+    }
+    let out = Command::new("ghdl")
+        .args(["-e", "--std=08", "cosim_tb"])
+        .current_dir(dir.path())
+        .output()?;
+    if !out.status.success() {
+        return Err(CosimError::Build(format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )));
+    }
+    let build_seconds = start.elapsed().as_secs_f64();
+    let mut cmd = Command::new("ghdl");
+    // Registers hold 'U' until their first load: numeric_std's metavalue warnings are noise.
+    cmd.args(["-r", "--std=08", "cosim_tb", "--ieee-asserts=disable"])
+        .current_dir(dir.path());
+    if let Some(t) = &options.trace {
+        let path = std::path::absolute(t)?;
+        let flag = if is_fst(t) { "--fst" } else { "--vcd" };
+        cmd.arg(format!("{flag}={}", path.display()));
+    }
+    let (lines, elapsed, code) = run_streaming(cmd, echo, "loaded", "stats")?;
+    report_from(
+        Simulator::Ghdl,
+        lines,
+        code,
+        elapsed.unwrap_or(0.0),
+        count,
+        build_seconds,
+        false,
+        dir.path().to_path_buf(),
+    )
 }
 
 /// The generated testbench files for Verilator: (name, text).
@@ -776,6 +970,7 @@ fn cosim_file_with_outputs(
                 build.dir,
             )
         }
+        Simulator::Ghdl => cosim_ghdl(dp, rtl_options, &abs, count, options, echo, outputs),
         Simulator::Icarus => {
             rtl_options.validate(dp)?;
             let design = rtl::generate(dp, rtl_options);

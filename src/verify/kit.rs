@@ -328,6 +328,14 @@ pub fn run(
                 .current_dir(dir.path())
                 .output()?
         }
+        // The VHDL kit has its own testbench and runner (verify::kit_vhdl).
+        Simulator::Ghdl => {
+            return Err(CosimError::Input(crate::error::InputError::new(
+                "--sim",
+                "ghdl",
+                "icarus or verilator for Verilog sources (GHDL runs the VHDL kit, --hdl vhdl)",
+            )));
+        }
     };
     let lines: Vec<String> = String::from_utf8_lossy(&run_out.stdout)
         .lines()

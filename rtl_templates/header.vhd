@@ -1,0 +1,3 @@
+{%- for line in header %}{% if !loop.first %}
+{% endif %}-- {{ line }}
+{%- endfor %}
