@@ -18,7 +18,7 @@ end entity cosim_tb;
 architecture sim of cosim_tb is
     constant COUNT : natural := {{ count }};
     constant LAT : natural := {{ latency }};
-    constant RING : natural := LAT + 1;
+    constant DEPTH : natural := LAT + 1;
     constant NCOL : natural := {{ columns.len() }};
     constant MAXW : natural := {{ max_width }};
     constant BUBBLE_THR : unsigned(31 downto 0) := x"{{ "{:08x}"|format(bubble_thr) }}";
@@ -28,7 +28,7 @@ architecture sim of cosim_tb is
 
     subtype word_t is unsigned(MAXW - 1 downto 0);
     type row_t is array (0 to NCOL - 1) of word_t;
-    type ring_t is array (0 to RING - 1) of row_t;
+    type ring_t is array (0 to DEPTH - 1) of row_t;
     type slots_t is array (0 to LAT - 1) of integer;
     type flags_t is array (0 to LAT - 1) of boolean;
 
@@ -153,7 +153,7 @@ begin
                 end if;
                 readline(vf, l);
                 for k in 0 to NCOL - 1 loop
-                    read_hex(ring(loaded mod RING)(k), ok);
+                    read_hex(ring(loaded mod DEPTH)(k), ok);
                     if not ok then
                         say("error: vector " & integer'image(loaded) & ": column " & integer'image(k) & " is not hexadecimal");
                         say("0 passed, 0 failed");
@@ -167,7 +167,7 @@ begin
         procedure drive(j : integer) is
         begin
 {%- for d in drives %}
-            {{ d.0 }} <= resize(ring(j mod RING)({{ d.2 }}), {{ d.1 }});
+            {{ d.0 }} <= resize(ring(j mod DEPTH)({{ d.2 }}), {{ d.1 }});
 {%- endfor %}
         end procedure;
 
@@ -181,7 +181,7 @@ begin
 
         procedure show_inputs(j : integer) is
         begin
-            say("  inputs: c=0x" & hex(ring(j mod RING)(0)) & " n=0x" & hex(ring(j mod RING)(1)) & " coef=0x" & hex(ring(j mod RING)(2)));
+            say("  inputs: c=0x" & hex(ring(j mod DEPTH)(0)) & " n=0x" & hex(ring(j mod DEPTH)(1)) & " coef=0x" & hex(ring(j mod DEPTH)(2)));
         end procedure;
 
         procedure mismatch(j, s : integer; stage, reg, format : string; want, got : unsigned) is
@@ -201,14 +201,14 @@ begin
                 when {{ loop.index0 }} =>
                     got := {{ s.valid_probe }} = '1';
                     if got /= (j >= 0) then
-                        say("MISMATCH at cycle " & integer'image(cycle) & ": stage {{ s.index }} ({{ s.name }}) valid is " & boolean'image(got) & ", expected " & boolean'image(j >= 0));
+                        say("MISMATCH at cycle " & integer'image(cycle) & ": stage {{ s.index }} ({{ s.name }}) valid is " & integer'image(boolean'pos(got)) & ", expected " & integer'image(boolean'pos(j >= 0)));
                         if j >= 0 then
                             show_inputs(j);
                         end if;
                         stop := true;
 {%- for r in s.regs %}
-                    elsif {{ r.0 }} /= resize(ring(j mod RING)({{ r.2 }}), {{ r.3 }}) then
-                        mismatch(j, {{ s.index }}, "{{ s.name }}", "{{ r.1 }}", "{{ r.4 }}", resize(ring(j mod RING)({{ r.2 }}), {{ r.3 }}), {{ r.0 }});
+                    elsif j >= 0 and {{ r.0 }} /= resize(ring(j mod DEPTH)({{ r.2 }}), {{ r.3 }}) then
+                        mismatch(j, {{ s.index }}, "{{ s.name }}", "{{ r.1 }}", "{{ r.4 }}", resize(ring(j mod DEPTH)({{ r.2 }}), {{ r.3 }}), {{ r.0 }});
 {%- endfor %}
                     end if;
 {%- endfor %}
@@ -288,7 +288,7 @@ begin
                 end if;
             end loop;
             if not stop and ((out_valid = '1') /= (slot(LAT - 1) >= 0)
-                    or (slot(LAT - 1) >= 0 and result /= resize(ring(slot(LAT - 1) mod RING)(NCOL - 1), {{ out_width }}))) then
+                    or (slot(LAT - 1) >= 0 and result /= resize(ring(slot(LAT - 1) mod DEPTH)(NCOL - 1), {{ out_width }}))) then
                 say("MISMATCH at cycle " & integer'image(cycle) & ": output port differs from the last stage");
                 if KEEP_GOING then
                     bad(LAT - 1) := true;

@@ -486,7 +486,8 @@ fn cosim_ghdl(
     std::fs::write(dir.path().join("cosim_tb.vhd"), tb)?;
     let start = Instant::now();
     let out = Command::new("ghdl")
-        .args(["-a", "--std=08"])
+        // -O2 matters to the LLVM and GCC backends (GHDL_BACKEND=llvm), mcode ignores it.
+        .args(["-a", "--std=08", "-O2"])
         .args(design.files.iter().map(|(n, _)| n.as_str()))
         .arg("cosim_tb.vhd")
         .current_dir(dir.path())
