@@ -6,10 +6,10 @@ use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::datapath::Datapath;
 use crate::error::InputError;
-use crate::rtl::{Interface, RtlOptions};
+use crate::rtl::{Hdl, Interface, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::cosim::{self, CosimError, CosimOptions, CosimReport, Simulator};
-use crate::verify::kit;
+use crate::verify::{kit, kit_vhdl};
 use crate::verify::vectors::{self, Header};
 use crate::{fsutil, rtl};
 use std::path::{Path, PathBuf};
@@ -32,8 +32,9 @@ pub struct Args {
     /// may be left out; given, they must agree with it).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["exhaustive", "random", "hard"])]
     vectors: Option<PathBuf>,
-    /// Co-simulate your own copy of the RTL (every *.v/*.sv in DIR but tb_*.v; top module
-    /// --top, ports as generated, any latency) against the model, with the kit's testbench.
+    /// Co-simulate your own copy of the RTL (every *.v/*.sv in DIR but tb_*.v; with --sim ghdl
+    /// every *.vhd/*.vhdl but tb_*; top module --top, ports as generated, any latency) against
+    /// the model, with the kit's testbench.
     #[arg(long, value_name = "DIR")]
     rtl: Option<PathBuf>,
     /// Probability of a bubble (in_valid low; AXI4-Stream: s_axis_tvalid low) per cycle.
@@ -147,13 +148,20 @@ fn file_inputs(path: &Path) -> Result<Vec<Input>, Failure> {
 }
 
 /// The design files of `--rtl DIR`; an empty or unreadable directory is an error.
-fn user_sources(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
-    let found = kit::design_sources(dir)?;
+fn user_sources(dir: &Path, hdl: Hdl) -> Result<Vec<PathBuf>, Failure> {
+    let found = match hdl {
+        Hdl::Verilog => kit::design_sources(dir)?,
+        Hdl::Vhdl => kit_vhdl::design_sources(dir)?,
+    };
     if found.is_empty() {
+        let files = match hdl {
+            Hdl::Verilog => ".v or .sv",
+            Hdl::Vhdl => ".vhd or .vhdl",
+        };
         return Err(InputError::new(
             "--rtl",
             dir.display(),
-            "a directory holding the design's .v or .sv files",
+            format!("a directory holding the design's {files} files"),
         )
         .into());
     }
@@ -195,7 +203,11 @@ fn run_kit(
         build_dir: copts.build_dir.clone(),
         trace: copts.trace.clone(),
     };
-    kit::run(dp, options, inputs, &sources, &how).map_err(failure)
+    match how.simulator {
+        Simulator::Ghdl => kit_vhdl::run(dp, options, inputs, &sources, &how),
+        _ => kit::run(dp, options, inputs, &sources, &how),
+    }
+    .map_err(failure)
 }
 
 /// Escapes text for XML.
@@ -242,15 +254,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .sim
         .parse()
         .map_err(|_| InputError::new("--sim", &args.sim, "verilator, icarus or ghdl"))?;
-    let hdl = args.coef.hdl(Some(sim));
-    if hdl != sim.hdl() {
-        return Err(InputError::new(
-            "--hdl",
-            hdl.name(),
-            format!("{} with --sim {}", sim.hdl().name(), sim.name()),
-        )
-        .into());
-    }
     let dp = match &args.vectors {
         Some(path) => {
             let (header, dp) = vectors::check_file(path)?;
@@ -260,6 +263,15 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         None => args.datapath.datapath()?,
     };
     let options = args.coef.options(&dp)?;
+    let hdl = args.coef.hdl(&options, Some(sim))?;
+    if hdl != sim.hdl() {
+        return Err(InputError::new(
+            "--hdl",
+            hdl.name(),
+            format!("{} with --sim {}", sim.hdl().name(), sim.name()),
+        )
+        .into());
+    }
     if !["-O0", "-O1", "-O2", "-O3", "-Os"].contains(&args.cxx_opt.as_str()) {
         return Err(
             InputError::new("--cxx-opt", &args.cxx_opt, "-O0, -O1, -O2, -O3 or -Os").into(),
@@ -279,7 +291,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());
     }
     cosim::require(sim).map_err(failure)?;
-    let rtl_sources = args.rtl.as_deref().map(user_sources).transpose()?;
+    let rtl_sources = args
+        .rtl
+        .as_deref()
+        .map(|dir| user_sources(dir, hdl))
+        .transpose()?;
     let copts = CosimOptions {
         simulator: sim,
         seed: args.selection.seed,

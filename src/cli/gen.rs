@@ -5,8 +5,8 @@ use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::fsutil::OutputDir;
-use crate::rtl;
-use crate::verify::{kit, vectors};
+use crate::rtl::{self, Hdl};
+use crate::verify::{kit, kit_vhdl, vectors};
 use std::path::PathBuf;
 
 /// Arguments of `gen`.
@@ -34,10 +34,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let selection = args.selection.selection(&dp)?;
     let mut inputs = vectors::inputs(&dp, &selection)?;
     vectors::apply_options(&dp, &options, &mut inputs);
-    let hdl = args.coef.hdl(None);
+    let hdl = args.coef.hdl(&options, None)?;
     let design = rtl::generate_in(&dp, &options, hdl);
     let sources: Vec<String> = design.files.iter().map(|(n, _)| n.clone()).collect();
-    let kit_files = kit::files(&dp, &options, &inputs, &sources);
+    let kit_files = match hdl {
+        Hdl::Verilog => kit::files(&dp, &options, &inputs, &sources),
+        Hdl::Vhdl => kit_vhdl::files(&dp, &options, &inputs, &sources),
+    };
     let mut out = OutputDir::create(&args.out)?;
     for (name, text) in design.files.iter().chain(&kit_files) {
         out.write(name, text.as_bytes())?;
@@ -52,11 +55,17 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         "count": inputs.len(),
         "columns": vectors::columns(&dp).iter().map(|c| format!("{}:{}", c.name, c.format.notation())).collect::<Vec<_>>(),
     });
-    manifest["kit"] = serde_json::json!({
-        "testbench": format!("{}.v", kit::tb_name(&options.top)),
-        "cocotb_test": format!("test_{}.py", options.top),
-        "makefile": "Makefile",
-    });
+    manifest["kit"] = match hdl {
+        Hdl::Verilog => serde_json::json!({
+            "testbench": format!("{}.v", kit::tb_name(&options.top)),
+            "cocotb_test": format!("test_{}.py", options.top),
+            "makefile": "Makefile",
+        }),
+        Hdl::Vhdl => serde_json::json!({
+            "testbench": format!("{}.vhd", kit::tb_name(&options.top)),
+            "makefile": "Makefile",
+        }),
+    };
     let text = serde_json::to_string_pretty(&manifest).expect("manifest serializes") + "\n";
     out.write("manifest.json", text.as_bytes())?;
     let written = out.commit()?;
@@ -84,10 +93,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         println!("  {}", path.display());
     }
     println!(
-        "  ({} {} vectors; `make -C {}` runs the testbench and the cocotb test)",
+        "  ({} {} vectors; `make -C {}` runs {})",
         inputs.len(),
         args.selection.label(),
-        args.out.display()
+        args.out.display(),
+        match hdl {
+            Hdl::Verilog => "the testbench and the cocotb test",
+            Hdl::Vhdl => "the VHDL testbench under GHDL",
+        }
     );
     Ok(0)
 }

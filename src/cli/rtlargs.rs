@@ -95,12 +95,25 @@ pub struct CoefArgs {
 }
 
 impl CoefArgs {
-    /// The design's language: `--hdl`, else the one `simulator` reads (GHDL: VHDL).
-    pub fn hdl(&self, simulator: Option<crate::verify::cosim::Simulator>) -> Hdl {
-        self.hdl.unwrap_or(match simulator {
+    /// The design's language: `--hdl`, else the one `simulator` reads (GHDL: VHDL). The VHDL
+    /// has the pipeline interface only.
+    pub fn hdl(
+        &self,
+        options: &RtlOptions,
+        simulator: Option<crate::verify::cosim::Simulator>,
+    ) -> Result<Hdl, InputError> {
+        let hdl = self.hdl.unwrap_or(match simulator {
             Some(sim) => sim.hdl(),
             None => Hdl::Verilog,
-        })
+        });
+        if hdl == Hdl::Vhdl && options.interface == Interface::Axis {
+            return Err(InputError::new(
+                "--interface",
+                "axis",
+                "pipeline with --hdl vhdl (the AXI4-Stream wrapper is Verilog only)",
+            ));
+        }
+        Ok(hdl)
     }
 
     /// The design options.
@@ -145,13 +158,7 @@ impl CoefArgs {
             "axis" => Interface::Axis,
             other => return Err(InputError::new("--interface", other, "pipeline or axis")),
         };
-        if interface == Interface::Axis && self.hdl == Some(Hdl::Vhdl) {
-            return Err(InputError::new(
-                "--interface",
-                "axis",
-                "pipeline with --hdl vhdl (the AXI4-Stream wrapper is Verilog only)",
-            ));
-        }
+
         let options = RtlOptions {
             coef,
             top: self.top.clone(),

@@ -6,4 +6,5 @@ pub mod contract;
 pub mod cosim;
 pub mod energy;
 pub mod kit;
+pub mod kit_vhdl;
 pub mod vectors;
