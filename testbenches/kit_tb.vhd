@@ -257,7 +257,7 @@ begin
         if failed > 0 then
             std.env.stop(1);
         end if;
-        std.env.finish;
+        -- Nothing left to happen: the simulation ends, exit status 0.
         wait;
     end process;
 end architecture sim;

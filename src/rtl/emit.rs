@@ -390,9 +390,7 @@ fn node_lines(
     let note = node.note.clone();
     let mut push = |line: Line, comment: String| out.push(OpLine { line, comment });
     let zread = |i: NodeId, to: u32| zext(read(i), to);
-    let bin = |op: BinOp, a: NodeId, b: NodeId| {
-        Expr::bin(op, zread(a, natural), zread(b, natural))
-    };
+    let bin = |op: BinOp, a: NodeId, b: NodeId| Expr::bin(op, zread(a, natural), zread(b, natural));
     // The natural result's expression and its lowest kept bit.
     let (expr, lo): (Expr, u32) = match node.op {
         Op::Input(_) | Op::Const(_) => return,
@@ -483,10 +481,7 @@ fn node_lines(
             );
             return;
         }
-        Op::ShlBy { x, amount, .. } => (
-            Expr::bin(BinOp::Shl, zread(x, natural), read(amount)),
-            0,
-        ),
+        Op::ShlBy { x, amount, .. } => (Expr::bin(BinOp::Shl, zread(x, natural), read(amount)), 0),
         Op::ShrBy { x, amount, .. } => (Expr::bin(BinOp::Shr, read(x), read(amount)), 0),
         Op::Ge(a, b) => {
             let both = w(a).max(w(b));

@@ -18,19 +18,121 @@ pub const OUT_PORT: &str = "result";
 
 /// VHDL-2008 reserved words (IEEE 1076-2008 §15.10), for the wires that take a node's name.
 const RESERVED: [&str; 115] = [
-    "abs", "access", "after", "alias", "all", "and", "architecture", "array", "assert",
-    "assume", "assume_guarantee", "attribute", "begin", "block", "body", "buffer", "bus",
-    "case", "component", "configuration", "constant", "context", "cover", "default",
-    "disconnect", "downto", "else", "elsif", "end", "entity", "exit", "fairness", "file",
-    "for", "force", "function", "generate", "generic", "group", "guarded", "if", "impure",
-    "in", "inertial", "inout", "is", "label", "library", "linkage", "literal", "loop", "map",
-    "mod", "nand", "new", "next", "nor", "not", "null", "of", "on", "open", "or", "others",
-    "out", "package", "parameter", "port", "postponed", "procedure", "process", "property",
-    "protected", "pure", "range", "record", "register", "reject", "release", "rem", "report",
-    "restrict", "restrict_guarantee", "return", "rol", "ror", "select", "sequence", "severity",
-    "shared", "signal", "sla", "sll", "sra", "srl", "strong", "subtype", "then", "to",
-    "transport", "type", "unaffected", "units", "until", "use", "variable", "vmode", "vprop",
-    "vunit", "wait", "when", "while", "with", "xnor", "xor",
+    "abs",
+    "access",
+    "after",
+    "alias",
+    "all",
+    "and",
+    "architecture",
+    "array",
+    "assert",
+    "assume",
+    "assume_guarantee",
+    "attribute",
+    "begin",
+    "block",
+    "body",
+    "buffer",
+    "bus",
+    "case",
+    "component",
+    "configuration",
+    "constant",
+    "context",
+    "cover",
+    "default",
+    "disconnect",
+    "downto",
+    "else",
+    "elsif",
+    "end",
+    "entity",
+    "exit",
+    "fairness",
+    "file",
+    "for",
+    "force",
+    "function",
+    "generate",
+    "generic",
+    "group",
+    "guarded",
+    "if",
+    "impure",
+    "in",
+    "inertial",
+    "inout",
+    "is",
+    "label",
+    "library",
+    "linkage",
+    "literal",
+    "loop",
+    "map",
+    "mod",
+    "nand",
+    "new",
+    "next",
+    "nor",
+    "not",
+    "null",
+    "of",
+    "on",
+    "open",
+    "or",
+    "others",
+    "out",
+    "package",
+    "parameter",
+    "port",
+    "postponed",
+    "procedure",
+    "process",
+    "property",
+    "protected",
+    "pure",
+    "range",
+    "record",
+    "register",
+    "reject",
+    "release",
+    "rem",
+    "report",
+    "restrict",
+    "restrict_guarantee",
+    "return",
+    "rol",
+    "ror",
+    "select",
+    "sequence",
+    "severity",
+    "shared",
+    "signal",
+    "sla",
+    "sll",
+    "sra",
+    "srl",
+    "strong",
+    "subtype",
+    "then",
+    "to",
+    "transport",
+    "type",
+    "unaffected",
+    "units",
+    "until",
+    "use",
+    "variable",
+    "vmode",
+    "vprop",
+    "vunit",
+    "wait",
+    "when",
+    "while",
+    "with",
+    "xnor",
+    "xor",
 ];
 
 /// Whether a name is a VHDL-2008 reserved word (VHDL ignores case).
@@ -127,7 +229,12 @@ fn cond(e: &Expr) -> String {
 fn rhs(e: &Expr, to: u32) -> String {
     match e {
         Expr::Select(sel, yes, no) => {
-            format!("{} when {} else {}", sized(yes, to), cond(sel), sized(no, to))
+            format!(
+                "{} when {} else {}",
+                sized(yes, to),
+                cond(sel),
+                sized(no, to)
+            )
         }
         Expr::AnyOne(_) | Expr::Bin(BinOp::Ge, ..) => {
             assert_eq!(to, 1, "a condition into {to} bits");
@@ -323,11 +430,10 @@ pub fn generate_probed(dp: &Datapath, options: &RtlOptions, probes: bool) -> Rtl
     let graph = &dp.graph;
     let top = options.top.as_str();
     let parts = super::Parts::new(dp, options);
-    let vhdl_header = |lines: &[String]| -> Vec<String> { lines.to_vec() };
 
     let mut files = Vec::new();
     for unit in &parts.lzcs {
-        let header = vhdl_header(&super::header_lines(dp, graph, options, &unit.title()));
+        let header = super::header_lines(dp, graph, options, &unit.title());
         let count_bits = unit.count_bits;
         let text = LzcTemplate {
             header: &header[..6],
@@ -385,7 +491,11 @@ pub fn generate_probed(dp: &Datapath, options: &RtlOptions, probes: bool) -> Rtl
     let mut probe_list = Vec::new();
     if probes {
         for st in &stages {
-            probe_list.push((probe_port(&st.valid), st.valid.clone(), "std_logic".to_string()));
+            probe_list.push((
+                probe_port(&st.valid),
+                st.valid.clone(),
+                "std_logic".to_string(),
+            ));
             for (reg, _, width) in &st.regs {
                 probe_list.push((probe_port(reg), reg.clone(), ty(*width)));
             }

@@ -439,7 +439,12 @@ fn ghdl_tb(
         count,
         latency: dp.latency(),
         columns: &cols,
-        max_width: cols.iter().map(|c| c.format.width()).max().unwrap_or(1).max(4),
+        max_width: cols
+            .iter()
+            .map(|c| c.format.width())
+            .max()
+            .unwrap_or(1)
+            .max(4),
         bubble_thr: thr(options.bubbles),
         stall_thr: thr(options.stalls),
         seed: (options.seed as u32).max(1),
@@ -482,7 +487,14 @@ fn cosim_ghdl(
         .prefix(&format!(".ghdl-{}-", dp.hash))
         .tempdir_in(&options.build_dir)?;
     write_files(dir.path(), &design.files)?;
-    let tb = ghdl_tb(dp, rtl_options, vectors_path, count as usize, options, outputs);
+    let tb = ghdl_tb(
+        dp,
+        rtl_options,
+        vectors_path,
+        count as usize,
+        options,
+        outputs,
+    );
     std::fs::write(dir.path().join("cosim_tb.vhd"), tb)?;
     let start = Instant::now();
     let out = Command::new("ghdl")
@@ -520,7 +532,9 @@ fn cosim_ghdl(
         let flag = if is_fst(t) { "--fst" } else { "--vcd" };
         cmd.arg(format!("{flag}={}", path.display()));
     }
-    let (lines, elapsed, code) = run_streaming(cmd, echo, "loaded", "stats")?;
+    let (mut lines, elapsed, code) = run_streaming(cmd, echo, "loaded", "stats")?;
+    // GHDL's own note after std.env.stop, not the testbench's: the summary stays last.
+    lines.retain(|l| !l.starts_with("simulation stopped @"));
     report_from(
         Simulator::Ghdl,
         lines,
