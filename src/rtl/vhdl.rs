@@ -158,7 +158,7 @@ pub fn ty(width: u32) -> String {
 /// A sized VHDL-2008 hexadecimal bit-string literal (`12x"0ab"`; `x"ab"` when whole digits).
 pub fn lit(value: u128, width: u32) -> String {
     let digits = width.div_ceil(4) as usize;
-    if width % 4 == 0 {
+    if width.is_multiple_of(4) {
         format!("x\"{value:0digits$x}\"")
     } else {
         format!("{width}x\"{value:0digits$x}\"")
