@@ -1,5 +1,6 @@
 //! Verilog generation (docs/math.md §2, issue 3): the pipeline of a [`Datapath`] rendered from the askama
-//! templates in `rtl_templates/`.
+//! templates in `rtl_templates/`; the same graph walk in VHDL-2008 is [`vhdl`] (issue 22, chosen
+//! by [`Hdl`]).
 //!
 //! Every width, shift and constant comes from the datapath; this module only turns them into
 //! the operands of the templates (zero extensions, part selects, literals) and the templates

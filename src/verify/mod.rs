@@ -1,6 +1,7 @@
 //! What the unit must guarantee and its proof: the contract checks ([`contract`]), the
 //! energy bounds ([`energy`]), the test vectors ([`vectors`]), the co-simulation of the
-//! generated Verilog ([`cosim`]) and the standalone verification kit ([`kit`]).
+//! generated Verilog or VHDL ([`cosim`]) and the standalone verification kit ([`kit`], its
+//! VHDL half [`kit_vhdl`]).
 
 pub mod contract;
 pub mod cosim;
