@@ -6,9 +6,9 @@ use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::fsutil::OutputDir;
-use crate::rtl;
 use crate::rtl::manifest::{KitInfo, Manifest, VectorsInfo};
-use crate::verify::{fusesoc, kit, vectors};
+use crate::rtl::{self, Hdl};
+use crate::verify::{fusesoc, kit, kit_vhdl, vectors};
 use std::path::PathBuf;
 
 /// Arguments of `gen`.
@@ -51,15 +51,23 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let selection = args.selection.selection(&dp)?;
     let mut inputs = vectors::inputs(&dp, &selection)?;
     vectors::apply_options(&dp, &options, &mut inputs);
-    let design = rtl::generate(&dp, &options);
+    let hdl = args.coef.hdl(&options, None)?;
+    let design = rtl::generate_in(&dp, &options, hdl);
     let sources: Vec<String> = design.files.iter().map(|(n, _)| n.clone()).collect();
-    let mut kit_files = kit::files(&dp, &options, &inputs, &sources);
+    let mut kit_files = match hdl {
+        Hdl::Verilog => kit::files(&dp, &options, &inputs, &sources),
+        Hdl::Vhdl => kit_vhdl::files(&dp, &options, &inputs, &sources),
+    };
     let memh: Vec<String> = kit_files
         .iter()
         .filter(|(n, _)| n.ends_with(".memh"))
         .map(|(n, _)| n.clone())
         .collect();
     let tb = kit::tb_name(&options.top);
+    let tb_file = match hdl {
+        Hdl::Verilog => format!("{tb}.v"),
+        Hdl::Vhdl => format!("{tb}.vhd"),
+    };
     let core = fusesoc::core(
         &options.top,
         &tb,
@@ -67,7 +75,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         &options.describe(),
         &sources,
         &memh,
-        &[format!("{tb}.v")],
+        std::slice::from_ref(&tb_file),
     );
     let core_name = core.0.clone();
     kit_files.push(core);
@@ -89,8 +97,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .collect(),
     });
     manifest.kit = Some(KitInfo {
-        testbench: format!("{}.v", kit::tb_name(&options.top)),
-        cocotb_test: format!("test_{}.py", options.top),
+        testbench: tb_file,
+        cocotb_test: (hdl == Hdl::Verilog).then(|| format!("test_{}.py", options.top)),
         makefile: "Makefile".into(),
         fusesoc_core: core_name,
         vlnv: fusesoc::vlnv(&options.top),
@@ -118,10 +126,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         println!("  {}", path.display());
     }
     println!(
-        "  ({} {} vectors; `make -C {dir}` runs the testbench and the cocotb test, \
+        "  ({} {} vectors; `make -C {dir}` runs {}, \
          `fusesoc --cores-root {dir} run --target sim {}` the testbench)",
         inputs.len(),
         args.selection.label(),
+        match hdl {
+            Hdl::Verilog => "the testbench and the cocotb test",
+            Hdl::Vhdl => "the VHDL testbench under GHDL",
+        },
         fusesoc::vlnv(&options.top),
         dir = args.out.display()
     );

@@ -169,8 +169,9 @@ pub struct VectorsInfo {
 pub struct KitInfo {
     /// The self-checking Verilog testbench.
     pub testbench: String,
-    /// The cocotb test.
-    pub cocotb_test: String,
+    /// The cocotb test (Verilog kits).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cocotb_test: Option<String>,
     /// The Makefile running both.
     pub makefile: String,
     /// The FuseSoC core file.
@@ -228,6 +229,12 @@ pub struct Manifest {
     /// The verification kit (`gen` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kit: Option<KitInfo>,
+    /// The design's language when it is not Verilog (`vhdl`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hdl: Option<String>,
+    /// Ports whose Verilog name is reserved in this language: Verilog name → this design's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ports_renamed: Option<BTreeMap<String, String>>,
 }
 
 impl crate::formats::PublicFormat for Manifest {
@@ -373,5 +380,7 @@ pub(super) fn build(
         files: files.iter().map(|(n, _)| n.clone()).collect(),
         vectors: None,
         kit: None,
+        hdl: None,
+        ports_renamed: None,
     }
 }

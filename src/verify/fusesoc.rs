@@ -57,7 +57,14 @@ fn is_vhdl(kind: &str) -> bool {
 
 /// The `sim` target's tool for a VHDL design and testbench: GHDL in VHDL-2008 mode.
 pub fn ghdl_sim_tool() -> (&'static str, Vec<&'static str>) {
-    ("ghdl", vec!["analyze_options: [--std=08]"])
+    // Registers hold 'U' until their first load: numeric_std's metavalue warnings are noise.
+    (
+        "ghdl",
+        vec![
+            "analyze_options: [--std=08]",
+            "run_options: [--ieee-asserts=disable]",
+        ],
+    )
 }
 
 /// The `sim` target's tools for a Verilog design and testbench: Icarus (the default) and a
