@@ -4,7 +4,7 @@ Drives the vectors of vectors_<column>.memh (the inputs and the model's output) 
 design named in manifest.json, with random bubbles and clock-enable stalls (pipeline
 interface) or random gaps and backpressure (AXI4-Stream interface), and compares every result,
 in order, with the model's output. Run it with `make cocotb` in this folder (simulator: Icarus
-Verilog). Prints `N passed, M failed` and fails on any mismatch or missing result.
+Verilog; GHDL for a VHDL kit). Prints `N passed, M failed` and fails on any mismatch or missing result.
 """
 
 import json
@@ -38,6 +38,8 @@ async def vectors_match_the_model(dut):
     rng = random.Random(SEED)
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
     out_mask = (1 << manifest["formats"]["out"]["width"]) - 1
+    # VHDL reserves `out`: the manifest names the port a language renamed.
+    out_port = getattr(dut, manifest.get("ports_renamed", {}).get("out", "out"))
 
     def put(j):
         if axis:
@@ -89,7 +91,7 @@ async def vectors_match_the_model(dut):
             put(tx if valid else rng.randrange(count))
             await ReadOnly()
             taken = ce and int(dut.out_valid.value) == 1
-            result = int(dut.out.value) if taken else None
+            result = int(out_port.value) if taken else None
             accepted = ce and valid
         if taken:
             idle = 0

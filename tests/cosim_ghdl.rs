@@ -207,6 +207,30 @@ fn a_flipped_bit_in_the_vhdl_fails_cosim_and_the_kits_make() {
         std::fs::remove_dir_all(&copy).unwrap();
         out
     };
+    // The same cocotb test as the Verilog kit's, on GHDL (cocotb in build/venv).
+    let cocotb = |kit: &Path| {
+        let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join("build/venv/bin");
+        let path = format!(
+            "{}:{}",
+            venv.display(),
+            std::env::var("PATH").unwrap_or_default()
+        );
+        std::process::Command::new("make")
+            .arg("-C")
+            .arg(kit)
+            .arg("cocotb")
+            .env("PATH", path)
+            .output()
+            .unwrap()
+    };
+    let run = cocotb(&out);
+    let log = String::from_utf8_lossy(&run.stdout).to_string();
+    assert!(
+        run.status.success(),
+        "cocotb on GHDL: {log}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(log.contains(" passed, 0 failed"), "{log}");
     let run = fusesoc(&out);
     let log = String::from_utf8_lossy(&run.stdout).to_string();
     assert!(
@@ -239,6 +263,12 @@ fn a_flipped_bit_in_the_vhdl_fails_cosim_and_the_kits_make() {
     assert!(
         !run.status.success(),
         "GHDL's exit status must fail fusesoc: {}",
+        String::from_utf8_lossy(&run.stdout)
+    );
+    let run = cocotb(&out);
+    assert!(
+        !run.status.success(),
+        "a mismatch must fail the cocotb test: {}",
         String::from_utf8_lossy(&run.stdout)
     );
     let log = String::from_utf8_lossy(&make.stdout);

@@ -98,7 +98,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     });
     manifest.kit = Some(KitInfo {
         testbench: tb_file,
-        cocotb_test: (hdl == Hdl::Verilog).then(|| format!("test_{}.py", options.top)),
+        cocotb_test: format!("test_{}.py", options.top),
         makefile: "Makefile".into(),
         fusesoc_core: core_name,
         vlnv: fusesoc::vlnv(&options.top),

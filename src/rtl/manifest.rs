@@ -169,9 +169,8 @@ pub struct VectorsInfo {
 pub struct KitInfo {
     /// The self-checking Verilog testbench.
     pub testbench: String,
-    /// The cocotb test (Verilog kits).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub cocotb_test: Option<String>,
+    /// The cocotb test.
+    pub cocotb_test: String,
     /// The Makefile running both.
     pub makefile: String,
     /// The FuseSoC core file.

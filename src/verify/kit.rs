@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The cocotb test (static).
-const COCOTB_TEST: &str = include_str!("../../testbenches/kit_test.py");
+pub(crate) const COCOTB_TEST: &str = include_str!("../../testbenches/kit_test.py");
 /// Prefix of the `$readmemh` files.
 pub const MEMH_PREFIX: &str = "vectors_";
 

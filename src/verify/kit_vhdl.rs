@@ -2,7 +2,7 @@
 //! same `$readmemh` vectors files as the Verilog kit, read with textio by a self-checking
 //! VHDL-2008 testbench `tb_<top>.vhd` that compares every result in order with the model's
 //! output (any latency) and ends with `N passed, M failed` and, on any mismatch or missing
-//! result, `std.env.stop(1)`; and a `Makefile` running it under GHDL.
+//! result, `std.env.stop(1)`; the same cocotb test on GHDL; and a `Makefile` running both.
 
 use crate::datapath::Datapath;
 use crate::rtl::{self, RtlOptions};
@@ -34,7 +34,16 @@ struct TbTemplate<'a> {
 struct MakefileTemplate<'a> {
     top: &'a str,
     tb: &'a str,
+    test: &'a str,
     hash: &'a str,
+    sources: &'a [String],
+}
+
+#[derive(Template)]
+#[template(path = "kit_vhdl_cocotb.mk", escape = "none")]
+struct CocotbMkTemplate<'a> {
+    top: &'a str,
+    test: &'a str,
     sources: &'a [String],
 }
 
@@ -91,9 +100,12 @@ pub fn files(
         format!("{tb}.vhd"),
         testbench(dp, options, inputs.len(), MEMH_PREFIX, sources),
     ));
+    let test = format!("test_{}", options.top);
+    out.push((format!("{test}.py"), kit::COCOTB_TEST.to_string()));
     let makefile = MakefileTemplate {
         top: &options.top,
         tb: &tb,
+        test: &test,
         hash: &dp.hash,
         sources,
     }
@@ -101,6 +113,15 @@ pub fn files(
     .expect("VHDL kit makefile renders")
         + "\n";
     out.push(("Makefile".into(), makefile));
+    let mk = CocotbMkTemplate {
+        top: &options.top,
+        test: &test,
+        sources,
+    }
+    .render()
+    .expect("cocotb makefile renders")
+        + "\n";
+    out.push(("cocotb.mk".into(), mk));
     out
 }
 
