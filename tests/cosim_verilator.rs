@@ -248,7 +248,10 @@ fn a_corrupted_vector_makes_the_run_fail_and_names_the_stage() {
         let (col_name, sim) = (col_name.as_str(), *sim);
         let p = dir.path().join(format!("bad-{col_name}.txt"));
         std::fs::copy(&path, &p).unwrap();
-        let column = cols.iter().position(|c| c.name == col_name).unwrap();
+        let column = cols
+            .iter()
+            .position(|c| c.register.as_deref() == Some(col_name))
+            .unwrap();
         corrupt(&p, index, column);
         let o = CosimOptions {
             simulator: sim,

@@ -564,7 +564,8 @@ fn verilator_tb_files(dp: &Datapath, options: &RtlOptions) -> Vec<(String, Strin
         .iter()
         .map(|c| {
             let col = TbColumn {
-                name: c.name.clone(),
+                // Reports name a stage column by the RTL register it checks.
+                name: c.register.clone().unwrap_or_else(|| c.name.clone()),
                 format: c.format.notation(),
                 stage: c.stage.map_or(-1, |s| s as i64),
                 width: c.format.width(),
@@ -847,7 +848,7 @@ fn run_streaming(
 #[allow(clippy::too_many_arguments)]
 fn report_from(
     sim: Simulator,
-    lines: Vec<String>,
+    mut lines: Vec<String>,
     code: i32,
     sim_seconds: f64,
     vectors: u64,
@@ -855,11 +856,13 @@ fn report_from(
     cached: bool,
     build_dir: PathBuf,
 ) -> Result<CosimReport, CosimError> {
-    let summary = lines
+    let at = lines
         .iter()
-        .rev()
-        .find_map(|l| parse_summary(l))
+        .rposition(|l| parse_summary(l).is_some())
         .ok_or_else(|| CosimError::Run(lines.join("\n")))?;
+    let summary = parse_summary(&lines[at]).expect("a summary line");
+    // What the simulator prints after the summary ($fatal's own report) is not the testbench's.
+    lines.truncate(at + 1);
     if code == 2 {
         // The testbench refused its input (malformed vectors, another configuration's file).
         if let Some(msg) = lines.iter().find_map(|l| l.strip_prefix("error: ")) {
