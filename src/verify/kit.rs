@@ -195,12 +195,18 @@ pub fn files(
 /// The Verilog files of a user's design directory: every `*.v` and `*.sv` but the kit's own
 /// testbenches (`tb_*.v`), sorted.
 pub fn design_sources(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    sources_ending(dir, &[".v", ".sv"])
+}
+
+/// The files of a user's design directory whose names end in one of `endings`, but the kit's
+/// own testbenches (`tb_*`), sorted.
+pub fn sources_ending(dir: &Path, endings: &[&str]) -> std::io::Result<Vec<PathBuf>> {
     let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| crate::fsutil::path_error(e, "read", dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             let name = p.file_name().unwrap_or_default().to_string_lossy();
-            (name.ends_with(".v") || name.ends_with(".sv")) && !name.starts_with("tb_")
+            endings.iter().any(|e| name.ends_with(e)) && !name.starts_with("tb_")
         })
         .collect();
     out.sort();

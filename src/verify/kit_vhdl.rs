@@ -128,16 +128,7 @@ pub fn files(
 /// The VHDL files of a user's design directory: every `*.vhd` and `*.vhdl` but the kit's own
 /// testbenches (`tb_*`), sorted (the run lets GHDL find the analysis order).
 pub fn design_sources(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
-    let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| crate::fsutil::path_error(e, "read", dir))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            let name = p.file_name().unwrap_or_default().to_string_lossy();
-            (name.ends_with(".vhd") || name.ends_with(".vhdl")) && !name.starts_with("tb_")
-        })
-        .collect();
-    out.sort();
-    Ok(out)
+    kit::sources_ending(dir, &[".vhd", ".vhdl"])
 }
 
 fn ghdl(dir: &Path, args: &[&str]) -> Result<std::process::Output, CosimError> {
