@@ -10,7 +10,7 @@
 //! * [`model`]: the graph compiled and evaluated bit for bit;
 //! * [`design`]: spec + variant + schedule + graph + compiled model + hash ([`Datapath`]).
 //!
-//! Each module uses only those listed before it (`tests/layering.rs` keeps it so).
+//! Each module uses only those listed before it (`tests/suite/layering.rs` keeps it so).
 
 pub mod design;
 pub mod format;

@@ -2,7 +2,7 @@
 //! widths, the IEEE layouts read as the hardware's users read them, the checks failing on a
 //! corrupted float output, and the RTL equal to the model in both simulators.
 
-mod common;
+use crate::common;
 
 use common::skip_without;
 use schlick_rtl::datapath::Signal;

@@ -5,7 +5,7 @@
 //! emitter shared its graph walk. Skipped (with a message) where GHDL is missing; `make test`
 //! installs it.
 
-mod common;
+use crate::common;
 
 use common::{bin, dp, skip_without};
 use schlick_rtl::datapath::output::{OutputFormat, Reciprocal};

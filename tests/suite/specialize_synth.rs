@@ -1,7 +1,7 @@
 //! The single-exponent design (issue 5) has no general n multiplier and is smaller in Yosys
 //! than the general unit at the same width.
 
-mod common;
+use crate::common;
 
 use schlick_rtl::datapath::{Config, Datapath};
 

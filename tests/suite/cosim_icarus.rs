@@ -1,6 +1,6 @@
 //! Icarus Verilog, the second and independent simulator, on a small set of the same vectors.
 
-mod common;
+use crate::common;
 
 use common::dp;
 

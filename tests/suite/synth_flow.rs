@@ -3,7 +3,7 @@
 //! throughput, and a sweep with `--synth` end to end at W = 6. Skipped, with a message, when
 //! Yosys is missing.
 
-mod common;
+use crate::common;
 
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::eda::synth::{self, SynthOptions};

@@ -3,7 +3,7 @@
 //! validate against them, the vectors file names its output `out` whatever the schedule, and
 //! an older vectors file is read or refused in one line.
 
-mod common;
+use crate::common;
 
 use common::{bin, skip_without};
 use serde_json::Value;

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::Instant;
 
-mod common;
+use crate::common;
 use common::{rows, small_sweep};
 
 fn script() -> PathBuf {

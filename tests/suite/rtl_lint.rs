@@ -2,7 +2,7 @@
 //! `verilator --lint-only -Wall` at every width and form (no waiver pragmas), synthesizable
 //! by Yosys.
 
-mod common;
+use crate::common;
 
 use common::dp;
 use rayon::prelude::*;

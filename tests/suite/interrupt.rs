@@ -1,7 +1,7 @@
 //! SIGTERM or SIGINT sent to a running `sweep --synth` alone (as a CI cancel or an IDE stop
 //! does) stops every tool it started, says how to resume, and exits 143 or 130.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Stdio};

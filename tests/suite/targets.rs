@@ -3,7 +3,7 @@
 //! small widths, equal to the naive divide everywhere) and its co-simulation. Flows whose
 //! tools are missing are skipped with a message (`make test` installs them).
 
-mod common;
+use crate::common;
 
 use common::dp;
 

@@ -3,7 +3,7 @@
 //! 32, the hard cases at every width 6..=32, bubbles and stalls, constant-coefficient and
 //! constant-n designs, and checks that the comparison can fail.
 
-mod common;
+use crate::common;
 
 use common::dp;
 use rayon::prelude::*;
