@@ -8,7 +8,7 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use crate::common;
-use common::{bin, rows, small_sweep};
+use common::{bin, plain_small_sweep_rows, rows, small_sweep};
 
 #[test]
 fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
@@ -16,14 +16,7 @@ fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let plain = dir.path().join("plain");
     let farm = dir.path().join("farm");
-    let out = small_sweep(&plain, ["--jobs=2"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
 
     let plan = dir.path().join("plan.txt");
     let run_plan = |plan: &Path| {
@@ -65,9 +58,9 @@ fn a_plan_through_gnu_parallel_gives_the_plain_sweeps_rows() {
     let collect = small_sweep(&farm, ["--collect"]);
     assert!(collect.status.success());
     assert!(String::from_utf8_lossy(&collect.stdout).contains(", 0 jobs missing"));
-    let (a, b) = (rows(&plain), rows(&farm));
+    let (a, b) = (plain_small_sweep_rows(), rows(&farm));
     assert_eq!(a.len(), 4);
-    assert_eq!(a, b, "the same accuracy, cell counts and Fmax");
+    assert_eq!(a, &b[..], "the same accuracy, cell counts and Fmax");
     let fmax = a.iter().filter(|r| r["fmax_mhz"].is_number()).count();
     assert!(fmax >= 1, "placed designs have an Fmax: {a:?}");
 }

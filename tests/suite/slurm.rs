@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 use std::time::Instant;
 
 use crate::common;
-use common::{rows, small_sweep};
+use common::{plain_small_sweep_rows, rows, small_sweep};
 
 fn script() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-local.sh")
@@ -83,10 +83,7 @@ fn a_plan_as_a_slurm_job_array_gives_the_plain_sweeps_rows() {
     eprintln!("{}", text(&start).trim_end());
 
     let dir = tempfile::tempdir().unwrap();
-    let plain = dir.path().join("plain");
     let farm = dir.path().join("farm");
-    let out = small_sweep(&plain, ["--jobs=2"]);
-    assert!(out.status.success(), "{}", text(&out));
 
     let plan = dir.path().join("plan.txt");
     let out = small_sweep(&farm, [std::ffi::OsStr::new("--plan"), plan.as_os_str()]);
@@ -117,9 +114,9 @@ fn a_plan_as_a_slurm_job_array_gives_the_plain_sweeps_rows() {
         !after.lines().any(|l| l.starts_with("missing: ")),
         "{after}"
     );
-    let (a, b) = (rows(&plain), rows(&farm));
+    let (a, b) = (plain_small_sweep_rows(), rows(&farm));
     assert_eq!(a.len(), 4);
-    assert_eq!(a, b, "the same accuracy, cell counts and Fmax");
+    assert_eq!(a, &b[..], "the same accuracy, cell counts and Fmax");
     let fmax = a.iter().filter(|r| r["fmax_mhz"].is_number()).count();
     assert!(fmax >= 1, "placed designs have an Fmax: {a:?}");
     eprintln!(

@@ -77,6 +77,24 @@ pub fn rows(out: &Path) -> Vec<serde_json::Value> {
         .collect()
 }
 
+/// The rows ([`rows`]) of the small sweep [`SWEEP`] run plainly (`--jobs=2`), computed once per
+/// test run and shared by the tests that compare a job engine's rows with it (GNU Parallel,
+/// Slurm).
+pub fn plain_small_sweep_rows() -> &'static [serde_json::Value] {
+    static ROWS: std::sync::OnceLock<Vec<serde_json::Value>> = std::sync::OnceLock::new();
+    ROWS.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain");
+        let out = small_sweep(&plain, ["--jobs=2"]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        rows(&plain)
+    })
+}
+
 /// Runs the small sweep [`SWEEP`] into `out` with `extra` arguments (`--plan FILE`,
 /// `--collect`, `--jobs=2`, …).
 pub fn small_sweep<S: AsRef<std::ffi::OsStr>>(
