@@ -1,13 +1,18 @@
 //! Writing outputs: every file through a temporary file in its target directory, given the
 //! ordinary mode (0666 less the umask) and renamed into place, so a reader never sees half a
-//! file; errors that name the path; and [`OutputDir`], which stages a set of files and renames
-//! them all only when every one was written (on failure nothing is left behind).
+//! file; errors that name the path; [`OutputDir`], which stages a set of files and renames
+//! them all only when every one was written (on failure nothing is left behind); checks of
+//! an output path made before any long work ([`check_output_file`], [`check_output_dir`]);
+//! and temporary folders ([`TempDir`]). Every staged file and temporary folder is registered
+//! with [`crate::eda::interrupt::remove_on_signal`], so SIGINT or SIGTERM leaves none behind.
 
 use std::fs::{File, Permissions};
 use std::io::{self, BufWriter, Write};
 #[cfg(unix)]
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
+
+use crate::eda::interrupt::{self, RemoveOnSignal};
 
 /// An I/O error whose message names `path` and what was being done (`cannot write out/x:
 /// Permission denied (os error 13)`), keeping the original kind.
@@ -66,9 +71,15 @@ pub fn create_dir_all(dir: &Path) -> io::Result<Vec<PathBuf>> {
     Ok(missing)
 }
 
+/// A temporary file beside its target, removed when dropped or on a signal.
+struct Staged {
+    tmp: tempfile::NamedTempFile,
+    _signal: RemoveOnSignal,
+}
+
 /// An empty temporary file beside `path` named `.NAME.XXXXXX` + `suffix`, created with mode
 /// 0666 (the kernel applies the umask). Errors name `path`.
-fn temp_beside(path: &Path, suffix: &str) -> io::Result<tempfile::NamedTempFile> {
+fn temp_beside(path: &Path, suffix: &str) -> io::Result<Staged> {
     let dir = parent_of(path);
     let name = path
         .file_name()
@@ -79,9 +90,14 @@ fn temp_beside(path: &Path, suffix: &str) -> io::Result<tempfile::NamedTempFile>
     builder.prefix(&prefix).suffix(suffix);
     #[cfg(unix)]
     builder.permissions(Permissions::from_mode(0o666));
-    builder
+    let tmp = builder
         .tempfile_in(&dir)
-        .map_err(|e| path_error(e, "write", path))
+        .map_err(|e| path_error(e, "write", path))?;
+    let signal = interrupt::remove_on_signal(tmp.path());
+    Ok(Staged {
+        tmp,
+        _signal: signal,
+    })
 }
 
 /// A temporary file beside `path`, created with mode 0666 (the kernel applies the umask), and
@@ -89,10 +105,10 @@ fn temp_beside(path: &Path, suffix: &str) -> io::Result<tempfile::NamedTempFile>
 fn staged<E: From<io::Error>>(
     path: &Path,
     fill: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), E>,
-) -> Result<tempfile::NamedTempFile, E> {
+) -> Result<Staged, E> {
     let mut tmp = temp_beside(path, ".tmp")?;
     {
-        let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
+        let mut w = BufWriter::with_capacity(1 << 20, tmp.tmp.as_file_mut());
         fill(&mut w)?;
         w.flush().map_err(|e| path_error(e, "write", path))?;
     }
@@ -100,8 +116,10 @@ fn staged<E: From<io::Error>>(
 }
 
 /// Renames a staged file onto `path`.
-fn place(tmp: tempfile::NamedTempFile, path: &Path) -> io::Result<()> {
-    tmp.persist(path)
+fn place(staged: Staged, path: &Path) -> io::Result<()> {
+    staged
+        .tmp
+        .persist(path)
         .map(drop)
         .map_err(|e| path_error(e.error, "write", path))
 }
@@ -122,12 +140,133 @@ pub fn write_atomic_with<E: From<io::Error>>(
     place(tmp, path).map_err(E::from)
 }
 
+/// The nearest existing ancestor of `path` (`path` itself if it exists; `.` for a relative
+/// path none of whose components exist), with its metadata.
+fn nearest_existing(path: &Path) -> io::Result<(PathBuf, std::fs::Metadata)> {
+    let mut at = Some(path);
+    while let Some(p) = at {
+        let p = if p.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            p
+        };
+        if let Ok(m) = std::fs::metadata(p) {
+            return Ok((p.to_path_buf(), m));
+        }
+        at = p.parent();
+    }
+    Ok((PathBuf::from("."), std::fs::metadata(".")?))
+}
+
+/// Checks, before any long work, that `path` can be written as a file: it is not a folder,
+/// its folder exists, and a file can be created there (a probe file, removed at once).
+/// Nothing is left behind; the error names `path` and what is wrong.
+pub fn check_output_file(path: &Path) -> io::Result<()> {
+    let refuse = |what: String| {
+        Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!("cannot write {}: {what}", path.display()),
+        ))
+    };
+    if path.is_dir() {
+        return refuse("it is a directory, not a file".into());
+    }
+    let dir = parent_of(path);
+    match std::fs::metadata(&dir) {
+        Ok(m) if m.is_dir() => {}
+        Ok(_) => return refuse(format!("{} is a file, not a directory", dir.display())),
+        Err(_) => {
+            let (found, m) = nearest_existing(&dir)?;
+            return refuse(if m.is_dir() {
+                format!("directory {} does not exist", dir.display())
+            } else {
+                format!("{} is a file, not a directory", found.display())
+            });
+        }
+    }
+    temp_beside(path, ".probe").map(drop)
+}
+
+/// Checks, before any long work, that `dir` can serve as an output folder: it is a folder,
+/// or it is missing and its nearest existing ancestor is a folder in which one can be
+/// created (a probe, removed at once); an existing folder must take a new file. Nothing is
+/// left behind; the error names `dir` and what is wrong.
+pub fn check_output_dir(dir: &Path) -> io::Result<()> {
+    let (found, m) = nearest_existing(dir)?;
+    if !m.is_dir() {
+        let what = if found == dir {
+            "a file of that name exists".to_string()
+        } else {
+            format!("{} is a file, not a directory", found.display())
+        };
+        return Err(io::Error::new(
+            io::ErrorKind::AlreadyExists,
+            format!("cannot create directory {}: {what}", dir.display()),
+        ));
+    }
+    if found == dir {
+        return temp_beside(&dir.join("probe"), ".probe").map(drop);
+    }
+    tempfile::Builder::new()
+        .prefix(".probe-")
+        .tempdir_in(&found)
+        .map(drop)
+        .map_err(|e| path_error(e, "create directory", dir))
+}
+
+/// A temporary folder (under a given folder, or the system's), removed with all it holds
+/// when dropped or on a signal, unless [`TempDir::keep`] keeps it.
+#[derive(Debug)]
+pub struct TempDir {
+    dir: tempfile::TempDir,
+    _signal: RemoveOnSignal,
+}
+
+impl TempDir {
+    /// A new folder `PREFIX…` inside `parent` (created if missing); errors name `parent`.
+    pub fn new_in(parent: &Path, prefix: &str) -> io::Result<Self> {
+        create_dir_all(parent)?;
+        let dir = tempfile::Builder::new()
+            .prefix(prefix)
+            .tempdir_in(parent)
+            .map_err(|e| path_error(e, "create a folder in", parent))?;
+        Ok(Self::guard(dir))
+    }
+
+    /// A new folder in the system's temporary directory.
+    pub fn in_system_temp() -> io::Result<Self> {
+        let dir = tempfile::Builder::new()
+            .prefix("schlick-rtl-")
+            .tempdir()
+            .map_err(|e| path_error(e, "create a folder in", &std::env::temp_dir()))?;
+        Ok(Self::guard(dir))
+    }
+
+    fn guard(dir: tempfile::TempDir) -> Self {
+        let signal = interrupt::remove_on_signal(dir.path());
+        TempDir {
+            dir,
+            _signal: signal,
+        }
+    }
+
+    /// Its path.
+    pub fn path(&self) -> &Path {
+        self.dir.path()
+    }
+
+    /// Keeps the folder (no longer removed on drop or signal); returns its path.
+    pub fn keep(self) -> PathBuf {
+        self.dir.keep()
+    }
+}
+
 /// A temporary file beside a target, for writers that take a path rather than a stream (the
 /// plot backends): write it at [`StagedPath::path`], then [`StagedPath::place`] renames it onto
 /// the target. Its name keeps the target's extension, for writers that pick the format by it.
 /// Dropped without being placed, it is removed.
 pub struct StagedPath {
-    tmp: tempfile::NamedTempFile,
+    tmp: Staged,
     target: PathBuf,
 }
 
@@ -146,7 +285,7 @@ impl StagedPath {
 
     /// Where to write.
     pub fn path(&self) -> &Path {
-        self.tmp.path()
+        self.tmp.tmp.path()
     }
 
     /// Renames the written file onto the target.
@@ -161,7 +300,9 @@ impl StagedPath {
 pub struct OutputDir {
     root: PathBuf,
     created: Vec<PathBuf>,
-    staged: Vec<(tempfile::NamedTempFile, PathBuf)>,
+    /// The outermost directory this run created, removed (with what it holds) on a signal.
+    on_signal: Option<RemoveOnSignal>,
+    staged: Vec<(Staged, PathBuf)>,
     committed: bool,
 }
 
@@ -171,6 +312,7 @@ impl OutputDir {
         let created = create_dir_all(root)?;
         Ok(OutputDir {
             root: root.to_path_buf(),
+            on_signal: created.first().map(|d| interrupt::remove_on_signal(d)),
             created,
             staged: Vec::new(),
             committed: false,
@@ -195,6 +337,9 @@ impl OutputDir {
     ) -> Result<(), E> {
         let target = self.root.join(name);
         let made = create_dir_all(&parent_of(&target))?;
+        if self.on_signal.is_none() {
+            self.on_signal = made.first().map(|d| interrupt::remove_on_signal(d));
+        }
         self.created.extend(made);
         let tmp = staged(&target, fill)?;
         self.staged.push((tmp, target));

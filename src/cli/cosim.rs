@@ -177,10 +177,7 @@ fn run_kit(
     copts: &CosimOptions,
 ) -> Result<CosimReport, Failure> {
     vectors::apply_options(dp, options, inputs);
-    fsutil::create_dir_all(&copts.build_dir)?;
-    let generated = tempfile::Builder::new()
-        .prefix(".design-")
-        .tempdir_in(&copts.build_dir)?;
+    let generated = fsutil::TempDir::new_in(&copts.build_dir, ".design-")?;
     let sources = match user_sources {
         Some(found) => found,
         None => {

@@ -113,6 +113,13 @@ pub fn run() -> i32 {
             return 2;
         }
     };
+    // Every subcommand: on SIGINT/SIGTERM the tools it started are killed and its staged
+    // files and temporary folders removed (eda::interrupt).
+    crate::eda::interrupt::install(match &cli.command {
+        Command::Sweep(_) => "rerun the same command to resume",
+        Command::SweepJob(_) => "no cache entry was written; rerun the job",
+        _ => "no output was written",
+    });
     let result = match cli.command {
         Command::Eval(args) => eval::run(args),
         Command::Coef(args) => coef::run(args),

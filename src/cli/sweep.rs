@@ -280,7 +280,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         return Ok(0);
     }
     check_tools(&options)?;
-    crate::eda::interrupt::install("rerun the same command to resume");
     let summary = sweep::run(&options).map_err(Failure::Other)?;
     if args.json {
         print_json(&RunReport {
@@ -338,7 +337,7 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
         )
         .into());
     };
-    let work = tempfile::tempdir()?;
+    let work = crate::fsutil::TempDir::in_system_temp()?;
     let synth = args.job != "accuracy";
     let mut options = args
         .config
@@ -362,7 +361,6 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
     if args.job == "synth" {
         check_tools(&options)?;
     }
-    crate::eda::interrupt::install("no cache entry was written; rerun the job");
     let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
     if args.json {
         print_json(&JobReport {

@@ -105,7 +105,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let dir = match &args.keep {
         Some(d) => d.clone(),
         None => {
-            temp = tempfile::tempdir()?;
+            temp = crate::fsutil::TempDir::in_system_temp()?;
             temp.path().to_path_buf()
         }
     };
@@ -114,7 +114,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         place_and_route,
         limit: Duration::from_secs(args.tool_limit),
     };
-    crate::eda::interrupt::install("no result was written");
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
     let latency = crate::sweep::design_latency(&dp, &args.design);
     let unit = crate::sweep::UnitChoice {

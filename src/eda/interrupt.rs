@@ -1,16 +1,32 @@
 //! Stopping cleanly on SIGINT or SIGTERM: every external tool this process started (Yosys,
-//! nextpnr, Verilator and whatever they start in turn) runs in a process group of its own and
-//! is registered here; on either signal the groups are killed, one line says how to resume,
-//! and the process exits with 128 + the signal number (130 or 143). Results already written
-//! stay valid: every cache entry is written atomically.
+//! nextpnr, Verilator, the compilers, the simulators and whatever they start in turn) runs in
+//! a process group of its own and is registered here ([`spawn`], [`output`]); every temporary
+//! file or folder in the making (fsutil's staged files, the build folders) is registered too
+//! ([`remove_on_signal`]). On either signal the groups are killed, the registered paths
+//! removed, one line is printed, and the process exits with 128 + the signal number (130 or
+//! 143). Results already written stay valid: every output and cache entry is renamed into
+//! place whole.
 
 use std::collections::HashSet;
+use std::io;
+#[cfg(unix)]
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Output, Stdio};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Mutex, Once};
+use std::time::{Duration, Instant};
 
 static CHILDREN: Mutex<Option<HashSet<u32>>> = Mutex::new(None);
+/// Paths to remove on a signal, in the order registered: (id, path).
+static CLEANUP: Mutex<Vec<(u64, PathBuf)>> = Mutex::new(Vec::new());
+static NEXT_ID: AtomicU64 = AtomicU64::new(0);
+/// Set once a signal arrived: a child started after that is killed at once.
+static STOPPING: AtomicBool = AtomicBool::new(false);
 static INSTALL: Once = Once::new();
 
-/// Installs the handler (once per process); `resume_hint` is printed on interruption.
+/// Installs the handler (once per process; a later call does nothing); `resume_hint` is
+/// printed on interruption after `interrupted; `.
 pub fn install(resume_hint: &'static str) {
     INSTALL.call_once(|| {
         use signal_hook::consts::{SIGINT, SIGTERM};
@@ -19,7 +35,9 @@ pub fn install(resume_hint: &'static str) {
         };
         std::thread::spawn(move || {
             if let Some(signal) = signals.forever().next() {
+                STOPPING.store(true, Ordering::SeqCst);
                 kill_all();
+                remove_registered();
                 eprintln!("interrupted; {resume_hint}");
                 std::process::exit(128 + signal);
             }
@@ -27,9 +45,10 @@ pub fn install(resume_hint: &'static str) {
     });
 }
 
-/// Kills the process group of every registered child.
+/// Kills the process group of every registered child, then waits (1 s at most) until no
+/// process of those groups runs any more, so that none writes into a folder being removed.
 fn kill_all() {
-    let pids: Vec<u32> = CHILDREN
+    let groups: Vec<u32> = CHILDREN
         .lock()
         .map(|g| {
             g.as_ref()
@@ -37,10 +56,87 @@ fn kill_all() {
                 .unwrap_or_default()
         })
         .unwrap_or_default();
-    for pid in pids {
-        // SAFETY: killpg only sends a signal; the group was created for this child alone.
-        unsafe {
-            libc::killpg(pid as libc::pid_t, libc::SIGKILL);
+    for &pid in &groups {
+        kill_group(pid);
+    }
+    let deadline = Instant::now() + Duration::from_secs(1);
+    while !groups.is_empty() && live_in_groups(&groups) && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Sends SIGKILL to the process group led by `pid`.
+fn kill_group(pid: u32) {
+    // SAFETY: killpg only sends a signal; the group was created for this child alone.
+    unsafe {
+        libc::killpg(pid as libc::pid_t, libc::SIGKILL);
+    }
+}
+
+/// Whether a process of one of `groups` is still running (not a zombie), from /proc.
+fn live_in_groups(groups: &[u32]) -> bool {
+    let Ok(entries) = std::fs::read_dir("/proc") else {
+        return false;
+    };
+    entries.flatten().any(|e| {
+        let Ok(stat) = std::fs::read_to_string(e.path().join("stat")) else {
+            return false;
+        };
+        // pid (comm) state ppid pgrp …: comm may hold spaces, so split after its `)`.
+        let Some((_, rest)) = stat.rsplit_once(')') else {
+            return false;
+        };
+        let fields: Vec<&str> = rest.split_whitespace().collect();
+        let (Some(state), Some(pgrp)) = (fields.first(), fields.get(2)) else {
+            return false;
+        };
+        *state != "Z" && pgrp.parse().is_ok_and(|g: u32| groups.contains(&g))
+    })
+}
+
+/// Removes every registered path, the latest first (a staged file before the folder it
+/// was created in).
+fn remove_registered() {
+    let paths: Vec<PathBuf> = CLEANUP
+        .lock()
+        .map(|mut g| std::mem::take(&mut *g).into_iter().map(|(_, p)| p).collect())
+        .unwrap_or_default();
+    for path in paths.iter().rev() {
+        match std::fs::symlink_metadata(path) {
+            Ok(m) if m.is_dir() => {
+                let _ = std::fs::remove_dir_all(path);
+            }
+            Ok(_) => {
+                let _ = std::fs::remove_file(path);
+            }
+            Err(_) => {}
+        }
+    }
+}
+
+/// A registration of a path to remove on interruption; dropping it forgets the path (the
+/// file was placed, or its owner removed it).
+#[derive(Debug)]
+#[must_use = "the path is forgotten when this is dropped"]
+pub struct RemoveOnSignal {
+    id: u64,
+}
+
+/// Registers `path` (a file, or a folder removed with all it holds) for removal if a signal
+/// interrupts the process before the returned guard is dropped.
+pub fn remove_on_signal(path: &Path) -> RemoveOnSignal {
+    let id = NEXT_ID.fetch_add(1, Ordering::SeqCst);
+    let path = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    if let Ok(mut g) = CLEANUP.lock() {
+        g.push((id, path));
+    }
+    RemoveOnSignal { id }
+}
+
+impl Drop for RemoveOnSignal {
+    fn drop(&mut self) {
+        if let Ok(mut g) = CLEANUP.lock() {
+            g.retain(|(id, _)| *id != self.id);
         }
     }
 }
@@ -50,6 +146,9 @@ pub fn register(pid: u32) {
     if let Ok(mut g) = CHILDREN.lock() {
         g.get_or_insert_with(HashSet::new).insert(pid);
     }
+    if STOPPING.load(Ordering::SeqCst) {
+        kill_group(pid);
+    }
 }
 
 /// Forgets a child that has ended.
@@ -58,5 +157,80 @@ pub fn unregister(pid: u32) {
         && let Some(set) = g.as_mut()
     {
         set.remove(&pid);
+    }
+}
+
+/// A child started by [`spawn`]: in its own process group, registered until it is waited
+/// for or dropped.
+#[derive(Debug)]
+pub struct GroupChild {
+    child: Option<Child>,
+    pid: u32,
+}
+
+impl GroupChild {
+    /// The child process (to take its pipes or poll it).
+    pub fn child(&mut self) -> &mut Child {
+        self.child.as_mut().expect("a child until it is waited for")
+    }
+
+    /// Waits for the child to end.
+    pub fn wait(&mut self) -> io::Result<ExitStatus> {
+        self.child().wait()
+    }
+
+    /// Waits for the child to end, collecting its piped output.
+    pub fn wait_with_output(mut self) -> io::Result<Output> {
+        let child = self.child.take().expect("a child until it is waited for");
+        // `self` is dropped (the group forgotten) only after the wait.
+        child.wait_with_output()
+    }
+}
+
+impl Drop for GroupChild {
+    fn drop(&mut self) {
+        unregister(self.pid);
+    }
+}
+
+/// Starts `cmd` in a process group of its own, registered so that a signal kills it and all
+/// it started (make, the compiler).
+pub fn spawn(cmd: &mut Command) -> io::Result<GroupChild> {
+    #[cfg(unix)]
+    cmd.process_group(0);
+    let child = cmd.spawn()?;
+    let pid = child.id();
+    register(pid);
+    Ok(GroupChild {
+        child: Some(child),
+        pid,
+    })
+}
+
+/// As `Command::output` (stdin empty, stdout and stderr collected), in a process group of
+/// its own (see [`spawn`]).
+pub fn output(cmd: &mut Command) -> io::Result<Output> {
+    cmd.stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    spawn(cmd)?.wait_with_output()
+}
+
+/// [`spawn`] and [`output`] as methods of `Command`, so that every tool started anywhere
+/// reads `cmd.output_in_group()` instead of `cmd.output()`.
+pub trait InGroup {
+    /// [`output`].
+    fn output_in_group(&mut self) -> io::Result<Output>;
+    /// [`spawn`].
+    fn spawn_in_group(&mut self) -> io::Result<GroupChild>;
+}
+
+impl InGroup for Command {
+    fn output_in_group(&mut self) -> io::Result<Output> {
+        output(self)
+    }
+
+    fn spawn_in_group(&mut self) -> io::Result<GroupChild> {
+        spawn(self)
     }
 }

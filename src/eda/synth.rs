@@ -16,6 +16,7 @@
 //! module counts the unit alone (its own submodules flattened into it), without the wrapper's
 //! shift registers. The netlist is flattened only afterwards, for place and route.
 
+use crate::eda::interrupt::InGroup;
 use crate::eda::target::{self, Target};
 use crate::eda::tools::{tool_command, tool_version, tool_works};
 use serde::{Deserialize, Serialize};
@@ -191,24 +192,18 @@ fn run_logged(
     let program = format!("{:?}", cmd.get_program());
     // A process group of its own: a time limit or an interruption stops the tool and
     // everything it started (yosys-abc, make, the compiler).
-    use std::os::unix::process::CommandExt;
     let mut child = cmd
         .current_dir(dir)
         .stdout(log_file)
         .stderr(err_file)
-        .process_group(0)
-        .spawn()
+        .spawn_in_group()
         .map_err(|e| format!("cannot run {program}: {e}"))?;
-    let pid = child.id();
-    crate::eda::interrupt::register(pid);
+    let pid = child.child().id();
     let status = loop {
-        match child.try_wait() {
+        match child.child().try_wait() {
             Ok(Some(status)) => break Some(status),
             Ok(None) => {}
-            Err(e) => {
-                crate::eda::interrupt::unregister(pid);
-                return Err(e.to_string());
-            }
+            Err(e) => return Err(e.to_string()),
         }
         if start.elapsed() > limit {
             // SAFETY: killpg only sends a signal to the group made for this child.
@@ -220,7 +215,7 @@ fn run_logged(
         }
         std::thread::sleep(Duration::from_millis(50));
     };
-    crate::eda::interrupt::unregister(pid);
+    drop(child);
     Ok(Outcome {
         ok: status.is_some_and(|s| s.success()),
         timed_out: status.is_none(),
@@ -912,7 +907,7 @@ pub fn verilator_bench(
     let out = Command::new(obj.join("bench"))
         .arg(cycles.to_string())
         .current_dir(dir)
-        .output()
+        .output_in_group()
         .map_err(|e| format!("cannot run the Verilator model: {e}"))?;
     let text = String::from_utf8_lossy(&out.stdout);
     let mut words = text.split_whitespace();

@@ -3,6 +3,7 @@
 //! with `$readmemh`, drives one vector per clock with pseudo-random bubbles, and counts
 //! matches; it runs under Verilator (`--binary`) or Icarus.
 
+use crate::eda::interrupt::InGroup;
 use crate::datapath::Datapath;
 use crate::sweep::baselines::{self, Baseline};
 use crate::verify::contract::Input;
@@ -116,7 +117,7 @@ pub fn run_with_outputs(
                 ])
                 .args(&names)
                 .current_dir(dir)
-                .output()
+                .output_in_group()
                 .map_err(|e| format!("cannot run verilator: {e}"))?;
             if !build.status.success() {
                 return Err(format!(
@@ -129,7 +130,7 @@ pub fn run_with_outputs(
             }
             Command::new(dir.join("obj_tb").join("tb"))
                 .current_dir(dir)
-                .output()
+                .output_in_group()
                 .map_err(|e| format!("cannot run the Verilator testbench: {e}"))?
         }
         Simulator::Icarus => {
@@ -137,7 +138,7 @@ pub fn run_with_outputs(
                 .args(["-g2012", "-o", "tb.vvp"])
                 .args(&names)
                 .current_dir(dir)
-                .output()
+                .output_in_group()
                 .map_err(|e| format!("cannot run iverilog: {e}"))?;
             if !build.status.success() {
                 return Err(format!(
@@ -148,7 +149,7 @@ pub fn run_with_outputs(
             crate::eda::tools::tool_command("vvp")
                 .args(["-n", "tb.vvp"])
                 .current_dir(dir)
-                .output()
+                .output_in_group()
                 .map_err(|e| format!("cannot run vvp: {e}"))?
         }
     };

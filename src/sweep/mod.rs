@@ -1821,6 +1821,8 @@ fn host_name() -> String {
 
 /// Runs one tool job and writes its cache entry atomically.
 fn execute(task: &CostTask, options: &SweepOptions) -> Done {
+    // The job's work folder goes when the job ends, and on an interruption too.
+    let _work = crate::eda::interrupt::remove_on_signal(&task.dir);
     let result = match task.job {
         Job::Synth(flow) => Done::Synth(Box::new(Cost {
             host: host_name(),

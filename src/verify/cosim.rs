@@ -7,9 +7,11 @@
 //! compare every stage register at its cycle and the output at the latency, and end with the
 //! line `N passed, M failed`.
 
+use crate::eda::interrupt::InGroup;
 use crate::datapath::{Datapath, hex_prefix};
 use crate::eda::tools::{find_on_path, tool_version};
 use crate::error::InputError;
+use crate::fsutil;
 use crate::rtl::{self, Hdl, RtlDesign, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::vectors::{self, Column, VectorsError};
@@ -253,9 +255,7 @@ pub fn require(sim: Simulator) -> Result<(), CosimError> {
 
 /// Keeps the Verilator runtime objects of a build for later builds (atomically renamed).
 fn save_runtime(obj: &Path, runtime: &Path, root: &Path) -> std::io::Result<()> {
-    let tmp = tempfile::Builder::new()
-        .prefix(".runtime-")
-        .tempdir_in(root)?;
+    let tmp = fsutil::TempDir::new_in(root, ".runtime-")?;
     for entry in std::fs::read_dir(obj)?.flatten() {
         let name = entry.file_name().to_string_lossy().to_string();
         if name.starts_with("verilated") && (name.ends_with(".o") || name.ends_with(".d")) {
@@ -490,10 +490,7 @@ fn cosim_ghdl(
         .into());
     }
     let design = rtl::vhdl::generate_probed(dp, rtl_options, true);
-    std::fs::create_dir_all(&options.build_dir)?;
-    let dir = tempfile::Builder::new()
-        .prefix(&format!(".ghdl-{}-", dp.hash))
-        .tempdir_in(&options.build_dir)?;
+    let dir = fsutil::TempDir::new_in(&options.build_dir, &format!(".ghdl-{}-", dp.hash))?;
     write_files(dir.path(), &design.files)?;
     let tb = ghdl_tb(
         dp,
@@ -511,7 +508,7 @@ fn cosim_ghdl(
         .args(design.files.iter().map(|(n, _)| n.as_str()))
         .arg("cosim_tb.vhd")
         .current_dir(dir.path())
-        .output()?;
+        .output_in_group()?;
     if !out.status.success() {
         return Err(CosimError::Build(format!(
             "{}{}",
@@ -522,7 +519,7 @@ fn cosim_ghdl(
     let out = Command::new("ghdl")
         .args(["-e", "--std=08", "cosim_tb"])
         .current_dir(dir.path())
-        .output()?;
+        .output_in_group()?;
     if !out.status.success() {
         return Err(CosimError::Build(format!(
             "{}{}",
@@ -722,10 +719,7 @@ pub fn build_verilator(
             cached: true,
         });
     }
-    std::fs::create_dir_all(&options.build_dir)?;
-    let tmp = tempfile::Builder::new()
-        .prefix(&format!(".tmp-{}-", dp.hash))
-        .tempdir_in(&options.build_dir)?;
+    let tmp = fsutil::TempDir::new_in(&options.build_dir, &format!(".tmp-{}-", dp.hash))?;
     write_files(tmp.path(), &design.files)?;
     write_files(tmp.path(), &tb)?;
     std::fs::write(tmp.path().join("manifest.json"), design.manifest.text())?;
@@ -757,7 +751,7 @@ pub fn build_verilator(
         .args(&make_args)
         .args(&args)
         .current_dir(tmp.path())
-        .output()?;
+        .output_in_group()?;
     let seconds = start.elapsed().as_secs_f64();
     if output.status.success() && !runtime.is_dir() {
         let _ = save_runtime(&obj, &runtime, &options.build_dir);
@@ -815,8 +809,11 @@ fn run_streaming(
     start: &str,
     stop: &str,
 ) -> Result<(Vec<String>, Option<f64>, i32), CosimError> {
-    let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn()?;
-    let stdout = child.stdout.take().expect("piped stdout");
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn_in_group()?;
+    let stdout = child.child().stdout.take().expect("piped stdout");
     let mut lines = Vec::new();
     let mut t0 = None;
     let mut elapsed = None;
@@ -834,7 +831,7 @@ fn run_streaming(
         lines.push(line);
     }
     let mut err = String::new();
-    if let Some(mut e) = child.stderr.take() {
+    if let Some(mut e) = child.child().stderr.take() {
         use std::io::Read;
         let _ = e.read_to_string(&mut err);
     }
@@ -994,10 +991,7 @@ fn cosim_file_with_outputs(
         Simulator::Icarus => {
             rtl_options.validate(dp)?;
             let design = rtl::generate(dp, rtl_options);
-            std::fs::create_dir_all(&options.build_dir)?;
-            let dir = tempfile::Builder::new()
-                .prefix(&format!(".icarus-{}-", dp.hash))
-                .tempdir_in(&options.build_dir)?;
+            let dir = fsutil::TempDir::new_in(&options.build_dir, &format!(".icarus-{}-", dp.hash))?;
             write_files(dir.path(), &design.files)?;
             let tb = icarus_tb(dp, rtl_options, &abs, count as usize, options, outputs);
             std::fs::write(dir.path().join("cosim_tb.v"), tb)?;
@@ -1014,7 +1008,7 @@ fn cosim_file_with_outputs(
             let out = Command::new("iverilog")
                 .args(&args)
                 .current_dir(dir.path())
-                .output()?;
+                .output_in_group()?;
             let build_seconds = start.elapsed().as_secs_f64();
             if !out.status.success() {
                 return Err(CosimError::Build(format!(
@@ -1134,10 +1128,7 @@ pub fn cosim_inputs(
     rtl_options.validate(dp)?;
     let mut inputs = inputs.to_vec();
     vectors::apply_options(dp, rtl_options, &mut inputs);
-    std::fs::create_dir_all(&options.build_dir)?;
-    let tmp = tempfile::Builder::new()
-        .prefix(".vectors-")
-        .tempdir_in(&options.build_dir)?;
+    let tmp = fsutil::TempDir::new_in(&options.build_dir, ".vectors-")?;
     let path = tmp.path().join("vectors.txt");
     vectors::write_file(&rtl_options.datapath(dp), &inputs, &path)?;
     cosim_file(dp, rtl_options, &path, options, echo)
@@ -1164,10 +1155,7 @@ pub fn simulate_outputs(
     };
     let mut inputs = inputs.to_vec();
     vectors::apply_options(dp, options, &mut inputs);
-    std::fs::create_dir_all(&cosim.build_dir)?;
-    let tmp = tempfile::Builder::new()
-        .prefix(".outputs-")
-        .tempdir_in(&cosim.build_dir)?;
+    let tmp = fsutil::TempDir::new_in(&cosim.build_dir, ".outputs-")?;
     let path = tmp.path().join("vectors.txt");
     vectors::write_file(&options.datapath(dp), &inputs, &path)?;
     let out_path = tmp.path().join("outputs.txt");

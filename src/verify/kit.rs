@@ -6,6 +6,7 @@
 //! a design (the generated one, an AXI4-Stream wrapper, or a user's edited copy) against the
 //! model.
 
+use crate::eda::interrupt::InGroup;
 use crate::datapath::Datapath;
 use crate::rtl::{self, Interface, RtlOptions};
 use crate::verify::contract::Input;
@@ -250,10 +251,7 @@ pub fn run(
 ) -> Result<CosimReport, CosimError> {
     crate::verify::cosim::require(how.simulator)?;
     let start = std::time::Instant::now();
-    crate::fsutil::create_dir_all(&how.build_dir)?;
-    let dir = tempfile::Builder::new()
-        .prefix(&format!(".kit-{}-", dp.hash))
-        .tempdir_in(&how.build_dir)?;
+    let dir = crate::fsutil::TempDir::new_in(&how.build_dir, &format!(".kit-{}-", dp.hash))?;
     for (name, text) in memh_files(dp, inputs) {
         std::fs::write(dir.path().join(name), text)?;
     }
@@ -286,7 +284,7 @@ pub fn run(
                 .arg(format!("{tb}.v"))
                 .args(&names)
                 .current_dir(dir.path())
-                .output()?;
+                .output_in_group()?;
             if !out.status.success() {
                 return Err(tool_failure("iverilog failed", &out));
             }
@@ -300,7 +298,7 @@ pub fn run(
             {
                 cmd.arg("-fst");
             }
-            cmd.current_dir(dir.path()).output()?
+            cmd.current_dir(dir.path()).output_in_group()?
         }
         Simulator::Verilator => {
             let mut cmd = Command::new("verilator");
@@ -326,14 +324,14 @@ pub fn run(
                 .arg(format!("{tb}.v"))
                 .args(&names)
                 .current_dir(dir.path())
-                .output()?;
+                .output_in_group()?;
             if !out.status.success() {
                 return Err(tool_failure("verilator failed", &out));
             }
             build_seconds = start.elapsed().as_secs_f64();
             Command::new(dir.path().join("obj_dir").join("tb"))
                 .current_dir(dir.path())
-                .output()?
+                .output_in_group()?
         }
         // The VHDL kit has its own testbench and runner (verify::kit_vhdl).
         Simulator::Ghdl => {

@@ -4,6 +4,7 @@
 //! output (any latency) and ends with `N passed, M failed` and, on any mismatch or missing
 //! result, `std.env.stop(1)`; the same cocotb test on GHDL; and a `Makefile` running both.
 
+use crate::eda::interrupt::InGroup;
 use crate::datapath::Datapath;
 use crate::rtl::{self, RtlOptions};
 use crate::verify::contract::Input;
@@ -132,7 +133,7 @@ pub fn design_sources(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 }
 
 fn ghdl(dir: &Path, args: &[&str]) -> Result<std::process::Output, CosimError> {
-    Ok(Command::new("ghdl").args(args).current_dir(dir).output()?)
+    Ok(Command::new("ghdl").args(args).current_dir(dir).output_in_group()?)
 }
 
 fn failed(what: &str, out: &std::process::Output) -> CosimError {
@@ -154,10 +155,7 @@ pub fn run(
 ) -> Result<CosimReport, CosimError> {
     crate::verify::cosim::require(Simulator::Ghdl)?;
     let start = std::time::Instant::now();
-    crate::fsutil::create_dir_all(&how.build_dir)?;
-    let dir = tempfile::Builder::new()
-        .prefix(&format!(".kit-vhdl-{}-", dp.hash))
-        .tempdir_in(&how.build_dir)?;
+    let dir = crate::fsutil::TempDir::new_in(&how.build_dir, &format!(".kit-vhdl-{}-", dp.hash))?;
     for (name, text) in kit::memh_files(dp, inputs) {
         std::fs::write(dir.path().join(name), text)?;
     }
