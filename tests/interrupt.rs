@@ -1,28 +1,11 @@
 //! SIGTERM or SIGINT sent to a running `sweep --synth` alone (as a CI cancel or an IDE stop
-//! does) stops every tool it started, says how to resume, and exits 143 or 130.
+//! does) stops every tool it started, says how to resume, and exits 143 or 130, leaving no
+//! job's work folder `OUT/work/<job>` behind (issue 23 item 5: they were left).
 
 mod common;
 
-use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-/// Processes whose working directory lies under `dir`.
-fn processes_under(dir: &Path) -> Vec<(u32, String)> {
-    let mut found = Vec::new();
-    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
-        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else {
-            continue;
-        };
-        if let Ok(cwd) = std::fs::read_link(entry.path().join("cwd"))
-            && cwd.starts_with(dir)
-        {
-            let cmd = std::fs::read_to_string(entry.path().join("comm")).unwrap_or_default();
-            found.push((pid, cmd.trim().to_string()));
-        }
-    }
-    found
-}
 
 fn interrupt_run(signal: i32, expected_status: i32) {
     let dir = tempfile::tempdir().unwrap();
@@ -46,7 +29,7 @@ fn interrupt_run(signal: i32, expected_status: i32) {
     // Wait for a Yosys run to be under way.
     let start = Instant::now();
     loop {
-        if processes_under(&out)
+        if common::processes_under(&out)
             .iter()
             .any(|(_, c)| c.starts_with("yosys"))
         {
@@ -73,13 +56,20 @@ fn interrupt_run(signal: i32, expected_status: i32) {
     // Nothing the sweep started is left running.
     let deadline = Instant::now() + Duration::from_secs(5);
     loop {
-        let left = processes_under(&out);
+        let left = common::processes_under(&out);
         if left.is_empty() {
             break;
         }
         assert!(Instant::now() < deadline, "left running: {left:?}");
         std::thread::sleep(Duration::from_millis(100));
     }
+    // Nor any job's work folder (OUT/work/<job>) or a staged temporary file.
+    let work: Vec<_> = std::fs::read_dir(out.join("work"))
+        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    assert!(work.is_empty(), "work folders left: {work:?}");
+    let staged = common::hidden_under(&out);
+    assert!(staged.is_empty(), "temporary files left: {staged:?}");
 }
 
 #[test]

@@ -65,7 +65,7 @@ fn parse_phong_n(text: &str) -> Result<f64, InputError> {
 /// files: permissions from the umask). Every plot is drawn before anything is written.
 fn write_plots(dir: &Path, form: Form, n_max: u32) -> Result<Vec<String>, Failure> {
     let files = compare::plot::plots(form, n_max).map_err(Failure::Other)?;
-    std::fs::create_dir_all(dir)?;
+    fsutil::create_dir_all(dir)?;
     let mut names = Vec::new();
     for (name, bytes) in files {
         fsutil::write_atomic(&dir.join(&name), &bytes)?;
@@ -76,6 +76,9 @@ fn write_plots(dir: &Path, form: Form, n_max: u32) -> Result<Vec<String>, Failur
 
 /// Runs `compare`.
 pub fn run(args: Args) -> Result<i32, Failure> {
+    if let Some(dir) = &args.out {
+        fsutil::check_output_dir(dir)?;
+    }
     let dp_args = DatapathArgs {
         bits: None,
         config: ConfigArgs {

@@ -364,6 +364,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());
     }
     cosim::require(sim).map_err(failure)?;
+    let build_dir = args
+        .build_dir
+        .clone()
+        .unwrap_or_else(cosim::default_build_dir);
+    fsutil::check_output_dir(&build_dir)?;
+    for file in [&args.trace, &args.junit].into_iter().flatten() {
+        fsutil::check_output_file(file)?;
+    }
     let rtl_sources = args
         .rtl
         .as_deref()
@@ -378,10 +386,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         trace_all,
         jobs,
         keep_going: args.keep_going,
-        build_dir: args
-            .build_dir
-            .clone()
-            .unwrap_or_else(cosim::default_build_dir),
+        build_dir,
         cxx_opt: args.cxx_opt.clone(),
     };
     let text = !args.json;
@@ -424,6 +429,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         }
         (None, None) => unreachable!("inputs come from a file or a selection"),
     };
+    cosim::check_trace_written(&copts, &report)?;
     let wall = start.elapsed().as_secs_f64();
     if let Some(path) = &args.junit {
         fsutil::write_atomic(path, junit(&dp, &report, wall).as_bytes())?;

@@ -46,6 +46,7 @@ impl crate::formats::PublicFormat for Report {
 
 /// Runs `gen`.
 pub fn run(args: Args) -> Result<i32, Failure> {
+    crate::fsutil::check_output_dir(&args.out)?;
     let dp = args.datapath.datapath()?;
     let options = args.coef.options(&dp)?;
     let selection = args.selection.selection(&dp)?;

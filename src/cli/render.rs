@@ -121,6 +121,7 @@ fn resize(scene: &mut scene::format::Scene, [w, h]: [u32; 2]) {
 
 /// Runs `render`; exit 1 when the RTL disagrees with the model.
 pub fn run(args: Args) -> Result<i32, Failure> {
+    crate::fsutil::check_output_dir(&args.out)?;
     let simulator = match args.sim.as_str() {
         "verilator" => Simulator::Verilator,
         "icarus" => Simulator::Icarus,

@@ -106,6 +106,7 @@ fn junit() -> Entry {
 
 /// Runs `schemas`.
 pub fn run(args: Args) -> Result<i32, Failure> {
+    crate::fsutil::check_output_dir(&args.out)?;
     let mut out = OutputDir::create(&args.out)?;
     let entries = all();
     for e in &entries {

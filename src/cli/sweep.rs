@@ -203,6 +203,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     }
     let mut options = args.config.options(bits, args.out.clone(), args.synth)?;
     options.designs = parse_designs(&args.designs)?;
+    sweep::check_output_paths(&options, args.plan.as_deref())?;
     options.jobs = args.jobs;
     options.progress = !args.json;
     if let Some(file) = &args.plan {
@@ -361,6 +362,7 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
     if args.job == "synth" {
         check_tools(&options)?;
     }
+    sweep::check_output_paths(&options, None)?;
     let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
     if args.json {
         print_json(&JobReport {

@@ -101,6 +101,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             format!("its tools installed: {e}"),
         )
     })?;
+    if let Some(dir) = &args.keep {
+        crate::fsutil::check_output_dir(dir)?;
+    }
     let temp;
     let dir = match &args.keep {
         Some(d) => d.clone(),

@@ -49,6 +49,7 @@ impl crate::formats::PublicFormat for Report {
 
 /// Runs `vectors`.
 pub fn run(args: Args) -> Result<i32, Failure> {
+    crate::fsutil::check_output_file(&args.out)?;
     let dp = args.datapath.datapath()?;
     let selection = args.selection.selection(&dp)?;
     let inputs = vectors::inputs(&dp, &selection)?;

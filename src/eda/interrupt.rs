@@ -141,6 +141,14 @@ impl Drop for RemoveOnSignal {
     }
 }
 
+/// A child that ended because the handler killed it must not be reported as a tool failure:
+/// the calling thread waits here for the handler to end the process.
+fn hold_if_stopping() {
+    while STOPPING.load(Ordering::SeqCst) {
+        std::thread::park();
+    }
+}
+
 /// Records a child started in its own process group (`Command::process_group(0)`).
 pub fn register(pid: u32) {
     if let Ok(mut g) = CHILDREN.lock() {
@@ -176,14 +184,27 @@ impl GroupChild {
 
     /// Waits for the child to end.
     pub fn wait(&mut self) -> io::Result<ExitStatus> {
-        self.child().wait()
+        let status = self.child().wait();
+        hold_if_stopping();
+        status
+    }
+
+    /// Whether the child has ended, without waiting.
+    pub fn try_wait(&mut self) -> io::Result<Option<ExitStatus>> {
+        let status = self.child().try_wait();
+        if matches!(status, Ok(Some(_))) {
+            hold_if_stopping();
+        }
+        status
     }
 
     /// Waits for the child to end, collecting its piped output.
     pub fn wait_with_output(mut self) -> io::Result<Output> {
         let child = self.child.take().expect("a child until it is waited for");
         // `self` is dropped (the group forgotten) only after the wait.
-        child.wait_with_output()
+        let out = child.wait_with_output();
+        hold_if_stopping();
+        out
     }
 }
 

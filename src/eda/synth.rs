@@ -200,7 +200,7 @@ fn run_logged(
         .map_err(|e| format!("cannot run {program}: {e}"))?;
     let pid = child.child().id();
     let status = loop {
-        match child.child().try_wait() {
+        match child.try_wait() {
             Ok(Some(status)) => break Some(status),
             Ok(None) => {}
             Err(e) => return Err(e.to_string()),

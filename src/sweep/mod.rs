@@ -1719,6 +1719,22 @@ pub fn shell_quote(word: &str) -> String {
     }
 }
 
+/// Checks before any work that the output folder, the cache folder and the `--plan` file
+/// can be written (a file where a folder is wanted, a folder that takes no file, …); the
+/// error names the path.
+pub fn check_output_paths(options: &SweepOptions, plan: Option<&Path>) -> std::io::Result<()> {
+    crate::fsutil::check_output_dir(&options.out)?;
+    crate::fsutil::check_output_dir(&options.cache_dir())?;
+    if let Some(file) = plan {
+        match file.parent().filter(|p| !p.as_os_str().is_empty()) {
+            // A missing folder of the plan is created, as for the outputs.
+            Some(dir) if !dir.exists() => crate::fsutil::check_output_dir(dir)?,
+            _ => crate::fsutil::check_output_file(file)?,
+        }
+    }
+    Ok(())
+}
+
 /// The jobs whose results are missing from the cache (accuracy first, then the tool jobs,
 /// W = 16 first), without running anything.
 pub fn plan(options: &SweepOptions) -> Result<Vec<JobSpec>, String> {

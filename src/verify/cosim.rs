@@ -1116,6 +1116,21 @@ fn icarus_tb(
         + "\n"
 }
 
+/// Checks that a waveform asked for was written: the simulators report success when they
+/// could not open it (issue 23: "written to …", exit 0, no file). Verilator without
+/// `trace_all` writes one only on a mismatch.
+pub fn check_trace_written(options: &CosimOptions, report: &CosimReport) -> std::io::Result<()> {
+    match &options.trace {
+        Some(t) if (options.trace_all || !report.ok()) && !t.is_file() => {
+            Err(std::io::Error::other(format!(
+                "cannot write {}: the simulator wrote no waveform there",
+                t.display()
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Writes the model's vectors for `inputs` into the build directory and co-simulates them.
 pub fn cosim_inputs(
     dp: &Datapath,

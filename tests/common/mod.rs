@@ -92,3 +92,40 @@ pub fn small_sweep<S: AsRef<std::ffi::OsStr>>(
         .output()
         .unwrap()
 }
+
+/// Processes (pid, name) whose working directory lies under `dir` (a zombie has none: an
+/// ended process is not listed).
+pub fn processes_under(dir: &Path) -> Vec<(u32, String)> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        if let Ok(cwd) = std::fs::read_link(entry.path().join("cwd"))
+            && cwd.starts_with(dir)
+        {
+            let cmd = std::fs::read_to_string(entry.path().join("comm")).unwrap_or_default();
+            found.push((pid, cmd.trim().to_string()));
+        }
+    }
+    found
+}
+
+/// Every entry under `dir` (at any depth) whose name starts with `.`: the staged files and
+/// temporary build folders a run makes and must remove.
+pub fn hidden_under(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut found = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let path = e.path();
+            if e.file_name().to_string_lossy().starts_with('.') {
+                found.push(path.clone());
+            }
+            if path.is_dir() {
+                todo.push(path);
+            }
+        }
+    }
+    found
+}
