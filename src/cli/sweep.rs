@@ -244,18 +244,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 options.cache_dir().display(),
                 file.display()
             );
-            if estimate.estimated_jobs > 0 {
-                println!(
-                    "estimate ({} of {} synthesis jobs scaled from measured runs in the cache): {:.1} h of tool time; longest job {:.0} min ({}); on {} machines about {:.1} h of wall time",
-                    estimate.estimated_jobs,
-                    estimate.synth_jobs,
-                    estimate.total_seconds / 3600.0,
-                    estimate.longest_seconds / 60.0,
-                    estimate.longest_job,
-                    args.machines,
-                    wall / 3600.0
-                );
-            }
+            println!(
+                "{}",
+                estimate.line(args.machines, options.tool_limit, jobs.len())
+            );
         }
         return Ok(0);
     }
@@ -278,7 +270,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 options.out.join("report.md").display()
             );
         }
-        return Ok(0);
+        // Jobs still missing fail the collection (exit 1), the report written all the same.
+        return match missing.len() {
+            0 => Ok(0),
+            _ => Err(Failure::Other(sweep::missing_line(&missing))),
+        };
     }
     check_tools(&options)?;
     let summary = sweep::run(&options).map_err(Failure::Other)?;

@@ -99,7 +99,12 @@ fn live_in_groups(groups: &[u32]) -> bool {
 fn remove_registered() {
     let paths: Vec<PathBuf> = CLEANUP
         .lock()
-        .map(|mut g| std::mem::take(&mut *g).into_iter().map(|(_, p)| p).collect())
+        .map(|mut g| {
+            std::mem::take(&mut *g)
+                .into_iter()
+                .map(|(_, p)| p)
+                .collect()
+        })
         .unwrap_or_default();
     for path in paths.iter().rev() {
         match std::fs::symlink_metadata(path) {

@@ -3,8 +3,8 @@
 //! with `$readmemh`, drives one vector per clock with pseudo-random bubbles, and counts
 //! matches; it runs under Verilator (`--binary`) or Icarus.
 
-use crate::eda::interrupt::InGroup;
 use crate::datapath::Datapath;
+use crate::eda::interrupt::InGroup;
 use crate::sweep::baselines::{self, Baseline};
 use crate::verify::contract::Input;
 use askama::Template;

@@ -1017,6 +1017,47 @@ pub struct PlanEstimate {
 }
 
 impl PlanEstimate {
+    /// The plan's estimate line for `machines` machines (docs/farm.md): the jobs scaled from
+    /// measured runs, and for the jobs with no measured reference the bound the tool limit
+    /// sets (each stops at twice `tool_limit`, Yosys and nextpnr each); never a guess.
+    pub fn line(&self, machines: usize, tool_limit: Duration, jobs: usize) -> String {
+        if self.synth_jobs == 0 {
+            return format!(
+                "estimate: no synthesis jobs; the {jobs} accuracy and Verilator jobs take seconds to minutes each (not estimated)"
+            );
+        }
+        let hours = |s: f64| s / 3600.0;
+        let bound = 2.0 * tool_limit.as_secs_f64();
+        let unknown = self.synth_jobs - self.estimated_jobs;
+        if self.estimated_jobs == 0 {
+            let total = bound * unknown as f64;
+            let wall = (total / machines.max(1) as f64).max(bound);
+            return format!(
+                "estimate (0 of {} synthesis jobs have a measured run in the cache to scale from): at most {:.1} h of tool time (each job stops at twice --tool-limit, {:.0} min); on {machines} machines at most {:.1} h of wall time",
+                self.synth_jobs,
+                hours(total),
+                bound / 60.0,
+                hours(wall)
+            );
+        }
+        let mut text = format!(
+            "estimate ({} of {} synthesis jobs scaled from measured runs in the cache): {:.1} h of tool time; longest job {:.0} min ({}); on {machines} machines about {:.1} h of wall time",
+            self.estimated_jobs,
+            self.synth_jobs,
+            hours(self.total_seconds),
+            self.longest_seconds / 60.0,
+            self.longest_job,
+            hours(self.wall_seconds(machines))
+        );
+        if unknown > 0 {
+            text += &format!(
+                "; the other {unknown} at most {:.1} h more (each stops at twice --tool-limit)",
+                hours(bound * unknown as f64)
+            );
+        }
+        text
+    }
+
     /// Wall seconds on `machines` machines of one job slot each: the total spread over them,
     /// but never less than the longest job.
     pub fn wall_seconds(&self, machines: usize) -> f64 {
@@ -1442,16 +1483,23 @@ impl State {
         jobs
     }
 
+    /// Results loaded from the cache: accuracy jobs and tool jobs (synthesis and Verilator
+    /// runs) alike, so that the count before a run and the count after it agree.
+    fn cached_count(&self) -> usize {
+        let accuracy = self
+            .accuracy
+            .iter()
+            .filter(|j| j.result.is_ok() && !j.fresh)
+            .count();
+        accuracy + self.done.values().filter(|(_, cached)| *cached).count()
+    }
+
     /// The rows, the summary and the output files from what is in hand.
     fn assemble(self, options: &SweepOptions, computed: usize) -> Result<SweepSummary, String> {
         let mut rows = Vec::new();
         let mut from_cache = Vec::new();
         let mut longest: Vec<(f64, String)> = Vec::new();
-        let mut cached = self
-            .accuracy
-            .iter()
-            .filter(|j| j.result.is_ok() && !j.fresh)
-            .count();
+        let cached = self.cached_count();
         for (i, dp) in self.datapaths.iter().enumerate() {
             let w = dp.config.bits;
             let width = self.width_accuracy(w);
@@ -1526,9 +1574,6 @@ impl State {
                             if let Some(s) = s {
                                 longest.push((s, format!("{tool} {what} W={w} {}", flow.name())));
                             }
-                        }
-                        if cost.is_some_and(|c| c.1) {
-                            cached += 1;
                         }
                         from_cache
                             .push(!fresh && cost.is_none_or(|c| c.1) && sim.is_none_or(|s| s.1));
@@ -1741,6 +1786,23 @@ pub fn plan(options: &SweepOptions) -> Result<Vec<JobSpec>, String> {
     Ok(State::load(options)?.missing())
 }
 
+/// The one line `sweep --collect` fails with when jobs are missing: how many, and which
+/// (the first eight, then how many more).
+pub fn missing_line(missing: &[JobSpec]) -> String {
+    let n = missing.len();
+    let shown: Vec<String> = missing.iter().take(8).map(JobSpec::describe).collect();
+    let more = if n > shown.len() {
+        format!(" and {} more", n - shown.len())
+    } else {
+        String::new()
+    };
+    format!(
+        "{n} job{} missing from the cache: {}{more} (run them, e.g. from `--plan`, then collect again)",
+        if n == 1 { "" } else { "s" },
+        shown.join(", ")
+    )
+}
+
 /// Assembles the outputs from the cache alone; returns the summary and the jobs still
 /// missing (their rows say so).
 pub fn collect(options: &SweepOptions) -> Result<(SweepSummary, Vec<JobSpec>), String> {
@@ -1877,15 +1939,21 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
     let cache = options.cache_dir();
     std::fs::create_dir_all(&cache).map_err(|e| format!("{}: {e}", cache.display()))?;
     let mut state = State::load(options)?;
-    if options.progress && options.synth {
+    if options.progress {
+        let accuracy = state.accuracy.iter().filter(|j| j.result.is_err()).count();
+        let targets = if options.synth {
+            format!(" x {} targets", state.flows.len())
+        } else {
+            String::new()
+        };
         eprintln!(
-            "sweep: {} widths x {} designs ({} unit configurations) x {} targets: {} tool runs to compute, {} from the cache{}",
+            "sweep: {} widths x {} designs ({} unit configurations){targets}: {} results to compute ({accuracy} accuracy, {} tool runs), {} from the cache{}",
             state.datapaths.len(),
             options.selected_designs().count(),
             options.units().len(),
-            state.flows.len(),
+            accuracy + state.tasks.len(),
             state.tasks.len(),
-            state.done.len(),
+            state.cached_count(),
             match estimate_seconds(&cache, &state.tasks) {
                 Some((s, n)) => format!(
                     "; about {:.0} min of tool time (scaled from {n} earlier runs in the cache)",

@@ -7,8 +7,8 @@
 //! compare every stage register at its cycle and the output at the latency, and end with the
 //! line `N passed, M failed`.
 
-use crate::eda::interrupt::InGroup;
 use crate::datapath::{Datapath, hex_prefix};
+use crate::eda::interrupt::InGroup;
 use crate::eda::tools::{find_on_path, tool_version};
 use crate::error::InputError;
 use crate::fsutil;
@@ -991,7 +991,8 @@ fn cosim_file_with_outputs(
         Simulator::Icarus => {
             rtl_options.validate(dp)?;
             let design = rtl::generate(dp, rtl_options);
-            let dir = fsutil::TempDir::new_in(&options.build_dir, &format!(".icarus-{}-", dp.hash))?;
+            let dir =
+                fsutil::TempDir::new_in(&options.build_dir, &format!(".icarus-{}-", dp.hash))?;
             write_files(dir.path(), &design.files)?;
             let tb = icarus_tb(dp, rtl_options, &abs, count as usize, options, outputs);
             std::fs::write(dir.path().join("cosim_tb.v"), tb)?;

@@ -6,8 +6,8 @@
 //! a design (the generated one, an AXI4-Stream wrapper, or a user's edited copy) against the
 //! model.
 
-use crate::eda::interrupt::InGroup;
 use crate::datapath::Datapath;
+use crate::eda::interrupt::InGroup;
 use crate::rtl::{self, Interface, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::cosim::{CosimError, CosimReport, Simulator};

@@ -4,8 +4,8 @@
 //! output (any latency) and ends with `N passed, M failed` and, on any mismatch or missing
 //! result, `std.env.stop(1)`; the same cocotb test on GHDL; and a `Makefile` running both.
 
-use crate::eda::interrupt::InGroup;
 use crate::datapath::Datapath;
+use crate::eda::interrupt::InGroup;
 use crate::rtl::{self, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::cosim::{CosimError, CosimReport, Simulator};
@@ -133,7 +133,10 @@ pub fn design_sources(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 }
 
 fn ghdl(dir: &Path, args: &[&str]) -> Result<std::process::Output, CosimError> {
-    Ok(Command::new("ghdl").args(args).current_dir(dir).output_in_group()?)
+    Ok(Command::new("ghdl")
+        .args(args)
+        .current_dir(dir)
+        .output_in_group()?)
 }
 
 fn failed(what: &str, out: &std::process::Output) -> CosimError {
