@@ -13,6 +13,7 @@
 //!   them; it exited 0), `--plan` on an empty cache prints an estimate line (it printed none),
 //!   a sweep without `--synth` prints its planned work up front (it printed nothing), and a
 //!   cached rerun gives the same count from the cache before and after (12 against 8).
+//! * SIGTERM to a long `gen --random`: its staged files are removed (they were left).
 
 mod common;
 
@@ -400,4 +401,44 @@ fn a_cached_rerun_with_tools_counts_the_cache_alike_before_and_after() {
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(count_before(&err, " from the cache"), computed, "{err}");
     assert_eq!(count_before(&stdout, " from cache"), computed, "{stdout}");
+}
+
+/// SIGTERM to a long `gen --random` while it stages its files: exit 143 with one line, and
+/// neither the staged `.NAME.*.tmp` files (several GB in the trial) nor the folder it created
+/// are left; in a folder that existed, the folder stays, empty.
+#[test]
+fn sigterm_during_gen_removes_its_staged_files() {
+    let base = tempfile::tempdir().unwrap();
+    let existing = base.path().join("existing");
+    std::fs::create_dir(&existing).unwrap();
+    for out in [base.path().join("new"), existing.clone()] {
+        let child = common::bin()
+            .args(["gen", "--bits", "16", "--random", "5000000", "--out"])
+            .arg(&out)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        while common::hidden_under(&out).is_empty() {
+            assert!(
+                start.elapsed() < Duration::from_secs(120),
+                "no staged file appeared"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        // SAFETY: sends a signal to our own child process.
+        unsafe {
+            libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
+        }
+        let output = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(143), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        if out == existing {
+            assert_eq!(listing(&out), Vec::<String>::new(), "files left");
+        } else {
+            assert!(!out.exists(), "the folder it created is left");
+        }
+    }
 }
