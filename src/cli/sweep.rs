@@ -203,6 +203,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     }
     let mut options = args.config.options(bits, args.out.clone(), args.synth)?;
     options.designs = parse_designs(&args.designs)?;
+    sweep::check_output_paths(&options, args.plan.as_deref())?;
     options.jobs = args.jobs;
     options.progress = !args.json;
     if let Some(file) = &args.plan {
@@ -243,18 +244,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 options.cache_dir().display(),
                 file.display()
             );
-            if estimate.estimated_jobs > 0 {
-                println!(
-                    "estimate ({} of {} synthesis jobs scaled from measured runs in the cache): {:.1} h of tool time; longest job {:.0} min ({}); on {} machines about {:.1} h of wall time",
-                    estimate.estimated_jobs,
-                    estimate.synth_jobs,
-                    estimate.total_seconds / 3600.0,
-                    estimate.longest_seconds / 60.0,
-                    estimate.longest_job,
-                    args.machines,
-                    wall / 3600.0
-                );
-            }
+            println!(
+                "{}",
+                estimate.line(args.machines, options.tool_limit, jobs.len())
+            );
         }
         return Ok(0);
     }
@@ -277,10 +270,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 options.out.join("report.md").display()
             );
         }
-        return Ok(0);
+        // Jobs still missing fail the collection (exit 1), the report written all the same.
+        return match missing.len() {
+            0 => Ok(0),
+            _ => Err(Failure::Other(sweep::missing_line(&missing))),
+        };
     }
     check_tools(&options)?;
-    crate::eda::interrupt::install("rerun the same command to resume");
     let summary = sweep::run(&options).map_err(Failure::Other)?;
     if args.json {
         print_json(&RunReport {
@@ -338,7 +334,7 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
         )
         .into());
     };
-    let work = tempfile::tempdir()?;
+    let work = crate::fsutil::TempDir::in_system_temp()?;
     let synth = args.job != "accuracy";
     let mut options = args
         .config
@@ -362,7 +358,7 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
     if args.job == "synth" {
         check_tools(&options)?;
     }
-    crate::eda::interrupt::install("no cache entry was written; rerun the job");
+    sweep::check_output_paths(&options, None)?;
     let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
     if args.json {
         print_json(&JobReport {
