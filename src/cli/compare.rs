@@ -63,8 +63,8 @@ fn parse_phong_n(text: &str) -> Result<f64, InputError> {
 
 /// Writes the plots into `dir`, each through a temporary file renamed into place (ordinary
 /// files: permissions from the umask). Every plot is drawn before anything is written.
-fn write_plots(dir: &Path, form: Form, n_max: u32) -> Result<Vec<String>, Failure> {
-    let files = compare::plot::plots(form, n_max).map_err(Failure::Other)?;
+fn write_plots(dir: &Path, form: Form, ns: &[f64], n_max: u32) -> Result<Vec<String>, Failure> {
+    let files = compare::plot::plots(form, ns, n_max).map_err(Failure::Other)?;
     std::fs::create_dir_all(dir)?;
     let mut names = Vec::new();
     for (name, bytes) in files {
@@ -90,7 +90,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         let phong_n = parse_phong_n(text)?;
         let m = compare::match_phong(form, phong_n, config.n_max);
         let files = match &args.out {
-            Some(dir) => write_plots(dir, form, config.n_max)?,
+            Some(dir) => {
+                // No --n with --phong-n: the default exponents the unit reaches.
+                let ns: Vec<f64> = compare::plot::SHAPE_EXPONENTS
+                    .into_iter()
+                    .filter(|&n| n <= f64::from(config.n_max))
+                    .collect();
+                write_plots(dir, form, &ns, config.n_max)?
+            }
             None => Vec::new(),
         };
         if args.json {
@@ -108,7 +115,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .collect();
     let rows = compare::compare(form, &ns);
     let files = match &args.out {
-        Some(dir) => write_plots(dir, form, config.n_max)?,
+        Some(dir) => write_plots(dir, form, &ns, config.n_max)?,
         None => Vec::new(),
     };
     if args.json {

@@ -7,12 +7,15 @@
 
 use super::{LobeModel, MODELS, TAIL_LEVEL, equivalent_phong_n, half_width, level_angle};
 use crate::math::reference::Form;
+use crate::sweep::plots::axis_ticks;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::f64::consts::FRAC_PI_2;
 
-/// The exponents whose lobe shapes are drawn (those within 1..=n_max).
+/// The exponents whose lobe shapes are drawn when none are asked for (those within 1..=n_max).
 pub const SHAPE_EXPONENTS: [f64; 3] = [10.0, 100.0, 1000.0];
+/// Most lobe-shape panels in one figure; a longer list is thinned (see [`shape_exponents`]).
+pub const MAX_SHAPE_PANELS: usize = 6;
 /// Lowest value shown on the log scale, relative to the peak.
 pub const LOG_FLOOR: f64 = 1e-4;
 /// Pixel size of one panel.
@@ -73,38 +76,19 @@ where
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let tx = |v: f64| if chart.log_x { v.log10() } else { v };
     let ty = |v: f64| if chart.log_y { v.log10() } else { v };
+    let (x0, x1) = (tx(chart.x_range.0), tx(chart.x_range.1));
+    let (y0, y1) = (ty(chart.y_range.0), ty(chart.y_range.1));
+    let xt = axis_ticks(x0, x1, chart.log_x, 10, 0.0);
+    let yt = axis_ticks(y0, y1, chart.log_y, 10, 0.0);
     let mut ctx = ChartBuilder::on(area)
         .caption(&chart.title, ("sans-serif", 24))
         .margin(14)
         .x_label_area_size(52)
         .y_label_area_size(72)
-        .build_cartesian_2d(
-            tx(chart.x_range.0)..tx(chart.x_range.1),
-            ty(chart.y_range.0)..ty(chart.y_range.1),
-        )
+        .build_cartesian_2d(xt.coord(x0, x1), yt.coord(y0, y1))
         .map_err(err)?;
-    let (log_x, log_y) = (chart.log_x, chart.log_y);
-    let fmt = |log: bool| {
-        move |v: &f64| {
-            if log {
-                let p = 10f64.powf(*v);
-                if (v - v.round()).abs() < 1e-9 {
-                    if p >= 1.0 {
-                        format!("{p:.0}")
-                    } else {
-                        format!("1e{:.0}", v)
-                    }
-                } else {
-                    String::new()
-                }
-            } else {
-                let s = format!("{v:.2}");
-                s.trim_end_matches('0').trim_end_matches('.').to_string()
-            }
-        }
-    };
-    let xf = fmt(log_x);
-    let yf = fmt(log_y);
+    let xf = |v: &f64| xt.label_at(*v);
+    let yf = |v: &f64| yt.label_at(*v);
     ctx.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
@@ -112,8 +96,6 @@ where
         .axis_desc_style(("sans-serif", 19))
         .x_label_formatter(&xf)
         .y_label_formatter(&yf)
-        .x_labels(10)
-        .y_labels(10)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(err)?;
@@ -223,15 +205,38 @@ fn exponent_grid(n_max: u32) -> Vec<f64> {
     out.into_iter().map(f64::from).collect()
 }
 
+/// The exponents that get a lobe-shape panel: the distinct values of `ns` in increasing
+/// order, or, when there are more than [`MAX_SHAPE_PANELS`], that many of them spread evenly
+/// on a log scale (the smallest and the largest kept).
+pub fn shape_exponents(ns: &[f64]) -> Vec<f64> {
+    let mut distinct: Vec<f64> = ns.iter().copied().filter(|n| n.is_finite()).collect();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup();
+    if distinct.len() <= MAX_SHAPE_PANELS {
+        return distinct;
+    }
+    let (lo, hi) = (distinct[0].log10(), distinct[distinct.len() - 1].log10());
+    let mut picked: Vec<f64> = Vec::new();
+    for k in 0..MAX_SHAPE_PANELS {
+        let target = lo + (hi - lo) * k as f64 / (MAX_SHAPE_PANELS - 1) as f64;
+        let nearest = distinct
+            .iter()
+            .copied()
+            .filter(|n| !picked.contains(n))
+            .min_by(|a, b| (a.log10() - target).abs().total_cmp(&(b.log10() - target).abs()))
+            .expect("more exponents than panels");
+        picked.push(nearest);
+    }
+    picked.sort_by(f64::total_cmp);
+    picked
+}
+
 /// Every plot as (file name, bytes): `lobes_linear`, `lobes_log` and `equivalent_phong_n`,
-/// each `.svg` and `.png`. The shapes are drawn at [`SHAPE_EXPONENTS`] within 1..=n_max.
-pub fn plots(form: Form, n_max: u32) -> Result<Vec<(String, Vec<u8>)>, String> {
+/// each `.svg` and `.png`. The shapes are drawn at the exponents `ns` (one panel each, see
+/// [`shape_exponents`]); the equivalent Phong exponent over 1..=n_max.
+pub fn plots(form: Form, ns: &[f64], n_max: u32) -> Result<Vec<(String, Vec<u8>)>, String> {
     crate::sweep::plots::ensure_font()?;
-    let ns: Vec<f64> = SHAPE_EXPONENTS
-        .iter()
-        .copied()
-        .filter(|&n| n <= f64::from(n_max))
-        .collect();
+    let ns = shape_exponents(ns);
     let ns = if ns.is_empty() {
         vec![f64::from(n_max)]
     } else {

@@ -194,7 +194,7 @@ pub fn strip(panels: &[(&Rgb8, String)], crop: [u32; 4], zoom: u32) -> Rgb8 {
     let (w, h) = (cw * zoom, ch * zoom);
     let count = panels.len() as u32;
     let width = count * w + (count + 1) * STRIP_GAP;
-    let label_height = 5 * LABEL_SCALE + 2 * STRIP_GAP;
+    let label_height = GLYPH_H * LABEL_SCALE + 2 * STRIP_GAP;
     let height = h + 2 * STRIP_GAP + label_height;
     let mut out = Rgb8::filled(width, height, GROUND);
     for (i, (image, label)) in panels.iter().enumerate() {
@@ -211,7 +211,7 @@ pub fn strip(panels: &[(&Rgb8, String)], crop: [u32; 4], zoom: u32) -> Rgb8 {
     out
 }
 
-/// The dot size (3, 2 or 1) at which `label` fits `width` pixels, and the label, cut short
+/// The dot size (2 or 1) at which `label` fits `width` pixels, and the label, cut short
 /// when it does not fit even at size 1.
 fn fit_label(label: &str, width: u32) -> (String, u32) {
     for scale in (1..=LABEL_SCALE).rev() {
@@ -219,13 +219,13 @@ fn fit_label(label: &str, width: u32) -> (String, u32) {
             return (label.to_string(), scale);
         }
     }
-    let keep = ((width + 1) / 4) as usize;
+    let keep = ((width + 1) / ADVANCE) as usize;
     (label.chars().take(keep).collect(), 1)
 }
 
-/// Pixel width of `text` at dot size `scale` (3 dots per glyph, 1 between).
+/// Pixel width of `text` at dot size `scale` ([`GLYPH_W`] dots per glyph, 1 between).
 pub fn text_width(text: &str, scale: u32) -> u32 {
-    (text.chars().count() as u32 * 4).saturating_sub(1) * scale
+    (text.chars().count() as u32 * ADVANCE).saturating_sub(1) * scale
 }
 
 /// Lines of at most `width` pixels at dot size `scale`, broken at spaces.
@@ -248,7 +248,7 @@ pub fn caption(image: &Rgb8, text: &str) -> Rgb8 {
     let scale = if image.width >= 400 { 2 } else { 1 };
     let usable = image.width.saturating_sub(2 * STRIP_GAP).max(4);
     let lines = wrap(text, usable, scale);
-    let line_height = 6 * scale + 2;
+    let line_height = (GLYPH_H + 1) * scale + 2;
     let band = Rgb8::filled(
         image.width,
         lines.len() as u32 * line_height + 2 * STRIP_GAP,
@@ -287,6 +287,12 @@ pub fn ticks(full_scale: u8) -> Vec<u8> {
     out
 }
 
+/// Reach of a colour-bar tick mark on each side of the bar's right edge, in pixels.
+const TICK_LEN: u32 = 3;
+/// Background between a tick mark's end and its label, in pixels: a tick touching a label
+/// reads as a minus sign (`-1`).
+const TICK_GAP: u32 = 6;
+
 /// The heat-map with a colour bar on its right: the ramp from 0 (black) to `full_scale`
 /// output levels (8-bit levels of the tone-mapped image), whole-number ticks, titled
 /// `LEVELS`. The scale is absolute: the same colour means the same error in every image.
@@ -301,9 +307,9 @@ pub fn with_colour_bar(heat: &Rgb8, full_scale: u8) -> Rgb8 {
         .unwrap_or(0);
     let title = "LEVELS";
     let bar_w = 12;
-    let panel_w = (bar_w + 4 + label_w).max(text_width(title, scale)) + 2 * STRIP_GAP;
-    let title_h = 5 * scale + STRIP_GAP;
-    let height = heat.height.max(6 * 5 * scale + title_h + 2 * STRIP_GAP);
+    let panel_w = (bar_w + TICK_LEN + TICK_GAP + label_w).max(text_width(title, scale)) + 2 * STRIP_GAP;
+    let title_h = GLYPH_H * scale + STRIP_GAP;
+    let height = heat.height.max(6 * GLYPH_H * scale + title_h + 2 * STRIP_GAP);
     let width = heat.width + panel_w;
     let mut out = Rgb8::filled(width, height, GROUND);
     for y in 0..heat.height {
@@ -313,8 +319,8 @@ pub fn with_colour_bar(heat: &Rgb8, full_scale: u8) -> Rgb8 {
     }
     let left = heat.width + STRIP_GAP;
     draw_text(&mut out, left, STRIP_GAP, title, scale);
-    let bar_top = STRIP_GAP + title_h + 5 * scale / 2;
-    let bar_h = height - bar_top - STRIP_GAP - 5 * scale / 2;
+    let bar_top = STRIP_GAP + title_h + GLYPH_H * scale / 2;
+    let bar_h = height - bar_top - STRIP_GAP - GLYPH_H * scale / 2;
     // Level v sits at the bar's row for v / top, 0 at the bottom; the colour of a row is the
     // colour the heat-map gives the level it stands for.
     for y in 0..bar_h {
@@ -331,10 +337,12 @@ pub fn with_colour_bar(heat: &Rgb8, full_scale: u8) -> Rgb8 {
     }
     for (tick, label) in ticks(full_scale).iter().zip(&labels) {
         let y = bar_top + ((1.0 - *tick as f64 / top as f64) * (bar_h - 1) as f64).round() as u32;
-        for x in bar_w..bar_w + 3 {
+        // The mark starts inside the bar, so it reads as the bar's, not as the label's.
+        for x in bar_w - TICK_LEN..bar_w + TICK_LEN {
             out.set(left + x, y, INK);
         }
-        draw_text(&mut out, left + bar_w + 4, y - 5 * scale / 2, label, scale);
+        let label_left = left + bar_w + TICK_LEN + TICK_GAP;
+        draw_text(&mut out, label_left, y - GLYPH_H * scale / 2, label, scale);
     }
     out
 }
@@ -351,72 +359,83 @@ pub fn stack(top: &Rgb8, bottom: &Rgb8) -> Rgb8 {
 }
 
 /// Pixel size of one label font dot.
-const LABEL_SCALE: u32 = 3;
+const LABEL_SCALE: u32 = 2;
 
-/// A 3×5 dot font: digits, capital letters and the punctuation the captions use (lower case
-/// is drawn as upper case).
-fn glyph(ch: char) -> [u8; 5] {
-    match ch.to_ascii_uppercase() {
-        '0' => [7, 5, 5, 5, 7],
-        '1' => [2, 6, 2, 2, 7],
-        '2' => [7, 1, 7, 4, 7],
-        '3' => [7, 1, 7, 1, 7],
-        '4' => [5, 5, 7, 1, 1],
-        '5' => [7, 4, 7, 1, 7],
-        '6' => [7, 4, 7, 5, 7],
-        '7' => [7, 1, 1, 1, 1],
-        '8' => [7, 5, 7, 5, 7],
-        '9' => [7, 5, 7, 1, 7],
-        'A' => [2, 5, 7, 5, 5],
-        'B' => [6, 5, 6, 5, 6],
-        'C' => [7, 4, 4, 4, 7],
-        'D' => [6, 5, 5, 5, 6],
-        'E' => [7, 4, 7, 4, 7],
-        'F' => [7, 4, 7, 4, 4],
-        'G' => [7, 4, 5, 5, 7],
-        'H' => [5, 5, 7, 5, 5],
-        'I' => [7, 2, 2, 2, 7],
-        'J' => [1, 1, 1, 5, 7],
-        'K' => [5, 5, 6, 5, 5],
-        'L' => [4, 4, 4, 4, 7],
-        'M' => [5, 7, 7, 5, 5],
-        'N' => [7, 5, 5, 5, 5],
-        'O' => [2, 5, 5, 5, 2],
-        'P' => [7, 5, 7, 4, 4],
-        'Q' => [2, 5, 5, 6, 3],
-        'R' => [6, 5, 6, 5, 5],
-        'S' => [3, 4, 2, 1, 6],
-        'T' => [7, 2, 2, 2, 2],
-        'U' => [5, 5, 5, 5, 7],
-        'V' => [5, 5, 5, 5, 2],
-        'W' => [5, 5, 5, 7, 5],
-        'X' => [5, 5, 2, 5, 5],
-        'Y' => [5, 5, 2, 2, 2],
-        'Z' => [7, 1, 2, 4, 7],
-        '=' => [0, 7, 0, 7, 0],
-        '.' => [0, 0, 0, 0, 2],
-        ',' => [0, 0, 0, 2, 4],
-        ':' => [0, 2, 0, 2, 0],
-        ';' => [0, 2, 0, 2, 4],
-        '-' => [0, 0, 7, 0, 0],
-        '+' => [0, 2, 7, 2, 0],
-        '(' => [1, 2, 2, 2, 1],
-        ')' => [4, 2, 2, 2, 4],
-        '/' => [1, 1, 2, 4, 4],
-        '>' => [4, 2, 1, 2, 4],
-        '<' => [1, 2, 4, 2, 1],
-        _ => [0; 5],
-    }
+/// Dots across one glyph of [`FONT`].
+pub const GLYPH_W: u32 = 5;
+/// Dots down one glyph of [`FONT`].
+pub const GLYPH_H: u32 = 7;
+/// Dots from one glyph's left edge to the next (one blank column between).
+const ADVANCE: u32 = GLYPH_W + 1;
+
+/// A 5×7 dot font: digits, capital letters and the punctuation the captions use (lower case
+/// is drawn as upper case). Each row is 5 bits, the leftmost dot in the highest bit. Every
+/// two glyphs differ in at least 3 dots, so `W` is not `H` and `0` is not `8`.
+pub const FONT: [(char, [u8; GLYPH_H as usize]); 48] = [
+    ('0', [0b01110, 0b10001, 0b10011, 0b10101, 0b11001, 0b10001, 0b01110]),
+    ('1', [0b00100, 0b01100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110]),
+    ('2', [0b01110, 0b10001, 0b00001, 0b00010, 0b00100, 0b01000, 0b11111]),
+    ('3', [0b11111, 0b00010, 0b00100, 0b00010, 0b00001, 0b10001, 0b01110]),
+    ('4', [0b00010, 0b00110, 0b01010, 0b10010, 0b11111, 0b00010, 0b00010]),
+    ('5', [0b11111, 0b10000, 0b11110, 0b00001, 0b00001, 0b10001, 0b01110]),
+    ('6', [0b00110, 0b01000, 0b10000, 0b11110, 0b10001, 0b10001, 0b01110]),
+    ('7', [0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b01000, 0b01000]),
+    ('8', [0b01110, 0b10001, 0b10001, 0b01110, 0b10001, 0b10001, 0b01110]),
+    ('9', [0b01110, 0b10001, 0b10001, 0b01111, 0b00001, 0b00010, 0b01100]),
+    ('A', [0b01110, 0b10001, 0b10001, 0b11111, 0b10001, 0b10001, 0b10001]),
+    ('B', [0b11110, 0b10001, 0b10001, 0b11110, 0b10001, 0b10001, 0b11110]),
+    ('C', [0b01110, 0b10001, 0b10000, 0b10000, 0b10000, 0b10001, 0b01110]),
+    ('D', [0b11100, 0b10010, 0b10001, 0b10001, 0b10001, 0b10010, 0b11100]),
+    ('E', [0b11111, 0b10000, 0b10000, 0b11110, 0b10000, 0b10000, 0b11111]),
+    ('F', [0b11111, 0b10000, 0b10000, 0b11110, 0b10000, 0b10000, 0b10000]),
+    ('G', [0b01110, 0b10001, 0b10000, 0b10111, 0b10001, 0b10001, 0b01111]),
+    ('H', [0b10001, 0b10001, 0b10001, 0b11111, 0b10001, 0b10001, 0b10001]),
+    ('I', [0b01110, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b01110]),
+    ('J', [0b00111, 0b00010, 0b00010, 0b00010, 0b00010, 0b10010, 0b01100]),
+    ('K', [0b10001, 0b10010, 0b10100, 0b11000, 0b10100, 0b10010, 0b10001]),
+    ('L', [0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b10000, 0b11111]),
+    ('M', [0b10001, 0b11011, 0b10101, 0b10101, 0b10001, 0b10001, 0b10001]),
+    ('N', [0b10001, 0b10001, 0b11001, 0b10101, 0b10011, 0b10001, 0b10001]),
+    ('O', [0b01110, 0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01110]),
+    ('P', [0b11110, 0b10001, 0b10001, 0b11110, 0b10000, 0b10000, 0b10000]),
+    ('Q', [0b01110, 0b10001, 0b10001, 0b10001, 0b10101, 0b10010, 0b01101]),
+    ('R', [0b11110, 0b10001, 0b10001, 0b11110, 0b10100, 0b10010, 0b10001]),
+    ('S', [0b01111, 0b10000, 0b10000, 0b01110, 0b00001, 0b00001, 0b11110]),
+    ('T', [0b11111, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100, 0b00100]),
+    ('U', [0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01110]),
+    ('V', [0b10001, 0b10001, 0b10001, 0b10001, 0b10001, 0b01010, 0b00100]),
+    ('W', [0b10001, 0b10001, 0b10001, 0b10101, 0b10101, 0b10101, 0b01010]),
+    ('X', [0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001]),
+    ('Y', [0b10001, 0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100]),
+    ('Z', [0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111]),
+    ('=', [0b00000, 0b00000, 0b11111, 0b00000, 0b11111, 0b00000, 0b00000]),
+    ('.', [0b00000, 0b00000, 0b00000, 0b00000, 0b00000, 0b01100, 0b01100]),
+    (',', [0b00000, 0b00000, 0b00000, 0b00000, 0b00110, 0b00010, 0b00100]),
+    (':', [0b00000, 0b01100, 0b01100, 0b00000, 0b01100, 0b01100, 0b00000]),
+    (';', [0b00000, 0b01100, 0b01100, 0b00000, 0b00110, 0b00010, 0b00100]),
+    ('-', [0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000]),
+    ('+', [0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000]),
+    ('(', [0b00100, 0b01000, 0b01000, 0b01000, 0b01000, 0b01000, 0b00100]),
+    (')', [0b00100, 0b00010, 0b00010, 0b00010, 0b00010, 0b00010, 0b00100]),
+    ('/', [0b00000, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b00000]),
+    ('>', [0b01000, 0b00100, 0b00010, 0b00001, 0b00010, 0b00100, 0b01000]),
+    ('<', [0b00010, 0b00100, 0b01000, 0b10000, 0b01000, 0b00100, 0b00010]),
+];
+
+/// The rows of the glyph of `ch` (upper-cased); `None` if the font has none (drawn blank).
+pub fn glyph(ch: char) -> Option<[u8; GLYPH_H as usize]> {
+    let ch = ch.to_ascii_uppercase();
+    FONT.iter().find(|(c, _)| *c == ch).map(|(_, rows)| *rows)
 }
 
 /// Draws `text` with its top-left corner at (left, top), `scale` pixels per dot.
 fn draw_text(image: &mut Rgb8, left: u32, top: u32, text: &str, scale: u32) {
     for (i, ch) in text.chars().enumerate() {
-        let rows = glyph(ch);
-        let gx = left + i as u32 * 4 * scale;
+        let Some(rows) = glyph(ch) else { continue };
+        let gx = left + i as u32 * ADVANCE * scale;
         for (r, bits) in rows.iter().enumerate() {
-            for c in 0..3u32 {
-                if bits & (4 >> c) == 0 {
+            for c in 0..GLYPH_W {
+                if bits & (1 << (GLYPH_W - 1 - c)) == 0 {
                     continue;
                 }
                 for dy in 0..scale {

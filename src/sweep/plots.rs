@@ -9,6 +9,8 @@
 use crate::fsutil::StagedPath;
 use crate::sweep::row::Row;
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -168,19 +170,204 @@ fn design_series(
         .collect()
 }
 
-fn nice(v: f64) -> String {
-    if v.abs() < 1e-12 {
-        "0".into()
-    } else if v >= 10_000.0 {
-        format!("{:.0}k", v / 1000.0)
-    } else if v >= 1000.0 {
-        format!("{:.1}k", v / 1000.0)
-    } else if v >= 10.0 {
-        format!("{v:.0}")
-    } else if v >= 1.0 {
-        format!("{v:.1}")
+/// One axis's ticks: where they sit (plot coordinates: log10 of the value on a log axis) and
+/// their labels, all written alike (see [`axis_ticks`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AxisTicks {
+    /// Tick positions in plot coordinates, increasing.
+    pub positions: Vec<f64>,
+    /// The label of each tick.
+    pub labels: Vec<String>,
+    /// Positions of the light grid lines between the ticks.
+    pub light: Vec<f64>,
+}
+
+impl AxisTicks {
+    /// The label of the tick at `position` (empty if none is there).
+    pub fn label_at(&self, position: f64) -> String {
+        self.positions
+            .iter()
+            .zip(&self.labels)
+            .find(|(p, _)| (*p - position).abs() <= 1e-9 * p.abs().max(1.0))
+            .map_or(String::new(), |(_, l)| l.clone())
+    }
+
+    /// The axis of plotters over [lo, hi] with these ticks as its key points.
+    pub fn coord(&self, lo: f64, hi: f64) -> TickedAxis {
+        TickedAxis {
+            inner: (lo..hi).into(),
+            bold: self.positions.clone(),
+            light: self.light.clone(),
+        }
+    }
+}
+
+/// A linear f64 axis whose key points are given (plotters' own `WithKeyPoints` over f64 has
+/// no formatter, so the mesh could not label it).
+pub struct TickedAxis {
+    inner: RangedCoordf64,
+    bold: Vec<f64>,
+    light: Vec<f64>,
+}
+
+impl Ranged for TickedAxis {
+    type ValueType = f64;
+    type FormatOption = DefaultFormatting;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.light.clone()
+        } else {
+            self.bold.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+}
+
+/// The fewest decimals (at most 6) that write every multiple of `step` exactly: 2 → 0,
+/// 0.5 → 1, 0.25 → 2.
+pub fn decimals(step: f64) -> usize {
+    let step = step.abs();
+    (0..6)
+        .find(|&d| {
+            let scaled = step * 10f64.powi(d as i32);
+            (scaled - scaled.round()).abs() <= 1e-6 * scaled.max(1.0)
+        })
+        .unwrap_or(6)
+}
+
+/// The smallest of 1, 2, 5 × 10^k at least `raw`.
+fn nice_step(raw: f64) -> f64 {
+    let raw = raw.max(1e-12);
+    let decade = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&s| s >= raw * (1.0 - 1e-9))
+        .unwrap_or(10.0 * decade)
+}
+
+/// Multiples of `step` within [lo, hi].
+fn multiples(lo: f64, hi: f64, step: f64) -> Vec<f64> {
+    let first = (lo / step - 1e-9).ceil() as i64;
+    let last = (hi / step + 1e-9).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// Labels of tick values, every one with the same number of decimals: those `step` needs, in
+/// thousands (`12k`) when the largest reaches 10 000. `-0` is written `0`.
+pub fn tick_labels(values: &[f64], step: f64) -> Vec<String> {
+    let top = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (scale, suffix) = if top >= 10_000.0 {
+        (1000.0, "k")
     } else {
-        format!("{v:.2}")
+        (1.0, "")
+    };
+    let d = decimals(step / scale);
+    values
+        .iter()
+        .map(|v| {
+            let text = format!("{:.d$}", v / scale);
+            let text = if text.trim_start_matches(['-', '0', '.']).is_empty() {
+                text.trim_start_matches('-').to_string()
+            } else {
+                text
+            };
+            format!("{text}{suffix}")
+        })
+        .collect()
+}
+
+/// 10 to an integer power with a superscript exponent (`10⁻⁴`).
+fn power_of_ten(k: i32) -> String {
+    let digits: String = k
+        .to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'][d as usize - '0' as usize],
+        })
+        .collect();
+    format!("10{digits}")
+}
+
+/// The ticks of an axis over [lo, hi] (on a log axis: exponents of ten), at most about
+/// `max_count`, no closer than `min_step` on a linear axis. One rule writes every axis of
+/// every plot: a linear axis steps by 1, 2 or 5 × 10^k and all its labels carry the decimals
+/// of that step; a log axis ticks the decades (or 1, 2, 5 × 10^k, or 1…9 × 10^k when it spans
+/// little), written with the decimals of its smallest tick, or as powers of ten (`10⁻³`) when
+/// every tick is a decade and that would take more than two decimals.
+pub fn axis_ticks(lo: f64, hi: f64, log: bool, max_count: usize, min_step: f64) -> AxisTicks {
+    let max_count = max_count.max(2);
+    if !log {
+        let step = nice_step(((hi - lo) / max_count as f64).max(min_step));
+        let values = multiples(lo, hi, step);
+        return AxisTicks {
+            labels: tick_labels(&values, step),
+            light: multiples(lo, hi, step / 2.0),
+            positions: values,
+        };
+    }
+    let decades: Vec<i32> = ((lo - 1e-9).ceil() as i32..=(hi + 1e-9).floor() as i32).collect();
+    let within = |mantissas: &[f64]| -> Vec<f64> {
+        let mut out = Vec::new();
+        for k in (lo.floor() as i32)..=(hi.ceil() as i32) {
+            for &m in mantissas {
+                let v = m * 10f64.powi(k);
+                if (lo - 1e-9..=hi + 1e-9).contains(&v.log10()) {
+                    out.push(v);
+                }
+            }
+        }
+        out
+    };
+    let every = decades.len().div_ceil(max_count).max(1);
+    let decade_values: Vec<f64> = decades
+        .iter()
+        .filter(|k| k.rem_euclid(every as i32) == 0)
+        .map(|&k| 10f64.powi(k))
+        .collect();
+    let values = [
+        decade_values,
+        within(&[1.0, 2.0, 5.0]),
+        within(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]),
+    ]
+    .into_iter()
+    .find(|v| v.len() >= 3)
+    .unwrap_or_else(|| {
+        let (a, b) = (10f64.powf(lo), 10f64.powf(hi));
+        let step = nice_step((b - a) / 5.0);
+        multiples(a, b, step).into_iter().filter(|&v| v > 0.0).collect()
+    });
+    let smallest = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let all_decades = values.iter().all(|v| {
+        let k = v.log10();
+        (k - k.round()).abs() < 1e-9
+    });
+    let labels = if all_decades && (decimals(smallest) > 2 || smallest >= 1e5) {
+        values
+            .iter()
+            .map(|v| power_of_ten(v.log10().round() as i32))
+            .collect()
+    } else {
+        tick_labels(&values, smallest)
+    };
+    let light = if decades.len() <= 6 {
+        within(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+    } else {
+        decades.iter().map(|&k| 10f64.powi(k)).collect()
+    };
+    AxisTicks {
+        positions: values.iter().map(|v| v.log10()).collect(),
+        labels,
+        light: light.iter().map(|v| v.log10()).collect(),
     }
 }
 
@@ -220,31 +407,17 @@ where
         (x0 - 0.5, x1 + 0.5)
     };
     let (y0, y1) = pad(y0, y1, panel.log_y);
+    let xt = axis_ticks(x0, x1, panel.log_x, 12, if panel.log_x { 0.0 } else { 1.0 });
+    let yt = axis_ticks(y0, y1, panel.log_y, 10, 0.0);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 26))
         .margin(14)
         .x_label_area_size(56)
         .y_label_area_size(78)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(xt.coord(x0, x1), yt.coord(y0, y1))
         .map_err(err)?;
-    let log_x = panel.log_x;
-    let log_y = panel.log_y;
-    let xf = move |v: &f64| {
-        if log_x {
-            nice(10f64.powf(*v))
-        } else if (v - v.round()).abs() < 1e-6 {
-            format!("{v:.0}")
-        } else {
-            String::new()
-        }
-    };
-    let yf = move |v: &f64| {
-        if log_y {
-            nice(10f64.powf(*v))
-        } else {
-            nice(*v)
-        }
-    };
+    let xf = |v: &f64| xt.label_at(*v);
+    let yf = |v: &f64| yt.label_at(*v);
     chart
         .configure_mesh()
         .x_desc(&panel.x_label)
@@ -253,8 +426,6 @@ where
         .axis_desc_style(("sans-serif", 20))
         .x_label_formatter(&xf)
         .y_label_formatter(&yf)
-        .x_labels(12)
-        .y_labels(10)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(err)?;
