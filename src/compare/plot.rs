@@ -223,7 +223,11 @@ pub fn shape_exponents(ns: &[f64]) -> Vec<f64> {
             .iter()
             .copied()
             .filter(|n| !picked.contains(n))
-            .min_by(|a, b| (a.log10() - target).abs().total_cmp(&(b.log10() - target).abs()))
+            .min_by(|a, b| {
+                (a.log10() - target)
+                    .abs()
+                    .total_cmp(&(b.log10() - target).abs())
+            })
             .expect("more exponents than panels");
         picked.push(nearest);
     }

@@ -344,7 +344,10 @@ pub fn axis_ticks(lo: f64, hi: f64, log: bool, max_count: usize, min_step: f64) 
     .unwrap_or_else(|| {
         let (a, b) = (10f64.powf(lo), 10f64.powf(hi));
         let step = nice_step((b - a) / 5.0);
-        multiples(a, b, step).into_iter().filter(|&v| v > 0.0).collect()
+        multiples(a, b, step)
+            .into_iter()
+            .filter(|&v| v > 0.0)
+            .collect()
     });
     let smallest = values.iter().copied().fold(f64::INFINITY, f64::min);
     let all_decades = values.iter().all(|v| {
