@@ -204,7 +204,7 @@ fn width_strip_puts_the_crop_side_by_side() {
     // Four panels (three widths and exact) of 20 px, five gaps of 4; two rows (images and
     // their errors), each 12 px plus gaps and a label; then the caption explaining them.
     assert_eq!(reader.info().width, 4 * 20 + 5 * 4);
-    let row = 12 + 2 * 4 + 5 * 3 + 2 * 4;
+    let row = 12 + 2 * 4 + 7 * 2 + 2 * 4;
     assert!(reader.info().height > 2 * row + 16);
     assert!(r.files.iter().any(|(p, _)| p.ends_with("w06/model.png")));
     // Coarser widths are further from exact.
