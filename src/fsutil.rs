@@ -37,6 +37,10 @@ fn parent_of(path: &Path) -> PathBuf {
 /// Creates `dir` and its missing ancestors; returns the ones it created, outermost first.
 /// An existing non-directory is an error naming it.
 pub fn create_dir_all(dir: &Path) -> io::Result<Vec<PathBuf>> {
+    interrupt::gated(|| create_missing_dirs(dir))
+}
+
+fn create_missing_dirs(dir: &Path) -> io::Result<Vec<PathBuf>> {
     let mut missing = Vec::new();
     let mut at = Some(dir);
     while let Some(p) = at {
@@ -90,13 +94,15 @@ fn temp_beside(path: &Path, suffix: &str) -> io::Result<Staged> {
     builder.prefix(&prefix).suffix(suffix);
     #[cfg(unix)]
     builder.permissions(Permissions::from_mode(0o666));
-    let tmp = builder
-        .tempfile_in(&dir)
-        .map_err(|e| path_error(e, "write", path))?;
-    let signal = interrupt::remove_on_signal(tmp.path());
-    Ok(Staged {
-        tmp,
-        _signal: signal,
+    interrupt::gated(|| {
+        let tmp = builder
+            .tempfile_in(&dir)
+            .map_err(|e| path_error(e, "write", path))?;
+        let signal = interrupt::remove_on_signal(tmp.path());
+        Ok(Staged {
+            tmp,
+            _signal: signal,
+        })
     })
 }
 
@@ -117,11 +123,13 @@ fn staged<E: From<io::Error>>(
 
 /// Renames a staged file onto `path`.
 fn place(staged: Staged, path: &Path) -> io::Result<()> {
-    staged
-        .tmp
-        .persist(path)
-        .map(drop)
-        .map_err(|e| path_error(e.error, "write", path))
+    interrupt::gated(|| {
+        staged
+            .tmp
+            .persist(path)
+            .map(drop)
+            .map_err(|e| path_error(e.error, "write", path))
+    })
 }
 
 /// Writes `bytes` to `path` atomically with the ordinary file mode (0666 & !umask). The
@@ -225,21 +233,25 @@ pub struct TempDir {
 impl TempDir {
     /// A new folder `PREFIX…` inside `parent` (created if missing); errors name `parent`.
     pub fn new_in(parent: &Path, prefix: &str) -> io::Result<Self> {
-        create_dir_all(parent)?;
-        let dir = tempfile::Builder::new()
-            .prefix(prefix)
-            .tempdir_in(parent)
-            .map_err(|e| path_error(e, "create a folder in", parent))?;
-        Ok(Self::guard(dir))
+        interrupt::gated(|| {
+            create_dir_all(parent)?;
+            let dir = tempfile::Builder::new()
+                .prefix(prefix)
+                .tempdir_in(parent)
+                .map_err(|e| path_error(e, "create a folder in", parent))?;
+            Ok(Self::guard(dir))
+        })
     }
 
     /// A new folder in the system's temporary directory.
     pub fn in_system_temp() -> io::Result<Self> {
-        let dir = tempfile::Builder::new()
-            .prefix("schlick-rtl-")
-            .tempdir()
-            .map_err(|e| path_error(e, "create a folder in", &std::env::temp_dir()))?;
-        Ok(Self::guard(dir))
+        interrupt::gated(|| {
+            let dir = tempfile::Builder::new()
+                .prefix("schlick-rtl-")
+                .tempdir()
+                .map_err(|e| path_error(e, "create a folder in", &std::env::temp_dir()))?;
+            Ok(Self::guard(dir))
+        })
     }
 
     fn guard(dir: tempfile::TempDir) -> Self {
@@ -309,13 +321,15 @@ pub struct OutputDir {
 impl OutputDir {
     /// Opens (creating if missing) the directory `root`.
     pub fn create(root: &Path) -> io::Result<Self> {
-        let created = create_dir_all(root)?;
-        Ok(OutputDir {
-            root: root.to_path_buf(),
-            on_signal: created.first().map(|d| interrupt::remove_on_signal(d)),
-            created,
-            staged: Vec::new(),
-            committed: false,
+        interrupt::gated(|| {
+            let created = create_dir_all(root)?;
+            Ok(OutputDir {
+                root: root.to_path_buf(),
+                on_signal: created.first().map(|d| interrupt::remove_on_signal(d)),
+                created,
+                staged: Vec::new(),
+                committed: false,
+            })
         })
     }
 
@@ -336,10 +350,13 @@ impl OutputDir {
         fill: impl FnOnce(&mut BufWriter<&mut File>) -> Result<(), E>,
     ) -> Result<(), E> {
         let target = self.root.join(name);
-        let made = create_dir_all(&parent_of(&target))?;
-        if self.on_signal.is_none() {
-            self.on_signal = made.first().map(|d| interrupt::remove_on_signal(d));
-        }
+        let made = interrupt::gated(|| {
+            let made = create_dir_all(&parent_of(&target))?;
+            if self.on_signal.is_none() {
+                self.on_signal = made.first().map(|d| interrupt::remove_on_signal(d));
+            }
+            Ok::<_, io::Error>(made)
+        })?;
         self.created.extend(made);
         let tmp = staged(&target, fill)?;
         self.staged.push((tmp, target));

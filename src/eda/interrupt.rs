@@ -7,6 +7,7 @@
 //! 143). Results already written stay valid: every output and cache entry is renamed into
 //! place whole.
 
+use std::cell::Cell;
 use std::collections::HashSet;
 use std::io;
 #[cfg(unix)]
@@ -14,7 +15,7 @@ use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Output, Stdio};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Mutex, Once};
+use std::sync::{Mutex, Once, RwLock};
 use std::time::{Duration, Instant};
 
 static CHILDREN: Mutex<Option<HashSet<u32>>> = Mutex::new(None);
@@ -24,6 +25,28 @@ static NEXT_ID: AtomicU64 = AtomicU64::new(0);
 /// Set once a signal arrived: a child started after that is killed at once.
 static STOPPING: AtomicBool = AtomicBool::new(false);
 static INSTALL: Once = Once::new();
+/// Held shared by every step that creates or places a file or folder ([`gated`]) and
+/// exclusively by the handler from the signal to the exit: a step under way ends (and
+/// registers what it made) before the registered paths are removed, and none starts after.
+static GATE: RwLock<()> = RwLock::new(());
+
+thread_local! {
+    /// How deep this thread is in [`gated`] steps: only the outermost takes the gate, so a
+    /// nested step cannot wait behind the handler while its caller holds the gate.
+    static GATED_DEPTH: Cell<u32> = const { Cell::new(0) };
+}
+
+/// Runs `step` (a creation of a file or folder and its registration with
+/// [`remove_on_signal`], or a rename into place) so that a signal's clean-up happens wholly
+/// before or wholly after it; once the handler runs, a new step waits for the exit.
+pub fn gated<T>(step: impl FnOnce() -> T) -> T {
+    let depth = GATED_DEPTH.with(|d| d.get());
+    let _shared = (depth == 0).then(|| GATE.read().unwrap_or_else(|e| e.into_inner()));
+    GATED_DEPTH.with(|d| d.set(depth + 1));
+    let result = step();
+    GATED_DEPTH.with(|d| d.set(depth));
+    result
+}
 
 /// Installs the handler (once per process; a later call does nothing); `resume_hint` is
 /// printed on interruption after `interrupted; `.
@@ -37,6 +60,8 @@ pub fn install(resume_hint: &'static str) {
             if let Some(signal) = signals.forever().next() {
                 STOPPING.store(true, Ordering::SeqCst);
                 kill_all();
+                // Held until the exit: no file or folder is created or placed from here on.
+                let _exclusive = GATE.write().unwrap_or_else(|e| e.into_inner());
                 remove_registered();
                 eprintln!("interrupted; {resume_hint}");
                 std::process::exit(128 + signal);

@@ -15,7 +15,7 @@
 //!   cached rerun gives the same count from the cache before and after (12 against 8).
 //! * SIGTERM to a long `gen --random`: its staged files are removed (they were left).
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Stdio;
