@@ -246,6 +246,24 @@ impl Drop for OutputDir {
     }
 }
 
+/// Bytes free to an unprivileged writer on the file system that holds `path` (or, for a path
+/// not yet created, its nearest existing ancestor), by `statvfs`.
+pub fn free_bytes(path: &Path) -> io::Result<u64> {
+    let abs = std::path::absolute(path)?;
+    let existing = abs
+        .ancestors()
+        .find(|p| p.exists())
+        .unwrap_or_else(|| Path::new("/"));
+    let c = std::ffi::CString::new(existing.as_os_str().as_encoded_bytes())
+        .map_err(|e| io::Error::new(io::ErrorKind::InvalidInput, e))?;
+    // SAFETY: `c` is a valid NUL-terminated path and `stat` a zeroed struct statvfs fills.
+    let mut stat: libc::statvfs = unsafe { std::mem::zeroed() };
+    if unsafe { libc::statvfs(c.as_ptr(), &mut stat) } != 0 {
+        return Err(path_error(io::Error::last_os_error(), "inspect", existing));
+    }
+    Ok((stat.f_bavail as u64).saturating_mul(stat.f_frsize as u64))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

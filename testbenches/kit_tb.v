@@ -9,7 +9,8 @@
 // and clock-enable stalls (ce low){% endif %}, and compares every result, in order, with the model's
 // output — whatever the latency, so an edited or wrapped copy of the design runs too. A lost
 // result shows as a shortfall, a duplicated or extra one as a mismatch. The vectors end at the
-// first line the files do not fill (at most MAX_VECTORS). Prints `N passed, M failed`, then
+// first line the files do not fill (at most MAX_VECTORS). Prints `stats vectors=N cycles=C`
+// and `N passed, M failed`, then
 // ends with $fatal (a non-zero exit status of vvp or a verilator --binary executable) when M > 0.
 //
 // Icarus:  iverilog -g2005 -s {{ tb }} -o {{ tb }}.vvp {{ tb }}.v{% for f in sources %} {{ f }}{% endfor %}
@@ -74,6 +75,7 @@ module {{ tb }};
 {%- endfor %}
 
     integer count, tx, rx, passed, failed, shown, idle, i, pick;
+    integer cycles = 0;
     reg offered;
     reg [31:0] rng;
 
@@ -81,6 +83,7 @@ module {{ tb }};
         begin
             #5 clk = 1'b1;
             #5 clk = 1'b0;
+            cycles = cycles + 1;
         end
     endtask
 
@@ -202,6 +205,7 @@ module {{ tb }};
             $display("MISMATCH: %0d of %0d results never came out", count - rx, count);
             failed = failed + (count - rx);
         end
+        $display("stats vectors=%0d cycles=%0d", passed + failed, cycles);
         $display("%0d passed, %0d failed", passed, failed);
         // The exit status counts: non-zero on any mismatch or missing result.
         if (failed != 0) $fatal(1, "%0d of %0d vectors failed", failed, count);

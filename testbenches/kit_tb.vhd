@@ -6,7 +6,8 @@
 -- comments), streams them at one per clock with random bubbles (in_valid low, other values on
 -- the inputs) and clock-enable stalls (ce low), and compares every result, in order, with the
 -- model's output -- whatever the latency, so an edited copy of the design runs too. A lost
--- result shows as a shortfall, an extra one as a mismatch. Last line: `N passed, M failed`;
+-- result shows as a shortfall, an extra one as a mismatch. Last lines: `stats vectors=N
+-- cycles=C` and `N passed, M failed`;
 -- any mismatch or missing result ends the run with std.env.stop(1) (exit status 1).
 --
 -- GHDL:  ghdl -a --std=08{% for f in sources %} {{ f }}{% endfor %} {{ tb }}.vhd
@@ -106,7 +107,7 @@ begin
 {%- for c in columns %}
         variable v_{{ c.0 }} : {{ c.0 }}_t;
 {%- endfor %}
-        variable count, tx, rx, passed, failed, shown, idle, pick : integer := 0;
+        variable count, tx, rx, passed, failed, shown, idle, pick, cycles : integer := 0;
         variable offered : boolean;
         variable rng : unsigned(31 downto 0);
 
@@ -123,6 +124,7 @@ begin
             clk <= '1';
             wait for 5 ns;
             clk <= '0';
+            cycles := cycles + 1;
         end procedure;
 
         procedure next_rand is
@@ -253,6 +255,7 @@ begin
             say("MISMATCH: " & integer'image(count - rx) & " of " & integer'image(count) & " results never came out");
             failed := failed + (count - rx);
         end if;
+        say("stats vectors=" & integer'image(passed + failed) & " cycles=" & integer'image(cycles));
         say(integer'image(passed) & " passed, " & integer'image(failed) & " failed");
         if failed > 0 then
             std.env.stop(1);

@@ -125,7 +125,12 @@ fn a_corrupted_vector_fails_and_names_its_stage_register() {
                 .position(|c| c.register.as_ref() == Some(reg))
                 .unwrap(),
         );
-        let report = cosim::cosim_file(&d, &RtlOptions::default(), &p, &ghdl(), false).unwrap();
+        // The testbench's own comparison (the file check, on by default, would refuse it).
+        let unchecked = CosimOptions {
+            check_expected: false,
+            ..ghdl()
+        };
+        let report = cosim::cosim_file(&d, &RtlOptions::default(), &p, &unchecked, false).unwrap();
         let text = report.lines.join("\n");
         assert!(!report.ok() && report.failed == 1, "{reg}: {text}");
         assert!(

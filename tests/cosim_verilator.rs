@@ -253,8 +253,18 @@ fn a_corrupted_vector_makes_the_run_fail_and_names_the_stage() {
             .position(|c| c.register.as_deref() == Some(col_name))
             .unwrap();
         corrupt(&p, index, column);
+        // By default the file check refuses the corrupted value before any simulator runs
+        // (a wrong file is not a hardware fault) ...
+        let e = cosim::cosim_file(&d, &RtlOptions::default(), &p, &opts(), false).unwrap_err();
+        let line = index + 2;
+        assert!(
+            e.to_string().contains(&format!("bad-{col_name}.txt:{line}: expected")),
+            "{e}"
+        );
+        // ... and with it off, the testbench's own comparison finds and names it.
         let o = CosimOptions {
             simulator: sim,
+            check_expected: false,
             ..opts()
         };
         let report = cosim::cosim_file(&d, &RtlOptions::default(), &p, &o, false).unwrap();
@@ -283,6 +293,7 @@ fn trace_dumps_the_failing_window() {
     let vcd = dir.path().join("fail.vcd");
     let o = CosimOptions {
         trace: Some(vcd.clone()),
+        check_expected: false,
         ..opts()
     };
     let report = cosim::cosim_file(&d, &RtlOptions::default(), &path, &o, false).unwrap();

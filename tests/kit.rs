@@ -314,7 +314,7 @@ fn verilator_writes_an_fst_of_the_failure_window() {
     let mut c = bin();
     c.args(["vectors", "--bits", "7", "--out"]).arg(&good);
     ok(c.output().unwrap(), "vectors");
-    // A hardware mismatch, not a malformed file: one expected output off by one code.
+    // One expected output off by one code: the file's fault, refused before any build.
     let text = std::fs::read_to_string(&good).unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
     let mut cols: Vec<String> = lines[40].split(' ').map(str::to_string).collect();
@@ -335,14 +335,25 @@ fn verilator_writes_an_fst_of_the_failure_window() {
         "--junit",
         junit.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(1));
-    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.txt:41: expected out"), "{err}");
+    assert!(!fst.exists() && !junit.exists());
+    // The testbench's failure window, with the file check off (as a hardware mismatch shows).
+    use schlick_rtl::verify::cosim::{self, CosimOptions};
+    let (_, dp) = schlick_rtl::verify::vectors::check_structure(&bad).unwrap();
+    let options = CosimOptions {
+        cxx_opt: "-O0".into(),
+        trace: Some(fst.clone()),
+        check_expected: false,
+        build_dir: Path::new(ROOT).join("build/cosim"),
+        ..CosimOptions::default()
+    };
+    let report =
+        cosim::cosim_file(&dp, &Default::default(), &bad, &options, false).unwrap();
+    let text = report.lines.join("\n");
+    assert!(!report.ok());
     assert!(text.contains("MISMATCH at vector 39"), "{text}");
     assert!(text.contains("trace of cycles"), "{text}");
     assert!(std::fs::metadata(&fst).unwrap().len() > 100);
-    assert!(
-        std::fs::read_to_string(&junit)
-            .unwrap()
-            .contains("<failure")
-    );
 }

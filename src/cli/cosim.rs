@@ -147,8 +147,9 @@ fn file_inputs(path: &Path) -> Result<Vec<Input>, Failure> {
         .collect())
 }
 
-/// The design files of `--rtl DIR`; an empty or unreadable directory is an error.
-fn user_sources(dir: &Path, hdl: Hdl) -> Result<Vec<PathBuf>, Failure> {
+/// The design files of `--rtl DIR`; an empty or unreadable directory, or one that does not
+/// define the module `top`, is an error.
+fn user_sources(dir: &Path, hdl: Hdl, top: &str) -> Result<Vec<PathBuf>, Failure> {
     let found = match hdl {
         Hdl::Verilog => kit::design_sources(dir)?,
         Hdl::Vhdl => kit_vhdl::design_sources(dir)?,
@@ -165,6 +166,7 @@ fn user_sources(dir: &Path, hdl: Hdl) -> Result<Vec<PathBuf>, Failure> {
         )
         .into());
     }
+    kit::require_top(&found, top, dir)?;
     Ok(found)
 }
 
@@ -330,15 +332,22 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .sim
         .parse()
         .map_err(|_| InputError::new("--sim", &args.sim, "verilator, icarus or ghdl"))?;
-    let dp = match &args.vectors {
-        Some(path) => {
-            let (header, dp) = vectors::check_file(path)?;
-            from_header(&args.datapath, &header, path)?;
-            dp
+    // A file's header is checked against the flags first; its lines before simulating.
+    let header = match &args.vectors {
+        Some(path) => Some(vectors::check_header(path)?),
+        None => None,
+    };
+    let dp = match (&args.vectors, &header) {
+        (Some(path), Some((header, dp))) => {
+            from_header(&args.datapath, header, path)?;
+            dp.clone()
         }
-        None => args.datapath.datapath()?,
+        _ => args.datapath.datapath()?,
     };
     let options = args.coef.options(&dp)?;
+    if let (Some(path), Some((header, _))) = (&args.vectors, &header) {
+        vectors::check_variant(header, &dp, path, options.variant())?;
+    }
     let hdl = args.coef.hdl(&options, Some(sim))?;
     if hdl != sim.hdl() {
         return Err(InputError::new(
@@ -370,7 +379,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let rtl_sources = args
         .rtl
         .as_deref()
-        .map(|dir| user_sources(dir, hdl))
+        .map(|dir| user_sources(dir, hdl, &options.top))
         .transpose()?;
     let copts = CosimOptions {
         simulator: sim,
@@ -386,6 +395,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .clone()
             .unwrap_or_else(cosim::default_build_dir),
         cxx_opt: args.cxx_opt.clone(),
+        check_expected: true,
     };
     let text = !args.json;
     if text {
@@ -401,7 +411,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     }
     let start = Instant::now();
     let mut inputs = match &args.vectors {
-        Some(path) if kit_run => Some(file_inputs(path)?),
+        Some(path) if kit_run => {
+            vectors::check_file(path)?;
+            Some(file_inputs(path)?)
+        }
         Some(_) => None,
         None => {
             let selection = args.selection.selection(&dp)?;

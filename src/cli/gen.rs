@@ -49,20 +49,20 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let options = args.coef.options(&dp)?;
     let selection = args.selection.selection(&dp)?;
-    let mut inputs = vectors::inputs(&dp, &selection)?;
-    vectors::apply_options(&dp, &options, &mut inputs);
+    let count = vectors::check_selection(&dp, &selection)?;
     let hdl = args.coef.hdl(&options, None)?;
+    // The vectors are of the design as generated (a constant coefficient is in the header).
+    let design_dp = options.datapath(&dp);
+    let per_vector = vectors::line_bytes(&design_dp) + kit::memh_bytes_per_vector(&dp);
+    vectors::check_room("--out", &args.out, count.saturating_mul(per_vector))?;
     let design = rtl::generate_in(&dp, &options, hdl);
     let sources: Vec<String> = design.files.iter().map(|(n, _)| n.clone()).collect();
     let mut kit_files = match hdl {
-        Hdl::Verilog => kit::files(&dp, &options, &inputs, &sources),
-        Hdl::Vhdl => kit_vhdl::files(&dp, &options, &inputs, &sources),
+        Hdl::Verilog => kit::files(&dp, &options, count as usize, &sources),
+        Hdl::Vhdl => kit_vhdl::files(&dp, &options, count as usize, &sources),
     };
-    let memh: Vec<String> = kit_files
-        .iter()
-        .filter(|(n, _)| n.ends_with(".memh"))
-        .map(|(n, _)| n.clone())
-        .collect();
+    let memh_names = kit::memh_names(&dp);
+    let memh: Vec<String> = memh_names.iter().map(|(n, _)| n.clone()).collect();
     let tb = kit::tb_name(&options.top);
     let tb_file = match hdl {
         Hdl::Verilog => format!("{tb}.v"),
@@ -79,19 +79,27 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     );
     let core_name = core.0.clone();
     kit_files.push(core);
+    let earlier = rtl::manifest::owned_files(&args.out);
     let mut out = OutputDir::create(&args.out)?;
     for (name, text) in design.files.iter().chain(&kit_files) {
         out.write(name, text.as_bytes())?;
     }
+    for (name, column) in &memh_names {
+        let inputs = vectors::design_stream(&dp, &options, &selection)?;
+        out.write_with(name, |w| kit::write_memh(&dp, column, count, inputs, w))?;
+    }
     let vectors_name = "vectors.txt";
-    out.write_with(vectors_name, |w| vectors::write_to(&dp, &inputs, w))?;
+    let inputs = vectors::design_stream(&dp, &options, &selection)?;
+    out.write_with(vectors_name, |w| {
+        vectors::write_stream(&design_dp, count, inputs, w)
+    })?;
     let mut manifest = design.manifest.clone();
     manifest.vectors = Some(VectorsInfo {
         file: vectors_name.into(),
         memh,
         selection: args.selection.label().into(),
-        count: inputs.len(),
-        columns: vectors::columns(&dp)
+        count: count as usize,
+        columns: vectors::columns(&design_dp)
             .iter()
             .map(|c| format!("{}:{}", c.name, c.format.notation()))
             .collect(),
@@ -104,7 +112,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         vlnv: fusesoc::vlnv(&options.top),
     });
     out.write("manifest.json", manifest.text().as_bytes())?;
-    let written = out.commit()?;
+    // What an earlier gen wrote here and this one does not is removed (docs/usage.md).
+    let written = out.commit_replacing(&earlier)?;
     if args.json {
         print_json(&Report {
             manifest,
@@ -128,7 +137,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     println!(
         "  ({} {} vectors; `make -C {dir}` runs {}, \
          `fusesoc --cores-root {dir} run --target sim {}` the testbench)",
-        inputs.len(),
+        count,
         args.selection.label(),
         match hdl {
             Hdl::Verilog => "the testbench and the cocotb test",

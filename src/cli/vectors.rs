@@ -51,8 +51,10 @@ impl crate::formats::PublicFormat for Report {
 pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let selection = args.selection.selection(&dp)?;
-    let inputs = vectors::inputs(&dp, &selection)?;
-    vectors::write_file(&dp, &inputs, &args.out)?;
+    let count = vectors::check_selection(&dp, &selection)?;
+    let bytes = count.saturating_mul(vectors::line_bytes(&dp));
+    vectors::check_room("--out", &args.out, bytes)?;
+    vectors::write_file_stream(&dp, count, vectors::stream(&dp, &selection)?, &args.out)?;
     let columns: Vec<String> = vectors::columns(&dp)
         .iter()
         .map(|c| format!("{}:{}", c.name, c.format.notation()))
@@ -60,7 +62,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     if args.json {
         print_json(&Report {
             file: args.out.display().to_string(),
-            count: inputs.len(),
+            count: count as usize,
             selection: args.selection.label(),
             bits: dp.config.bits,
             form: dp.config.form.name(),
@@ -73,7 +75,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     println!(
         "{}: {} {} vectors, W={} form={} hash={}, {} columns",
         args.out.display(),
-        inputs.len(),
+        count,
         args.selection.label(),
         dp.config.bits,
         dp.config.form.name(),

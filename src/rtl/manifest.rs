@@ -383,3 +383,54 @@ pub(super) fn build(
         ports_renamed: None,
     }
 }
+
+/// The files an earlier `gen` wrote into `dir`, as its `manifest.json` lists them (the RTL,
+/// the vectors, the kit, cocotb's makefile and the manifest itself), relative to `dir`: what
+/// a new `gen` into the same directory may replace or remove. Empty when there is no
+/// readable schlick-rtl manifest; only plain names inside `dir` are listed, so a user's
+/// own files, and anything outside, are never touched.
+pub fn owned_files(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let Ok(text) = std::fs::read_to_string(dir.join("manifest.json")) else {
+        return Vec::new();
+    };
+    let Ok(old) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return Vec::new();
+    };
+    if old["generator"] != "schlick-rtl" {
+        return Vec::new();
+    }
+    let mut names: Vec<&str> = vec!["manifest.json"];
+    let strings = |v: &serde_json::Value| -> Vec<String> {
+        match v {
+            serde_json::Value::String(s) => vec![s.clone()],
+            serde_json::Value::Array(a) => a
+                .iter()
+                .filter_map(|x| x.as_str().map(str::to_string))
+                .collect(),
+            _ => Vec::new(),
+        }
+    };
+    let mut listed = strings(&old["files"]);
+    listed.extend(strings(&old["vectors"]["file"]));
+    listed.extend(strings(&old["vectors"]["memh"]));
+    for key in ["testbench", "cocotb_test", "makefile", "fusesoc_core"] {
+        listed.extend(strings(&old["kit"][key]));
+    }
+    if old["kit"].is_object() {
+        names.push("cocotb.mk");
+    }
+    let mut out: Vec<std::path::PathBuf> = names.into_iter().map(Into::into).collect();
+    for name in listed {
+        let path = std::path::PathBuf::from(&name);
+        // One plain file name: no directory part, no `..`, not absolute.
+        let plain = path.components().count() == 1
+            && matches!(
+                path.components().next(),
+                Some(std::path::Component::Normal(_))
+            );
+        if plain && !out.contains(&path) {
+            out.push(path);
+        }
+    }
+    out
+}

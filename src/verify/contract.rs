@@ -472,31 +472,39 @@ pub fn table_boundary_codes(dp: &Datapath, n: u64) -> Vec<u64> {
     codes
 }
 
-/// The hard cases plus `count` random inputs: c uniform over its codes, n uniform over its
-/// range, and the coefficient uniform over its whole format half of the time (the contract
-/// holds for any coefficient loaded), coef(n) rounded toward zero otherwise.
+/// `count` random inputs: c uniform over its codes, n uniform over its range, and the
+/// coefficient uniform over its whole format half of the time (the contract holds for any
+/// coefficient loaded), coef(n) rounded toward zero otherwise.
 pub fn random_inputs(dp: &Datapath, count: u64, seed: u64) -> Vec<Input> {
+    random_stream(dp, count, seed).collect()
+}
+
+/// [`random_inputs`] one at a time, for outputs too large to hold in memory (the same
+/// inputs in the same order).
+pub fn random_stream(
+    dp: &Datapath,
+    count: u64,
+    seed: u64,
+) -> impl Iterator<Item = Input> + Send + '_ {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let one = 1u64 << dp.config.bits;
     let nf = dp.config.n_frac;
     let n_lo = (dp.config.n_min as u64) << nf;
     let n_hi = (dp.config.n_max as u64) << nf;
     let max_coef = dp.coef.max_raw() as u64;
-    (0..count)
-        .map(|_| {
-            let c = rng.random_range(0..=one);
-            let n = rng.random_range(n_lo..=n_hi);
-            let coef = if rng.random::<bool>() {
-                rng.random_range(0..=max_coef)
-            } else {
-                energy::coef_code(
-                    dp,
-                    reference::coef_exact(dp.config.form, dp.n.value(n as u128)),
-                )
-            };
-            Input { c, n, coef }
-        })
-        .collect()
+    (0..count).map(move |_| {
+        let c = rng.random_range(0..=one);
+        let n = rng.random_range(n_lo..=n_hi);
+        let coef = if rng.random::<bool>() {
+            rng.random_range(0..=max_coef)
+        } else {
+            energy::coef_code(
+                dp,
+                reference::coef_exact(dp.config.form, dp.n.value(n as u128)),
+            )
+        };
+        Input { c, n, coef }
+    })
 }
 
 /// Checks a list of inputs.

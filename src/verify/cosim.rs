@@ -151,6 +151,10 @@ pub struct CosimOptions {
     /// C++ optimization of the Verilator build (`-O3` by default; tests use `-O1`/`-O0` to
     /// build faster).
     pub cxx_opt: String,
+    /// Check every expected value of a vectors file against the model before simulating (the
+    /// default), so a wrong file is an input error and a mismatch always the RTL's. Off for
+    /// files the model has just written, and for tests of the testbench's own comparison.
+    pub check_expected: bool,
 }
 
 impl Default for CosimOptions {
@@ -166,6 +170,7 @@ impl Default for CosimOptions {
             keep_going: false,
             build_dir: default_build_dir(),
             cxx_opt: "-O3".into(),
+            check_expected: true,
         }
     }
 }
@@ -800,7 +805,8 @@ pub fn parse_summary(line: &str) -> Option<(u64, u64)> {
     Some((p.trim().parse().ok()?, f.trim().parse().ok()?))
 }
 
-fn stat(lines: &[String], key: &str) -> Option<f64> {
+/// The value of `key` on a testbench's `stats key=value …` line.
+pub(crate) fn stat(lines: &[String], key: &str) -> Option<f64> {
     let line = lines.iter().find(|l| l.starts_with("stats "))?;
     line.split_whitespace()
         .find_map(|kv| kv.strip_prefix(key)?.strip_prefix('='))
@@ -892,10 +898,14 @@ fn report_from(
     })
 }
 
-/// Checks a vectors file completely (see [`vectors::check_file`]) and that it was written for
-/// `dp`; returns its vector count.
-fn checked_count(dp: &Datapath, path: &Path) -> Result<u64, CosimError> {
-    let (header, _) = vectors::check_file(path)?;
+/// Checks a vectors file completely (see [`vectors::check_file`]; without the model's values
+/// unless `model`) and that it was written for `dp`; returns its vector count.
+fn checked_count(dp: &Datapath, path: &Path, model: bool) -> Result<u64, CosimError> {
+    let (header, _) = if model {
+        vectors::check_file(path)?
+    } else {
+        vectors::check_structure(path)?
+    };
     if header.hash != dp.hash {
         return Err(CosimError::Input(InputError::new(
             format!("--vectors {}", path.display()),
@@ -954,7 +964,7 @@ fn cosim_file_with_outputs(
     if !(0.0..1.0).contains(&options.stalls) {
         return Err(InputError::new("--stalls", options.stalls, "a probability in [0, 1)").into());
     }
-    let count = checked_count(&rtl_options.datapath(dp), path)?;
+    let count = checked_count(&rtl_options.datapath(dp), path, options.check_expected)?;
     let abs = std::fs::canonicalize(path)?;
     match options.simulator {
         Simulator::Verilator => {
@@ -1140,7 +1150,12 @@ pub fn cosim_inputs(
         .tempdir_in(&options.build_dir)?;
     let path = tmp.path().join("vectors.txt");
     vectors::write_file(&rtl_options.datapath(dp), &inputs, &path)?;
-    cosim_file(dp, rtl_options, &path, options, echo)
+    // The model has just written them.
+    let options = CosimOptions {
+        check_expected: false,
+        ..options.clone()
+    };
+    cosim_file(dp, rtl_options, &path, &options, echo)
 }
 
 /// The RTL's `out` for each input, in order, as simulated (the model's vectors are the
@@ -1160,6 +1175,7 @@ pub fn simulate_outputs(
     let cosim = CosimOptions {
         simulator: sim,
         keep_going: true,
+        check_expected: false,
         ..CosimOptions::default()
     };
     let mut inputs = inputs.to_vec();

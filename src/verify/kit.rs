@@ -7,6 +7,7 @@
 //! model.
 
 use crate::datapath::Datapath;
+use crate::error::InputError;
 use crate::rtl::{self, Interface, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::cosim::{CosimError, CosimReport, Simulator};
@@ -77,32 +78,63 @@ fn columns(dp: &Datapath) -> [(&'static str, u32); 4] {
 /// The `$readmemh` files of `inputs` (already passed through [`crate::verify::vectors::apply_options`]):
 /// (file name, text), each a comment line then one hex value per line.
 pub fn memh_files(dp: &Datapath, inputs: &[Input]) -> Vec<(String, String)> {
-    use std::fmt::Write as _;
-    let outs: Vec<u128> = inputs
-        .iter()
-        .map(|i| crate::datapath::evaluate(dp, i.c, i.n, i.coef).get(crate::datapath::Signal::Out))
-        .collect();
-    columns(dp)
-        .iter()
-        .map(|&(name, width)| {
-            let digits = width.div_ceil(4) as usize;
-            let mut text = format!(
-                "// schlick-rtl vectors, column {name} ({width} bits), {} values, configuration {}\n",
-                inputs.len(),
-                dp.hash
-            );
-            for (i, input) in inputs.iter().enumerate() {
-                let v = match name {
-                    "c" => input.c as u128,
-                    "n" => input.n as u128,
-                    "coef" => input.coef as u128,
-                    _ => outs[i],
-                };
-                let _ = writeln!(text, "{v:0digits$x}");
-            }
-            (format!("{MEMH_PREFIX}{name}.memh"), text)
+    memh_names(dp)
+        .into_iter()
+        .map(|(name, column)| {
+            let mut text = Vec::new();
+            write_memh(dp, column, inputs.len() as u64, inputs.iter().copied(), &mut text)
+                .expect("writing to memory");
+            (name, String::from_utf8(text).expect("hex is UTF-8"))
         })
         .collect()
+}
+
+/// The `$readmemh` files' names and the column each holds.
+pub fn memh_names(dp: &Datapath) -> Vec<(String, &'static str)> {
+    columns(dp)
+        .iter()
+        .map(|&(name, _)| (format!("{MEMH_PREFIX}{name}.memh"), name))
+        .collect()
+}
+
+/// Bytes the `$readmemh` files take per vector.
+pub fn memh_bytes_per_vector(dp: &Datapath) -> u64 {
+    columns(dp)
+        .iter()
+        .map(|&(_, width)| width.div_ceil(4) as u64 + 1)
+        .sum()
+}
+
+/// Writes the `$readmemh` file of `column` for a stream of `count` inputs (already through
+/// `apply_options`), in constant memory: a comment line, then one hex value per line.
+pub fn write_memh(
+    dp: &Datapath,
+    column: &str,
+    count: u64,
+    inputs: impl Iterator<Item = Input>,
+    w: &mut impl std::io::Write,
+) -> std::io::Result<()> {
+    let width = columns(dp)
+        .iter()
+        .find(|c| c.0 == column)
+        .map_or(1, |c| c.1);
+    let digits = width.div_ceil(4) as usize;
+    writeln!(
+        w,
+        "// schlick-rtl vectors, column {column} ({width} bits), {count} values, configuration {}",
+        dp.hash
+    )?;
+    for input in inputs {
+        let v = match column {
+            "c" => input.c as u128,
+            "n" => input.n as u128,
+            "coef" => input.coef as u128,
+            _ => crate::datapath::evaluate(dp, input.c, input.n, input.coef)
+                .get(crate::datapath::Signal::Out),
+        };
+        writeln!(w, "{v:0digits$x}")?;
+    }
+    Ok(())
 }
 
 /// The self-checking testbench of the design under `options`, reading `prefix`<column>.memh;
@@ -152,21 +184,22 @@ pub fn testbench(
         + "\n"
 }
 
-/// Every kit file `gen` writes beside the design's `sources`: the `$readmemh` vectors, the
-/// testbench, the cocotb test, the Makefile and cocotb's makefile. (name, text).
+/// Every kit file `gen` writes beside the design's `sources` for `count` vectors but the
+/// `$readmemh` vectors themselves ([`write_memh`], streamed): the testbench, the cocotb
+/// test, the Makefile and cocotb's makefile. (name, text).
 pub fn files(
     dp: &Datapath,
     options: &RtlOptions,
-    inputs: &[Input],
+    count: usize,
     sources: &[String],
 ) -> Vec<(String, String)> {
     let top = options.top.as_str();
     let tb = tb_name(top);
     let test = format!("test_{top}");
-    let mut out = memh_files(dp, inputs);
+    let mut out = Vec::new();
     out.push((
         format!("{tb}.v"),
-        testbench(dp, options, inputs.len(), MEMH_PREFIX, sources, ""),
+        testbench(dp, options, count, MEMH_PREFIX, sources, ""),
     ));
     out.push((format!("{test}.py"), COCOTB_TEST.to_string()));
     let makefile = MakefileTemplate {
@@ -211,6 +244,46 @@ pub fn sources_ending(dir: &Path, endings: &[&str]) -> std::io::Result<Vec<PathB
         .collect();
     out.sort();
     Ok(out)
+}
+
+/// Refuses, up front, a user's design whose files define no module (Verilog) or entity (VHDL)
+/// named `top`: one line naming the missing module and the ones found.
+pub fn require_top(sources: &[PathBuf], top: &str, dir: &Path) -> Result<(), InputError> {
+    let mut found = Vec::new();
+    for path in sources {
+        let text = std::fs::read(path)
+            .map(|b| String::from_utf8_lossy(&b).into_owned())
+            .unwrap_or_default();
+        let mut words = text
+            .split(|ch: char| !(ch.is_ascii_alphanumeric() || ch == '_' || ch == '$'))
+            .filter(|w| !w.is_empty());
+        while let Some(word) = words.next() {
+            let vhdl = word.eq_ignore_ascii_case("entity");
+            if (word == "module" || word == "macromodule" || vhdl)
+                && let Some(name) = words.next()
+            {
+                if name == top || (vhdl && name.eq_ignore_ascii_case(top)) {
+                    return Ok(());
+                }
+                if !found.contains(&name.to_string()) {
+                    found.push(name.to_string());
+                }
+            }
+        }
+    }
+    let listed = if found.is_empty() {
+        "none".to_string()
+    } else {
+        found.join(", ")
+    };
+    Err(InputError::new(
+        "--top",
+        top,
+        format!(
+            "a module (entity) that the files of --rtl {} define; they define: {listed}",
+            dir.display()
+        ),
+    ))
 }
 
 /// How a kit run simulates.
@@ -365,7 +438,7 @@ pub fn run(
         vectors: inputs.len() as u64,
         passed: summary.0,
         failed: summary.1,
-        cycles: 0,
+        cycles: crate::verify::cosim::stat(&lines, "cycles").unwrap_or(0.0) as u64,
         sim_seconds,
         vectors_per_second: (summary.0 + summary.1) as f64 / sim_seconds.max(1e-9),
         build_seconds,

@@ -86,19 +86,20 @@ pub fn testbench(
         + "\n"
 }
 
-/// Every kit file `gen --hdl vhdl` writes beside the design's `sources`: the `$readmemh`
-/// vectors, the VHDL testbench and the Makefile. (name, text).
+/// Every kit file `gen --hdl vhdl` writes beside the design's `sources` for `count` vectors
+/// but the `$readmemh` vectors themselves ([`kit::write_memh`], streamed): the VHDL
+/// testbench, the cocotb test and the Makefiles. (name, text).
 pub fn files(
     dp: &Datapath,
     options: &RtlOptions,
-    inputs: &[Input],
+    count: usize,
     sources: &[String],
 ) -> Vec<(String, String)> {
     let tb = kit::tb_name(&options.top);
-    let mut out = kit::memh_files(dp, inputs);
+    let mut out = Vec::new();
     out.push((
         format!("{tb}.vhd"),
-        testbench(dp, options, inputs.len(), MEMH_PREFIX, sources),
+        testbench(dp, options, count, MEMH_PREFIX, sources),
     ));
     let test = format!("test_{}", options.top);
     out.push((format!("{test}.py"), kit::COCOTB_TEST.to_string()));
@@ -230,7 +231,7 @@ pub fn run(
         vectors: inputs.len() as u64,
         passed: summary.0,
         failed: summary.1,
-        cycles: 0,
+        cycles: crate::verify::cosim::stat(&lines, "cycles").unwrap_or(0.0) as u64,
         sim_seconds,
         vectors_per_second: (summary.0 + summary.1) as f64 / sim_seconds.max(1e-9),
         build_seconds,

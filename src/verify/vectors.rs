@@ -2,10 +2,12 @@
 //! model, one vector per line in hex.
 //!
 //! Line 1 names the format and the full configuration:
-//! `# schlick-rtl-vectors v1 hash=… bits=… form=… n_min=… n_max=… n_frac_bits=… overrides=…
-//! latency=… count=… columns=name:format,…`; then one line per vector, the columns in that
-//! order, lower-case hex without prefix, separated by one space. The same configuration and
-//! selection give a byte-identical file.
+//! `# schlick-rtl-vectors v3 hash=… bits=… form=… n_min=… n_max=… n_frac_bits=… overrides=…
+//! … variant=… latency=… count=… columns=name:format,…`; then one line per vector, the columns
+//! in that order, lower-case hex without prefix, separated by one space. The same
+//! configuration and selection give a byte-identical file. Files are written as a stream
+//! (constant memory) and read back line by line; [`check_file`] checks every line's expected
+//! values against the model before a simulator sees them.
 
 use crate::datapath::{Config, Datapath, Format};
 use crate::error::InputError;
@@ -124,49 +126,157 @@ pub fn default_exhaustive_ns(dp: &Datapath) -> Vec<u64> {
     ns
 }
 
-/// The inputs of a selection. Exhaustive selections need W ≤ 20.
-pub fn inputs(dp: &Datapath, selection: &Selection) -> Result<Vec<Input>, InputError> {
+/// Most vectors one file may hold, 2^26 (docs/usage.md): at W = 16 every c code of 1023
+/// exponents. A larger request is refused up front rather than running for hours.
+pub const MAX_VECTORS: u64 = 1 << 26;
+
+/// How many vectors a selection gives, without making them.
+pub fn count(dp: &Datapath, selection: &Selection) -> u64 {
     match selection {
-        Selection::Hard => Ok(contract::hard_cases(dp)),
-        Selection::Random { count, seed } => {
-            let mut all = contract::hard_cases(dp);
-            all.extend(contract::random_inputs(dp, *count, *seed));
-            Ok(all)
+        Selection::Hard => contract::hard_cases(dp).len() as u64,
+        Selection::Random { count, .. } => {
+            (contract::hard_cases(dp).len() as u64).saturating_add(*count)
         }
         Selection::Exhaustive { ns } => {
-            if dp.config.bits > MAX_EXHAUSTIVE_BITS {
-                return Err(InputError::new(
-                    "--exhaustive --bits",
-                    dp.config.bits,
-                    format!("6..={MAX_EXHAUSTIVE_BITS} (use --random K or --hard above)"),
-                ));
-            }
-            let one = 1u64 << dp.config.bits;
-            let mut all = Vec::with_capacity(ns.len() * (one as usize + 1));
-            for &n in ns {
-                let coef = energy::unit_coefficient(dp, n).unit.raw;
-                all.extend((0..=one).map(|c| Input { c, n, coef }));
-            }
-            Ok(all)
+            (ns.len() as u64).saturating_mul((1u64 << dp.config.bits.min(63)) + 1)
         }
     }
+}
+
+/// Checks that a selection can be made: exhaustive selections need W ≤ 20, and no selection
+/// may give more than [`MAX_VECTORS`]. Returns its count.
+pub fn check_selection(dp: &Datapath, selection: &Selection) -> Result<u64, InputError> {
+    if let Selection::Exhaustive { .. } = selection
+        && dp.config.bits > MAX_EXHAUSTIVE_BITS
+    {
+        return Err(InputError::new(
+            "--exhaustive --bits",
+            dp.config.bits,
+            format!("6..={MAX_EXHAUSTIVE_BITS} (use --random K or --hard above)"),
+        ));
+    }
+    let total = count(dp, selection);
+    if total <= MAX_VECTORS {
+        return Ok(total);
+    }
+    let hard = contract::hard_cases(dp).len() as u64;
+    Err(match selection {
+        Selection::Random { count, .. } => InputError::new(
+            "--random",
+            count,
+            format!(
+                "0..={} here: a vectors file holds at most 2^26 = {MAX_VECTORS} vectors, \
+                 {hard} of them the hard cases (docs/usage.md)",
+                MAX_VECTORS - hard
+            ),
+        ),
+        Selection::Exhaustive { ns } => InputError::new(
+            "--n",
+            format!("{} exponents ({total} vectors)", ns.len()),
+            format!(
+                "at most {} exponents at W={}: a vectors file holds at most 2^26 = \
+                 {MAX_VECTORS} vectors (docs/usage.md)",
+                MAX_VECTORS / ((1u64 << dp.config.bits) + 1),
+                dp.config.bits
+            ),
+        ),
+        Selection::Hard => InputError::new("--hard", total, "at most 2^26 vectors"),
+    })
+}
+
+/// The inputs of a selection one at a time, in file order (after [`check_selection`]).
+pub fn stream<'a>(
+    dp: &'a Datapath,
+    selection: &'a Selection,
+) -> Result<Box<dyn Iterator<Item = Input> + Send + 'a>, InputError> {
+    check_selection(dp, selection)?;
+    Ok(match selection {
+        Selection::Hard => Box::new(contract::hard_cases(dp).into_iter()),
+        Selection::Random { count, seed } => Box::new(
+            contract::hard_cases(dp)
+                .into_iter()
+                .chain(contract::random_stream(dp, *count, *seed)),
+        ),
+        Selection::Exhaustive { ns } => {
+            let one = 1u64 << dp.config.bits;
+            Box::new(ns.iter().flat_map(move |&n| {
+                let coef = energy::unit_coefficient(dp, n).unit.raw;
+                (0..=one).map(move |c| Input { c, n, coef })
+            }))
+        }
+    })
+}
+
+/// [`stream`] as the design of `options` sees the inputs (see [`applied`]).
+pub fn design_stream<'a>(
+    dp: &'a Datapath,
+    options: &'a RtlOptions,
+    selection: &'a Selection,
+) -> Result<Box<dyn Iterator<Item = Input> + Send + 'a>, InputError> {
+    Ok(Box::new(
+        stream(dp, selection)?.map(move |i| applied(dp, options, i)),
+    ))
+}
+
+/// The inputs of a selection, in memory (see [`stream`] for large ones).
+pub fn inputs(dp: &Datapath, selection: &Selection) -> Result<Vec<Input>, InputError> {
+    Ok(stream(dp, selection)?.collect())
+}
+
+/// Bytes one vector line takes at most: every column's hex digits, the spaces and the newline.
+pub fn line_bytes(dp: &Datapath) -> u64 {
+    let cols = columns(dp);
+    cols.iter()
+        .map(|c| c.format.width().div_ceil(4) as u64 + 1)
+        .sum()
+}
+
+/// Refuses up front an output of about `bytes` at `path` that the free space of its file
+/// system cannot take: one line naming `field` (the output's flag) and the path.
+pub fn check_room(field: &str, path: &Path, bytes: u64) -> Result<(), InputError> {
+    let Ok(free) = crate::fsutil::free_bytes(path) else {
+        return Ok(()); // unknown: the write itself reports a full disk, naming the path
+    };
+    if bytes <= free {
+        return Ok(());
+    }
+    let gb = |b: u64| b as f64 / 1e9;
+    Err(InputError::new(
+        field,
+        path.display(),
+        format!(
+            "a file system with room for the output: it needs about {:.2} GB, {:.2} GB are free \
+             (use fewer vectors, or another place)",
+            gb(bytes),
+            gb(free)
+        ),
+    ))
 }
 
 /// Applies the design's constants to inputs: a constant coefficient or exponent replaces the
 /// input's own, and a design without the coefficient multiplier sees coef = 1.0.
 pub fn apply_options(dp: &Datapath, options: &RtlOptions, inputs: &mut [Input]) {
     for input in inputs {
-        input.coef = options.effective_coef(dp, input.coef);
-        input.n = options.effective_n(input.n);
+        *input = applied(dp, options, *input);
+    }
+}
+
+/// One input as the design sees it (see [`apply_options`]).
+pub fn applied(dp: &Datapath, options: &RtlOptions, input: Input) -> Input {
+    Input {
+        c: input.c,
+        n: options.effective_n(input.n),
+        coef: options.effective_coef(dp, input.coef),
     }
 }
 
 /// The version of the vectors format this build writes. Version 1 named the output's column
-/// after its register (`p<L>_out`); version 2 names it [`OUT_COLUMN`].
-pub const VERSION: u32 = 2;
+/// after its register (`p<L>_out`); version 2 names it [`OUT_COLUMN`]; version 3 records the
+/// design's variant as generated (`gen --coef const` wrote `coef=port` in version 2).
+pub const VERSION: u32 = 3;
 
 /// The versions this build reads.
-pub const READS: [u32; 2] = [1, 2];
+pub const READS: [u32; 3] = [1, 2, 3];
 
 /// The fields of the header line, in the order written: `KEY=VALUE` tokens after
 /// `# schlick-rtl-vectors v<VERSION>`, a string's value as is, any other value as compact JSON.
@@ -195,7 +305,8 @@ pub struct HeaderFields {
     pub reciprocal: String,
     /// The output format.
     pub output: String,
-    /// The design variant: `n=port|<code>,coef=port|<code>|none`.
+    /// The variant of the design the lines are of: `n=port|0x<code>,coef=port|0x<code>|one`
+    /// (`coef=0x<code>` for a constant-coefficient design, as `gen --coef const` writes).
     pub variant: String,
     /// Pipeline latency, cycles.
     pub latency: u32,
@@ -318,10 +429,29 @@ fn line(
 /// Writes the whole vectors text (header and lines) to `out`; lines are computed in parallel,
 /// written in order.
 pub fn write_to(dp: &Datapath, inputs: &[Input], out: &mut impl Write) -> Result<(), VectorsError> {
+    write_stream(dp, inputs.len() as u64, inputs.iter().copied(), out)
+}
+
+/// Inputs taken from a stream at a time: the memory a streamed write holds.
+const CHUNK: usize = 1 << 16;
+
+/// Writes the header (for `count` vectors) and one line per input of `inputs`, which yields
+/// exactly `count`: chunk by chunk, computed in parallel and written in order, so memory stays
+/// constant whatever the count.
+pub fn write_stream(
+    dp: &Datapath,
+    count: u64,
+    inputs: impl Iterator<Item = Input>,
+    out: &mut impl Write,
+) -> Result<(), VectorsError> {
     let cols = columns(dp);
-    writeln!(out, "{}", header(dp, inputs.len()))?;
-    for (chunk_index, chunk) in inputs.chunks(1 << 16).enumerate() {
-        let base = chunk_index << 16;
+    writeln!(out, "{}", header(dp, count as usize))?;
+    let mut inputs = inputs.peekable();
+    let mut base = 0usize;
+    let mut chunk = Vec::with_capacity(CHUNK);
+    while inputs.peek().is_some() {
+        chunk.clear();
+        chunk.extend(inputs.by_ref().take(CHUNK));
         let lines: Result<Vec<String>, RangeViolation> = chunk
             .par_iter()
             .enumerate()
@@ -330,7 +460,9 @@ pub fn write_to(dp: &Datapath, inputs: &[Input], out: &mut impl Write) -> Result
         for l in lines.map_err(VectorsError::Range)? {
             out.write_all(l.as_bytes())?;
         }
+        base += chunk.len();
     }
+    debug_assert_eq!(base as u64, count, "the stream yields the count of the header");
     Ok(())
 }
 
@@ -363,10 +495,21 @@ impl From<std::io::Error> for VectorsError {
 /// Writes a vectors file atomically: to a temporary file in the same directory (created if
 /// missing), then renamed; the file gets the ordinary mode (0666 less the umask).
 pub fn write_file(dp: &Datapath, inputs: &[Input], path: &Path) -> Result<(), VectorsError> {
+    write_file_stream(dp, inputs.len() as u64, inputs.iter().copied(), path)
+}
+
+/// [`write_file`] of a stream of `count` inputs (see [`write_stream`]), through
+/// [`crate::fsutil::write_atomic_with`]'s staged temporary file.
+pub fn write_file_stream(
+    dp: &Datapath,
+    count: u64,
+    inputs: impl Iterator<Item = Input>,
+    path: &Path,
+) -> Result<(), VectorsError> {
     if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         crate::fsutil::create_dir_all(dir)?;
     }
-    crate::fsutil::write_atomic_with(path, |w| write_to(dp, inputs, w))
+    crate::fsutil::write_atomic_with(path, |w| write_stream(dp, count, inputs, w))
 }
 
 /// Reads a vectors file back: the header line and the values of each line.
@@ -498,16 +641,48 @@ impl Header {
 
 /// Checks a whole vectors file before any simulator sees it: the format line, that the
 /// configuration it names derives to the hash, latency and columns it claims, that exactly
-/// `count` vector lines follow, and that every line holds one hex value per column within the
-/// column's width. Returns the header and the datapath of its configuration. Every problem is
-/// an [`InputError`] naming the file (and the line).
+/// `count` vector lines follow, that every line holds one hex value per column within the
+/// column's width and inputs within their range, and that every expected value (the stage
+/// columns and `out`) is the model's for the line's inputs — so a simulator's mismatch
+/// always means the RTL. Returns the header and the datapath of its configuration. Every
+/// problem is an [`InputError`] naming the file (and the line: `FILE:LINE: expected out 0x…
+/// but the model gives 0x… for c=…`).
 pub fn check_file(path: &Path) -> Result<(Header, Datapath), InputError> {
-    use std::io::BufRead;
-    let field = format!("--vectors {}", path.display());
-    let legal = "a complete schlick-rtl vectors file, as `schlick-rtl vectors` or `gen` writes it";
-    let bad = |what: String| InputError::new(field.clone(), what, legal);
-    let file = std::fs::File::open(path).map_err(|e| bad(format!("cannot be read ({e})")))?;
-    let mut reader = std::io::BufReader::with_capacity(1 << 20, file);
+    check(path, true)
+}
+
+/// [`check_file`] but for the model's values: for files the model has just written.
+pub fn check_structure(path: &Path) -> Result<(Header, Datapath), InputError> {
+    check(path, false)
+}
+
+/// The header of a vectors file, checked (format, configuration, hash, latency, columns),
+/// without reading its lines: for checking flags against it before the whole file.
+pub fn check_header(path: &Path) -> Result<(Header, Datapath), InputError> {
+    let mut reader = open(path)?;
+    read_header(path, &mut reader)
+}
+
+/// The one-line error of a malformed file.
+fn malformed(path: &Path, what: String) -> InputError {
+    InputError::new(
+        format!("--vectors {}", path.display()),
+        what,
+        "a complete schlick-rtl vectors file, as `schlick-rtl vectors` or `gen` writes it",
+    )
+}
+
+fn open(path: &Path) -> Result<std::io::BufReader<std::fs::File>, InputError> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| malformed(path, format!("cannot be read ({e})")))?;
+    Ok(std::io::BufReader::with_capacity(1 << 20, file))
+}
+
+fn read_header(
+    path: &Path,
+    reader: &mut impl std::io::BufRead,
+) -> Result<(Header, Datapath), InputError> {
+    let bad = |what: String| malformed(path, what);
     let mut first = String::new();
     reader
         .read_line(&mut first)
@@ -534,7 +709,6 @@ pub fn check_file(path: &Path) -> Result<(Header, Datapath), InputError> {
             dp.latency()
         )));
     }
-    let cols = columns(&dp);
     let expect = column_list(&dp, header.version);
     if expect != header.columns {
         return Err(bad(format!(
@@ -543,43 +717,126 @@ pub fn check_file(path: &Path) -> Result<(Header, Datapath), InputError> {
             expect.len()
         )));
     }
-    let mut lines = 0usize;
-    let mut text = String::new();
-    loop {
-        text.clear();
-        let got = reader
-            .read_line(&mut text)
-            .map_err(|e| bad(format!("cannot be read ({e})")))?;
-        if got == 0 {
+    Ok((header, dp))
+}
+
+/// Checks one vector line (`at`: its 1-based line number in the file).
+fn check_line(
+    path: &Path,
+    dp: &Datapath,
+    cols: &[Column],
+    at: usize,
+    text: &str,
+    model: bool,
+) -> Result<(), InputError> {
+    let bad = |what: String| malformed(path, what);
+    if !text.ends_with('\n') {
+        return Err(bad(format!("line {at} is cut off (no newline)")));
+    }
+    let mut values = Vec::with_capacity(cols.len());
+    for token in text.split_whitespace() {
+        let Some(col) = cols.get(values.len()) else {
             break;
-        }
-        lines += 1;
-        let at = lines + 1;
-        if !text.ends_with('\n') {
-            return Err(bad(format!("line {at} is cut off (no newline)")));
-        }
-        let tokens: Vec<&str> = text.split_whitespace().collect();
-        if tokens.len() != cols.len() {
+        };
+        let v = u128::from_str_radix(token, 16)
+            .map_err(|_| bad(format!("line {at}, column {}: `{token}` is not hex", col.name)))?;
+        if v > col.format.max_raw() {
             return Err(bad(format!(
-                "line {at} has {} values, the header names {} columns",
-                tokens.len(),
-                cols.len()
+                "line {at}, column {}: 0x{token} exceeds {}",
+                col.name,
+                col.format.notation()
             )));
         }
-        for (token, col) in tokens.iter().zip(&cols) {
-            let v = u128::from_str_radix(token, 16).map_err(|_| {
-                bad(format!(
-                    "line {at}, column {}: `{token}` is not hex",
-                    col.name
-                ))
-            })?;
-            if v > col.format.max_raw() {
-                return Err(bad(format!(
-                    "line {at}, column {}: 0x{token} exceeds {}",
-                    col.name,
-                    col.format.notation()
-                )));
+        values.push(v);
+    }
+    let found = text.split_whitespace().count();
+    if found != cols.len() {
+        return Err(bad(format!(
+            "line {at} has {found} values, the header names {} columns",
+            cols.len()
+        )));
+    }
+    let cfg = &dp.config;
+    let one = 1u128 << cfg.bits;
+    let (n_lo, n_hi) = (
+        (cfg.n_min as u128) << cfg.n_frac,
+        (cfg.n_max as u128) << cfg.n_frac,
+    );
+    if values[0] > one {
+        return Err(bad(format!(
+            "line {at}: c=0x{:x} is above 1.0 (0x{one:x})",
+            values[0]
+        )));
+    }
+    if !(n_lo..=n_hi).contains(&values[1]) {
+        return Err(bad(format!(
+            "line {at}: n=0x{:x} is outside 0x{n_lo:x}..=0x{n_hi:x} (n {}..={})",
+            values[1], cfg.n_min, cfg.n_max
+        )));
+    }
+    if !model {
+        return Ok(());
+    }
+    let input = Input {
+        c: values[0] as u64,
+        n: values[1] as u64,
+        coef: values[2] as u64,
+    };
+    let expected = row(dp, input);
+    // The first disagreeing column, the output first: it is what a reader checks.
+    let order = std::iter::once(cols.len() - 1).chain(3..cols.len() - 1);
+    for k in order {
+        if values[k] != expected[k] {
+            return Err(InputError::described(
+                format!("{}:{at}", path.display()),
+                format!(
+                    "expected {} 0x{:x} but the model gives 0x{:x} for c=0x{:x},n=0x{:x},coef=0x{:x} \
+                     (the file is wrong, not the RTL: write it again with `schlick-rtl vectors`)",
+                    cols[k].name, values[k], expected[k], input.c, input.n, input.coef
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn check(path: &Path, model: bool) -> Result<(Header, Datapath), InputError> {
+    use std::io::BufRead;
+    let bad = |what: String| malformed(path, what);
+    let mut reader = open(path)?;
+    let (header, dp) = read_header(path, &mut reader)?;
+    let cols = columns(&dp);
+    let mut lines = 0usize;
+    let mut chunk: Vec<String> = Vec::with_capacity(CHUNK);
+    loop {
+        // A chunk of lines at a time, checked in parallel; the first bad line in file order is
+        // the one reported.
+        let mut used = 0;
+        while used < CHUNK {
+            if chunk.len() <= used {
+                chunk.push(String::new());
             }
+            let text = &mut chunk[used];
+            text.clear();
+            let got = reader
+                .read_line(text)
+                .map_err(|e| bad(format!("cannot be read ({e})")))?;
+            if got == 0 {
+                break;
+            }
+            used += 1;
+        }
+        let first = lines + 2;
+        if let Some(e) = chunk[..used]
+            .par_iter()
+            .enumerate()
+            .find_map_first(|(i, text)| check_line(path, &dp, &cols, first + i, text, model).err())
+        {
+            return Err(e);
+        }
+        lines += used;
+        if used < CHUNK {
+            break;
         }
     }
     if lines != header.count {
@@ -592,4 +849,47 @@ pub fn check_file(path: &Path) -> Result<(Header, Datapath), InputError> {
         return Err(bad("no vectors".into()));
     }
     Ok((header, dp))
+}
+
+/// Refuses a vectors file whose header records another design variant than `ours` (the
+/// command line's): one line naming the flag (`--coef`, `--coef-value`) and the header's value.
+pub fn check_variant(
+    header: &Header,
+    dp: &Datapath,
+    path: &Path,
+    ours: crate::datapath::graph::Variant,
+) -> Result<(), InputError> {
+    use crate::datapath::graph::CoefSource;
+    let theirs = header.variant;
+    if theirs == ours {
+        return Ok(());
+    }
+    let file = path.display();
+    let value = |raw: u64| dp.coef.value(raw as u128);
+    Err(match (ours.coef, theirs.coef) {
+        (CoefSource::Port, CoefSource::Constant(raw)) => InputError::new(
+            "--coef",
+            "input",
+            format!(
+                "const (the header of {file} records a constant-coefficient design, \
+                 coef=0x{raw:x} = {}; give --coef const with the same --coef-value)",
+                value(raw)
+            ),
+        ),
+        (CoefSource::Constant(a), CoefSource::Constant(b)) => InputError::new(
+            "--coef-value",
+            format!("{} (0x{a:x})", value(a)),
+            format!("{} (0x{b:x}), the constant the header of {file} records", value(b)),
+        ),
+        (CoefSource::Constant(_), CoefSource::Port) => InputError::new(
+            "--coef",
+            "const",
+            format!("input (the header of {file} records the coef_in port design)"),
+        ),
+        _ => InputError::new(
+            "--coef",
+            ours.token(),
+            format!("the design the header of {file} records ({})", theirs.token()),
+        ),
+    })
 }
