@@ -340,7 +340,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let dp = match (&args.vectors, &header) {
         (Some(path), Some((header, dp))) => {
             from_header(&args.datapath, header, path)?;
-            dp.clone()
+            // The options (a constant's default among them) take the unspecialized datapath.
+            dp.specialize(Default::default())
         }
         _ => args.datapath.datapath()?,
     };
