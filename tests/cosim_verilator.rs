@@ -258,7 +258,8 @@ fn a_corrupted_vector_makes_the_run_fail_and_names_the_stage() {
         let e = cosim::cosim_file(&d, &RtlOptions::default(), &p, &opts(), false).unwrap_err();
         let line = index + 2;
         assert!(
-            e.to_string().contains(&format!("bad-{col_name}.txt:{line}: expected")),
+            e.to_string()
+                .contains(&format!("bad-{col_name}.txt:{line}: expected")),
             "{e}"
         );
         // ... and with it off, the testbench's own comparison finds and names it.

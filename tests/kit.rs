@@ -349,8 +349,7 @@ fn verilator_writes_an_fst_of_the_failure_window() {
         build_dir: Path::new(ROOT).join("build/cosim"),
         ..CosimOptions::default()
     };
-    let report =
-        cosim::cosim_file(&dp, &Default::default(), &bad, &options, false).unwrap();
+    let report = cosim::cosim_file(&dp, &Default::default(), &bad, &options, false).unwrap();
     let text = report.lines.join("\n");
     assert!(!report.ok());
     assert!(text.contains("MISMATCH at vector 39"), "{text}");

@@ -94,7 +94,13 @@ fn a_wrong_expected_value_is_the_files_fault_not_the_rtls() {
     let cosim = |file: &Path| {
         run(
             tmp.path(),
-            &["cosim", "--sim", "icarus", "--vectors", file.to_str().unwrap()],
+            &[
+                "cosim",
+                "--sim",
+                "icarus",
+                "--vectors",
+                file.to_str().unwrap(),
+            ],
         )
     };
     let out_col = columns.len() - 1;
@@ -134,10 +140,7 @@ fn rtl_runs_name_a_missing_top_count_cycles_and_fail_on_a_real_bug() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("copy");
     let d = dir.to_str().unwrap();
-    ok(
-        &run(tmp.path(), &["gen", "--bits", "7", "--out", d]),
-        "gen",
-    );
+    ok(&run(tmp.path(), &["gen", "--bits", "7", "--out", d]), "gen");
     let cosim = |extra: &[&str]| {
         let mut args = vec!["cosim", "--bits", "7", "--sim", "icarus", "--rtl", d];
         args.extend(extra);
@@ -188,7 +191,15 @@ fn gen_records_a_constant_coefficient_and_cosim_names_a_conflict() {
     ok(
         &run(
             tmp.path(),
-            &["gen", "--bits", "7", "--coef", "const", "--out", dir.to_str().unwrap()],
+            &[
+                "gen",
+                "--bits",
+                "7",
+                "--coef",
+                "const",
+                "--out",
+                dir.to_str().unwrap(),
+            ],
         ),
         "gen --coef const",
     );
@@ -219,7 +230,10 @@ fn gen_records_a_constant_coefficient_and_cosim_names_a_conflict() {
         run(tmp.path(), &args)
     };
     refused(&cosim(&[]), &["--coef", "const", "vectors.txt"]);
-    refused(&cosim(&["--coef", "const", "--bits", "8"]), &["--bits", "7"]);
+    refused(
+        &cosim(&["--coef", "const", "--bits", "8"]),
+        &["--bits", "7"],
+    );
     refused(
         &cosim(&["--coef", "const", "--coef-value", "1"]),
         &["--coef-value", "vectors.txt"],
@@ -237,7 +251,15 @@ fn gen_records_a_constant_coefficient_and_cosim_names_a_conflict() {
     );
     let out = run(
         tmp.path(),
-        &["cosim", "--sim", "icarus", "--coef", "const", "--vectors", port.to_str().unwrap()],
+        &[
+            "cosim",
+            "--sim",
+            "icarus",
+            "--coef",
+            "const",
+            "--vectors",
+            port.to_str().unwrap(),
+        ],
     );
     refused(&out, &["--coef", "input"]);
     // A version 2 file (this build wrote version 3) is still read.
@@ -247,7 +269,13 @@ fn gen_records_a_constant_coefficient_and_cosim_names_a_conflict() {
     std::fs::write(&v2, text.replacen(" v3 ", " v2 ", 1)).unwrap();
     let out = run(
         tmp.path(),
-        &["cosim", "--sim", "icarus", "--vectors", v2.to_str().unwrap()],
+        &[
+            "cosim",
+            "--sim",
+            "icarus",
+            "--vectors",
+            v2.to_str().unwrap(),
+        ],
     );
     ok(&out, "cosim of a v2 file");
 }
@@ -264,14 +292,30 @@ fn requests_beyond_the_limit_are_refused_up_front() {
     refused(
         &run(
             tmp.path(),
-            &["gen", "--bits", "8", "--random", huge, "--out", dir.to_str().unwrap()],
+            &[
+                "gen",
+                "--bits",
+                "8",
+                "--random",
+                huge,
+                "--out",
+                dir.to_str().unwrap(),
+            ],
         ),
         &["--random", huge, "2^26"],
     );
     refused(
         &run(
             tmp.path(),
-            &["vectors", "--bits", "8", "--random", huge, "--out", file.to_str().unwrap()],
+            &[
+                "vectors",
+                "--bits",
+                "8",
+                "--random",
+                huge,
+                "--out",
+                file.to_str().unwrap(),
+            ],
         ),
         &["--random", huge, "2^26"],
     );
@@ -343,8 +387,7 @@ fn gen_into_an_old_folder_leaves_only_the_current_design() {
     for extra in [&["--top", "u8"][..], &[][..]] {
         generate(extra);
         let manifest: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap())
-                .unwrap();
+            serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
         let top = manifest["top"].as_str().unwrap();
         for name in files(&dir) {
             assert!(
@@ -352,8 +395,14 @@ fn gen_into_an_old_folder_leaves_only_the_current_design() {
                     || name.starts_with(&format!("tb_{top}"))
                     || name.starts_with(&format!("test_{top}"))
                     || name.starts_with("vectors")
-                    || ["Makefile", "cocotb.mk", "manifest.json", "notes.txt", "my_tweak.v"]
-                        .contains(&name.as_str()),
+                    || [
+                        "Makefile",
+                        "cocotb.mk",
+                        "manifest.json",
+                        "notes.txt",
+                        "my_tweak.v"
+                    ]
+                    .contains(&name.as_str()),
                 "a stale file {name} beside the design {top}: {:?}",
                 files(&dir)
             );

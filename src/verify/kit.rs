@@ -82,8 +82,14 @@ pub fn memh_files(dp: &Datapath, inputs: &[Input]) -> Vec<(String, String)> {
         .into_iter()
         .map(|(name, column)| {
             let mut text = Vec::new();
-            write_memh(dp, column, inputs.len() as u64, inputs.iter().copied(), &mut text)
-                .expect("writing to memory");
+            write_memh(
+                dp,
+                column,
+                inputs.len() as u64,
+                inputs.iter().copied(),
+                &mut text,
+            )
+            .expect("writing to memory");
             (name, String::from_utf8(text).expect("hex is UTF-8"))
         })
         .collect()

@@ -462,7 +462,10 @@ pub fn write_stream(
         }
         base += chunk.len();
     }
-    debug_assert_eq!(base as u64, count, "the stream yields the count of the header");
+    debug_assert_eq!(
+        base as u64, count,
+        "the stream yields the count of the header"
+    );
     Ok(())
 }
 
@@ -673,8 +676,8 @@ fn malformed(path: &Path, what: String) -> InputError {
 }
 
 fn open(path: &Path) -> Result<std::io::BufReader<std::fs::File>, InputError> {
-    let file = std::fs::File::open(path)
-        .map_err(|e| malformed(path, format!("cannot be read ({e})")))?;
+    let file =
+        std::fs::File::open(path).map_err(|e| malformed(path, format!("cannot be read ({e})")))?;
     Ok(std::io::BufReader::with_capacity(1 << 20, file))
 }
 
@@ -738,8 +741,12 @@ fn check_line(
         let Some(col) = cols.get(values.len()) else {
             break;
         };
-        let v = u128::from_str_radix(token, 16)
-            .map_err(|_| bad(format!("line {at}, column {}: `{token}` is not hex", col.name)))?;
+        let v = u128::from_str_radix(token, 16).map_err(|_| {
+            bad(format!(
+                "line {at}, column {}: `{token}` is not hex",
+                col.name
+            ))
+        })?;
         if v > col.format.max_raw() {
             return Err(bad(format!(
                 "line {at}, column {}: 0x{token} exceeds {}",
@@ -879,7 +886,10 @@ pub fn check_variant(
         (CoefSource::Constant(a), CoefSource::Constant(b)) => InputError::new(
             "--coef-value",
             format!("{} (0x{a:x})", value(a)),
-            format!("{} (0x{b:x}), the constant the header of {file} records", value(b)),
+            format!(
+                "{} (0x{b:x}), the constant the header of {file} records",
+                value(b)
+            ),
         ),
         (CoefSource::Constant(_), CoefSource::Port) => InputError::new(
             "--coef",
@@ -889,7 +899,10 @@ pub fn check_variant(
         _ => InputError::new(
             "--coef",
             ours.token(),
-            format!("the design the header of {file} records ({})", theirs.token()),
+            format!(
+                "the design the header of {file} records ({})",
+                theirs.token()
+            ),
         ),
     })
 }
