@@ -363,9 +363,9 @@ fn vectors_header_validates(path: &Path) {
     let text = std::fs::read_to_string(path).unwrap();
     let first = text.lines().next().unwrap();
     let rest = first
-        .strip_prefix("# schlick-rtl-vectors v2 ")
-        .expect("v2 header");
-    let schema = schema("vectors", 2);
+        .strip_prefix("# schlick-rtl-vectors v3 ")
+        .expect("v3 header");
+    let schema = schema("vectors", 3);
     let mut header = serde_json::Map::new();
     for token in rest.split(' ') {
         let (k, v) = token.split_once('=').unwrap();
@@ -375,13 +375,13 @@ fn vectors_header_validates(path: &Path) {
     let errs = errors(&schema, &Value::Object(header));
     assert!(
         errs.is_empty(),
-        "vectors header fails vectors v2:\n{}",
+        "vectors header fails vectors v3:\n{}",
         errs.join("\n")
     );
     VALIDATED
         .lock()
         .unwrap()
-        .push("vectors.txt header (vectors v2)".into());
+        .push("vectors.txt header (vectors v3)".into());
 }
 
 /// The JUnit report is its template with each placeholder filled.
@@ -444,12 +444,12 @@ fn the_output_column_is_out_whatever_the_schedule() {
     }
 }
 
-/// A v2 file rewritten as version 1 wrote it: `v1`, and the output's column named after its
+/// A v3 file rewritten as version 1 wrote it: `v1`, and the output's column named after its
 /// register.
-fn as_version_1(v2: &str, register: &str) -> String {
-    let (first, body) = v2.split_once('\n').unwrap();
+fn as_version_1(v3: &str, register: &str) -> String {
+    let (first, body) = v3.split_once('\n').unwrap();
     let first = first
-        .replace("# schlick-rtl-vectors v2 ", "# schlick-rtl-vectors v1 ")
+        .replace("# schlick-rtl-vectors v3 ", "# schlick-rtl-vectors v1 ")
         .replace(",out:", &format!(",{register}:"));
     format!("{first}\n{body}")
 }
@@ -460,16 +460,19 @@ fn cosim_reads_the_previous_vectors_version_and_refuses_others() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let v2 = dir.path().join("v2.txt");
+    let v3 = dir.path().join("v3.txt");
     run(&[
         "vectors",
         "--bits",
         "8",
         "--hard",
         "--out",
-        v2.to_str().unwrap(),
+        v3.to_str().unwrap(),
     ]);
-    let text = std::fs::read_to_string(&v2).unwrap();
+    let text = std::fs::read_to_string(&v3).unwrap();
+    // Version 2 differs only in what `gen --coef const` wrote as its variant.
+    let v2 = dir.path().join("v2.txt");
+    std::fs::write(&v2, text.replacen("vectors v3 ", "vectors v2 ", 1)).unwrap();
     let latency: u32 = text
         .split(' ')
         .find_map(|t| t.strip_prefix("latency="))
@@ -478,7 +481,7 @@ fn cosim_reads_the_previous_vectors_version_and_refuses_others() {
         .unwrap();
     let v1 = dir.path().join("v1.txt");
     std::fs::write(&v1, as_version_1(&text, &format!("p{latency}_out"))).unwrap();
-    for file in [&v2, &v1] {
+    for file in [&v3, &v2, &v1] {
         let stdout = run(&[
             "cosim",
             "--vectors",
@@ -494,7 +497,7 @@ fn cosim_reads_the_previous_vectors_version_and_refuses_others() {
     }
     // A version this build does not read: one line naming what it found and what it reads.
     let v9 = dir.path().join("v9.txt");
-    std::fs::write(&v9, text.replacen("vectors v2 ", "vectors v9 ", 1)).unwrap();
+    std::fs::write(&v9, text.replacen("vectors v3 ", "vectors v9 ", 1)).unwrap();
     let out = bin()
         .args([
             "cosim",
@@ -509,12 +512,12 @@ fn cosim_reads_the_previous_vectors_version_and_refuses_others() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
     assert!(
-        stderr.contains("v9") && stderr.contains("v1 and v2"),
+        stderr.contains("v9") && stderr.contains("v1, v2 and v3"),
         "{stderr}"
     );
     // A version-1 file whose output column carries the new name is not version 1.
     let mixed = dir.path().join("mixed.txt");
-    std::fs::write(&mixed, text.replacen("vectors v2 ", "vectors v1 ", 1)).unwrap();
+    std::fs::write(&mixed, text.replacen("vectors v3 ", "vectors v1 ", 1)).unwrap();
     let out = bin()
         .args([
             "cosim",

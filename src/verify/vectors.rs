@@ -565,9 +565,11 @@ impl Header {
             .ok()
             .filter(|v| READS.contains(v))
             .ok_or_else(|| {
+                let read: Vec<String> = READS.iter().map(|v| format!("v{v}")).collect();
+                let (last, rest) = read.split_last().expect("versions");
                 format!(
-                    "the file is vectors format v{version}; this build reads v{}",
-                    READS.map(|v| v.to_string()).join(" and v")
+                    "the file is vectors format v{version}; this build reads {} and {last}",
+                    rest.join(", ")
                 )
             })?;
         let mut fields = std::collections::BTreeMap::new();
