@@ -247,7 +247,8 @@ impl Drop for OutputDir {
 }
 
 /// Bytes free to an unprivileged writer on the file system that holds `path` (or, for a path
-/// not yet created, its nearest existing ancestor), by `statvfs`.
+/// not yet created, its nearest existing ancestor), by `statvfs`; an error for a file system
+/// without storage (`/proc`).
 pub fn free_bytes(path: &Path) -> io::Result<u64> {
     let abs = std::path::absolute(path)?;
     let existing = abs
@@ -260,6 +261,13 @@ pub fn free_bytes(path: &Path) -> io::Result<u64> {
     let mut stat: libc::statvfs = unsafe { std::mem::zeroed() };
     if unsafe { libc::statvfs(c.as_ptr(), &mut stat) } != 0 {
         return Err(path_error(io::Error::last_os_error(), "inspect", existing));
+    }
+    if stat.f_blocks == 0 {
+        // A pseudo file system (/proc): no storage to speak of; writing reports the real error.
+        return Err(io::Error::new(
+            io::ErrorKind::Unsupported,
+            format!("{} holds no storage", existing.display()),
+        ));
     }
     Ok((stat.f_bavail as u64).saturating_mul(stat.f_frsize as u64))
 }

@@ -332,7 +332,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .sim
         .parse()
         .map_err(|_| InputError::new("--sim", &args.sim, "verilator, icarus or ghdl"))?;
-    // A file's header is checked against the flags first; its lines before simulating.
+    // A file's header is checked against the flags first, then its lines.
     let header = match &args.vectors {
         Some(path) => Some(vectors::check_header(path)?),
         None => None,
@@ -348,6 +348,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let options = args.coef.options(&dp)?;
     if let (Some(path), Some((header, _))) = (&args.vectors, &header) {
         vectors::check_variant(header, &dp, path, options.variant())?;
+        // Then every line, the model's values among them, before anything is printed.
+        vectors::check_file(path)?;
     }
     let hdl = args.coef.hdl(&options, Some(sim))?;
     if hdl != sim.hdl() {
@@ -396,7 +398,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .clone()
             .unwrap_or_else(cosim::default_build_dir),
         cxx_opt: args.cxx_opt.clone(),
-        check_expected: true,
+        // A --vectors file was checked completely above; generated vectors are the model's.
+        check_expected: false,
     };
     let text = !args.json;
     if text {
@@ -412,10 +415,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     }
     let start = Instant::now();
     let mut inputs = match &args.vectors {
-        Some(path) if kit_run => {
-            vectors::check_file(path)?;
-            Some(file_inputs(path)?)
-        }
+        Some(path) if kit_run => Some(file_inputs(path)?),
         Some(_) => None,
         None => {
             let selection = args.selection.selection(&dp)?;
