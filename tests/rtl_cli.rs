@@ -63,7 +63,7 @@ fn gen_writes_verilog_vectors_and_manifest_byte_identically() {
     assert!(manifest["latency_cycles"].as_u64().unwrap() >= 11);
     assert!(manifest["vectors"]["count"].as_u64().unwrap() > 100);
     let vectors = String::from_utf8(outputs[0][9].1.clone()).unwrap();
-    assert!(vectors.starts_with("# schlick-rtl-vectors v2 hash="));
+    assert!(vectors.starts_with("# schlick-rtl-vectors v3 hash="));
     assert!(vectors.lines().next().unwrap().contains("form=printed"));
 }
 

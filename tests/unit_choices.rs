@@ -300,7 +300,7 @@ fn vectors_of_a_float_unit_name_their_choices_and_check_back() {
     let inputs = contract::hard_cases(&dp);
     vectors::write_file(&dp, &inputs, &path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.starts_with("# schlick-rtl-vectors v2"));
+    assert!(text.starts_with("# schlick-rtl-vectors v3"));
     assert!(
         text.lines()
             .next()
