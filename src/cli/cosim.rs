@@ -147,8 +147,9 @@ fn file_inputs(path: &Path) -> Result<Vec<Input>, Failure> {
         .collect())
 }
 
-/// The design files of `--rtl DIR`; an empty or unreadable directory is an error.
-fn user_sources(dir: &Path, hdl: Hdl) -> Result<Vec<PathBuf>, Failure> {
+/// The design files of `--rtl DIR`; an empty or unreadable directory, or one that does not
+/// define the module `top`, is an error.
+fn user_sources(dir: &Path, hdl: Hdl, top: &str) -> Result<Vec<PathBuf>, Failure> {
     let found = match hdl {
         Hdl::Verilog => kit::design_sources(dir)?,
         Hdl::Vhdl => kit_vhdl::design_sources(dir)?,
@@ -165,6 +166,7 @@ fn user_sources(dir: &Path, hdl: Hdl) -> Result<Vec<PathBuf>, Failure> {
         )
         .into());
     }
+    kit::require_top(&found, top, dir)?;
     Ok(found)
 }
 
@@ -327,15 +329,25 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .sim
         .parse()
         .map_err(|_| InputError::new("--sim", &args.sim, "verilator, icarus or ghdl"))?;
-    let dp = match &args.vectors {
-        Some(path) => {
-            let (header, dp) = vectors::check_file(path)?;
-            from_header(&args.datapath, &header, path)?;
-            dp
+    // A file's header is checked against the flags first, then its lines.
+    let header = match &args.vectors {
+        Some(path) => Some(vectors::check_header(path)?),
+        None => None,
+    };
+    let dp = match (&args.vectors, &header) {
+        (Some(path), Some((header, dp))) => {
+            from_header(&args.datapath, header, path)?;
+            // The options (a constant's default among them) take the unspecialized datapath.
+            dp.specialize(Default::default())
         }
-        None => args.datapath.datapath()?,
+        _ => args.datapath.datapath()?,
     };
     let options = args.coef.options(&dp)?;
+    if let (Some(path), Some((header, _))) = (&args.vectors, &header) {
+        vectors::check_variant(header, &dp, path, options.variant())?;
+        // Then every line, the model's values among them, before anything is printed.
+        vectors::check_file(path)?;
+    }
     let hdl = args.coef.hdl(&options, Some(sim))?;
     if hdl != sim.hdl() {
         return Err(InputError::new(
@@ -375,7 +387,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let rtl_sources = args
         .rtl
         .as_deref()
-        .map(|dir| user_sources(dir, hdl))
+        .map(|dir| user_sources(dir, hdl, &options.top))
         .transpose()?;
     let copts = CosimOptions {
         simulator: sim,
@@ -388,6 +400,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         keep_going: args.keep_going,
         build_dir,
         cxx_opt: args.cxx_opt.clone(),
+        // A --vectors file was checked completely above; generated vectors are the model's.
+        check_expected: false,
     };
     let text = !args.json;
     if text {

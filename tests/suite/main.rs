@@ -25,6 +25,7 @@ mod properties;
 mod readme_tour;
 mod reference_math;
 mod robust_paths;
+mod robust_vectors;
 mod rtl_cli;
 mod rtl_lint;
 mod scene_parse;
