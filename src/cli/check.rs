@@ -1,6 +1,6 @@
 //! `schlick-rtl check`: the accuracy contract of docs/math.md §4 at one width.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use crate::error::InputError;
 use crate::verify::contract::{self, CheckReport};
@@ -19,9 +19,6 @@ pub struct Args {
     /// Seed of the random inputs.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
 }
 
 /// Random inputs when no mode is given.
@@ -53,7 +50,7 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `check`; exit status 1 when the contract fails.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let report: CheckReport = if args.exhaustive {
         if dp.config.bits > EXHAUSTIVE_MAX_BITS {
@@ -67,7 +64,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         contract::check_exhaustive(&dp, &contract::Model)
     } else {
         let k = args.random.unwrap_or_else(|| {
-            if !args.json {
+            if !print.json {
                 eprintln!(
                     "check: no mode given, running --random {DEFAULT_RANDOM} (the hard cases plus {DEFAULT_RANDOM} random inputs); --exhaustive checks every input"
                 );
@@ -76,7 +73,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         });
         contract::check_random(&dp, k, args.seed, &contract::model_eval)
     };
-    if args.json {
+    if print.json {
         print_json(&Report {
             bits: dp.config.bits,
             form: dp.config.form.name(),
@@ -84,10 +81,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             error_budget_ulps: dp.budget.total_ulps,
             error_bound_ulps: report.bound_ulps,
             report: report.clone(),
-        });
+        })?;
     } else {
         let e = &report.errors;
-        println!(
+        outln!(
             "check W={} form={} {}: {} inputs, max error {:.6} ulp (bound {:.4}), rms {:.4} ulp",
             dp.config.bits,
             dp.config.form.name(),
@@ -96,9 +93,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             e.max_ulps,
             report.bound_ulps,
             report.rms_ulps
-        );
+        )?;
         if let Some(w) = &e.worst {
-            println!(
+            outln!(
                 "worst at c={} (code {:#x}) n={} coef={}: model {} exact {}",
                 w.c,
                 w.input.c,
@@ -106,10 +103,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 dp.coef.value(w.input.coef as u128),
                 w.model,
                 w.exact
-            );
+            )?;
         }
         if let Some(en) = &report.energy {
-            println!(
+            outln!(
                 "energy: unit coefficient rho_q in [{:.9} (n={}), {:.9} (n={})]; coef(n) rounded toward zero reaches {:.9} (n={}), gaining energy at {} exponents",
                 en.unit_rho_min.0,
                 en.unit_rho_min.1,
@@ -118,9 +115,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 en.continuous_rho_max.0,
                 en.continuous_rho_max.1,
                 en.continuous_gains
-            );
+            )?;
         }
-        println!(
+        outln!(
             "{} evaluations in {:.2} s: {:.1} M evaluations/s; failures ({}): {}",
             report.evaluations,
             report.seconds,
@@ -131,8 +128,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 "> 1 ulp"
             },
             e.failures
-        );
-        println!("{}", if report.passed { "PASS" } else { "FAIL" });
+        )?;
+        outln!("{}", if report.passed { "PASS" } else { "FAIL" })?;
     }
     Ok(if report.passed { 0 } else { 1 })
 }

@@ -1,6 +1,6 @@
 //! `schlick-rtl coef`: the normalization, exact and fitted, continuous and as built.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{ConfigArgs, parse_n_list, print_json};
 use crate::datapath::Datapath;
 use crate::math::reference::{self, Form};
@@ -22,9 +22,6 @@ pub struct Args {
     bits: Option<u32>,
     #[command(flatten)]
     config: ConfigArgs,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
 }
 
 #[derive(Serialize, schemars::JsonSchema)]
@@ -86,7 +83,7 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `coef`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = Datapath::new(&args.config.config(args.bits.unwrap_or(16))?)?;
     let ns = parse_n_list(&args.n, &dp)?;
     let form = dp.config.form;
@@ -136,14 +133,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         })
         .collect();
     let summary = summarize(&rows);
-    if args.json {
+    if print.json {
         print_json(&Report {
             form: form.name(),
             rows,
             summary,
-        });
+        })?;
     } else {
-        print_text(form, &rows, &summary);
+        print_text(form, &rows, &summary)?;
     }
     Ok(0)
 }
@@ -178,19 +175,19 @@ fn summarize(rows: &[Row]) -> Summary {
     }
 }
 
-fn print_text(form: Form, rows: &[Row], s: &Summary) {
-    println!("form {}", form.name());
-    println!(
+fn print_text(form: Form, rows: &[Row], s: &Summary) -> Result<(), Failure> {
+    outln!("form {}", form.name())?;
+    outln!(
         "{:>8} {:>22} {:>10} {:>14} {:>12} {:>10} {:>10}",
         "n", "Int (closed form)", "|Δquad|", "coef", "coef_fit", "rho_fit", "albedo≤"
-    );
+    )?;
     for r in rows {
-        println!(
+        outln!(
             "{:>8} {:>22.15e} {:>10.1e} {:>14.9} {:>12.6} {:>10.6} {:>10.6}",
             r.n, r.int_closed, r.int_rel_diff, r.coef, r.coef_fit, r.rho_fit, r.albedo_max
-        );
+        )?;
         if let Some(q) = &r.quantized {
-            println!(
+            outln!(
                 "{:>8} W={}: unit coef {:.9} rho_q {:.9} | coef(n) rounded {:.9} rho_q {:.9} | fit {:.6} rho_q {:.6}{}",
                 "",
                 q.bits,
@@ -201,10 +198,10 @@ fn print_text(form: Form, rows: &[Row], s: &Summary) {
                 q.fit.value,
                 q.fit.rho_q,
                 if q.fit_clamped { " (clamped)" } else { "" }
-            );
+            )?;
         }
     }
-    println!(
+    outln!(
         "article's fit: max |rho_fit - 1| = {:.6} at n = {}; largest rho_fit = {:.6} at n = {}; gains energy (rho > 1) at {} of {} exponents",
         s.fit_max_abs_error,
         s.fit_max_abs_error_at_n,
@@ -212,9 +209,10 @@ fn print_text(form: Form, rows: &[Row], s: &Summary) {
         s.fit_rho_max_at_n,
         s.fit_gains_energy_count,
         rows.len()
-    );
-    println!(
+    )?;
+    outln!(
         "closed form vs quadrature: max relative difference {:.2e}; directional albedo max {:.6}",
         s.max_int_rel_diff, s.albedo_max
-    );
+    )?;
+    Ok(())
 }

@@ -6,6 +6,7 @@ use crate::datapath::{Config, Datapath, MAX_N, Overrides};
 use crate::eda::target::Target;
 use crate::error::InputError;
 use crate::math::reference::Form;
+use super::Failure;
 use clap::Args;
 
 /// The configuration flags every subcommand that builds a datapath shares, besides the
@@ -248,10 +249,10 @@ pub fn parse_n_list(text: &str, dp: &Datapath) -> Result<Vec<u64>, InputError> {
     Ok(out)
 }
 
-/// Prints a value as pretty JSON.
-pub fn print_json<T: crate::formats::PublicFormat>(value: &T) {
-    println!(
+/// Prints a value as pretty JSON (a closed stdout: [`Failure::ClosedPipe`]).
+pub fn print_json<T: crate::formats::PublicFormat>(value: &T) -> Result<(), Failure> {
+    outln!(
         "{}",
         serde_json::to_string_pretty(&crate::formats::versioned(value)).expect("report serializes")
-    );
+    )
 }

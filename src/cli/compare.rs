@@ -1,6 +1,6 @@
 //! `schlick-rtl compare`: the modified lobe beside Phong, Schlick and Gauss, measured.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{ConfigArgs, DatapathArgs, parse_n_list, print_json};
 use crate::compare::{self, PhongMatch, Row};
 use crate::error::InputError;
@@ -30,9 +30,6 @@ pub struct Args {
     /// Write the plots (SVG and PNG) into this directory.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
 }
 
 /// What `compare --json` prints: the lobes side by side at each n.
@@ -75,7 +72,7 @@ fn write_plots(dir: &Path, form: Form, n_max: u32) -> Result<Vec<String>, Failur
 }
 
 /// Runs `compare`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp_args = DatapathArgs {
         bits: None,
         config: ConfigArgs {
@@ -93,11 +90,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             Some(dir) => write_plots(dir, form, config.n_max)?,
             None => Vec::new(),
         };
-        if args.json {
-            print_json(&m);
+        if print.json {
+            print_json(&m)?;
         } else {
-            print_match(&m);
-            print_files(args.out.as_deref(), &files);
+            print_match(&m)?;
+            print_files(args.out.as_deref(), &files)?;
         }
         return Ok(0);
     }
@@ -111,16 +108,16 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         Some(dir) => write_plots(dir, form, config.n_max)?,
         None => Vec::new(),
     };
-    if args.json {
+    if print.json {
         print_json(&Report {
             form: form.name(),
             angle: ANGLE,
             rows: &rows,
             files,
-        });
+        })?;
     } else {
-        print_table(form, &rows);
-        print_files(args.out.as_deref(), &files);
+        print_table(form, &rows)?;
+        print_files(args.out.as_deref(), &files)?;
     }
     Ok(0)
 }
@@ -129,17 +126,17 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("none".into(), |x| format!("{x:.digits$}"))
 }
 
-fn print_table(form: Form, rows: &[Row]) {
-    println!("form {}; {ANGLE}", form.name());
-    println!(
+fn print_table(form: Form, rows: &[Row]) -> Result<(), Failure> {
+    outln!("form {}; {ANGLE}", form.name())?;
+    outln!(
         "shape error: each lobe / its own peak against cos^n psi, over the epicentre (cos^n psi >= 1/2)"
-    );
-    println!(
+    )?;
+    outln!(
         "{:>6}  {:<9} {:>9} {:>13} {:>13} {:>14} {:>9} {:>14}",
         "n", "model", "peak", "half-width°", "tail (1%)°", "epicentre err", "at°", "equiv. Phong n"
-    );
+    )?;
     for r in rows {
-        println!(
+        outln!(
             "{:>6}  {:<9} {:>9.6} {:>13} {:>13} {:>13.2}% {:>9.4} {:>14}",
             r.n,
             r.model,
@@ -149,12 +146,13 @@ fn print_table(form: Form, rows: &[Row]) {
             100.0 * r.epicentre_max_rel_error,
             r.epicentre_worst_deg,
             opt(r.equivalent_phong_n, 2),
-        );
+        )?;
     }
+    Ok(())
 }
 
-fn print_match(m: &PhongMatch) {
-    println!(
+fn print_match(m: &PhongMatch) -> Result<(), Failure> {
+    outln!(
         "Phong n = {}: half-width {:.4}°; modified lobe ({}) n = {} (of 1..={}): half-width {:.4}°, error {:+.4}°{}",
         m.phong_n,
         m.phong_half_width_deg,
@@ -168,13 +166,15 @@ fn print_match(m: &PhongMatch) {
         } else {
             " (outside the range the unit's exponents span: nearest end)"
         }
-    );
+    )?;
+    Ok(())
 }
 
-fn print_files(dir: Option<&Path>, files: &[String]) {
+fn print_files(dir: Option<&Path>, files: &[String]) -> Result<(), Failure> {
     if let Some(dir) = dir {
         for f in files {
-            println!("wrote {}", dir.join(f).display());
+            outln!("wrote {}", dir.join(f).display())?;
         }
     }
+    Ok(())
 }

@@ -1,7 +1,7 @@
 //! `schlick-rtl cosim`: generate, build, run the RTL against the model's vectors — the
 //! generated design, its AXI4-Stream wrapper, or a user's own copy (`--rtl DIR`).
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::datapath::Datapath;
@@ -68,9 +68,6 @@ pub struct Args {
     /// C++ optimization flag of the Verilator build.
     #[arg(long, default_value = "-O3", allow_hyphen_values = true)]
     cxx_opt: String,
-    /// Print the result as JSON instead of text (the testbench's lines in `lines`).
-    #[arg(long)]
-    json: bool,
 }
 
 fn failure(e: CosimError) -> Failure {
@@ -325,7 +322,7 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `cosim`; with `--vectors` the file's header supplies the configuration flags left out.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let sim: Simulator = args
         .sim
         .parse()
@@ -387,9 +384,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .unwrap_or_else(cosim::default_build_dir),
         cxx_opt: args.cxx_opt.clone(),
     };
-    let text = !args.json;
+    let text = !print.json;
     if text {
-        println!(
+        outln!(
             "cosim W={} form={} hash={} latency={} sim={} {}",
             dp.config.bits,
             dp.config.form.name(),
@@ -397,7 +394,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             dp.latency(),
             sim.name(),
             options.describe()
-        );
+        )?;
     }
     let start = Instant::now();
     let mut inputs = match &args.vectors {
@@ -407,12 +404,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             let selection = args.selection.selection(&dp)?;
             let inputs = vectors::inputs(&dp, &selection)?;
             if text {
-                println!(
+                outln!(
                     "vectors: {} {} (model evaluated in {:.2} s so far)",
                     inputs.len(),
                     args.selection.label(),
                     start.elapsed().as_secs_f64()
-                );
+                )?;
             }
             Some(inputs)
         }
@@ -431,7 +428,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     if let Some(path) = &args.junit {
         fsutil::write_atomic(path, junit(&dp, &report, wall).as_bytes())?;
     }
-    if args.json {
+    if print.json {
         print_json(&Report {
             simulator: sim.name(),
             bits: dp.config.bits,
@@ -457,7 +454,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             trace: args.trace.as_ref().map(|p| p.display().to_string()),
             junit: args.junit.as_ref().map(|p| p.display().to_string()),
             lines: report.lines.clone(),
-        });
+        })?;
     } else {
         if kit_run {
             for line in report
@@ -465,10 +462,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 .iter()
                 .filter(|l| cosim::parse_summary(l).is_none())
             {
-                println!("{line}");
+                outln!("{line}")?;
             }
         }
-        println!(
+        outln!(
             "{}: build {} ({:.2} s), {} vectors in {:.3} s of simulation: {:.3e} vectors/s, {} cycles; wall {:.2} s",
             sim.name(),
             if report.cached { "cached" } else { "fresh" },
@@ -478,8 +475,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             report.vectors_per_second,
             report.cycles,
             wall
-        );
-        println!("{}", report.summary());
+        )?;
+        outln!("{}", report.summary())?;
     }
     Ok(if report.ok() { 0 } else { 1 })
 }

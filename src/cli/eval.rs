@@ -1,6 +1,6 @@
 //! `schlick-rtl eval`: one input through the exact math and the model, stage by stage.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{DatapathArgs, parse_c, parse_n, print_json};
 use crate::datapath::Datapath;
 use crate::datapath::evaluate;
@@ -27,9 +27,6 @@ pub struct Args {
     coef: Option<String>,
     #[command(flatten)]
     datapath: DatapathArgs,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
 }
 
 /// One named quantity of the graph, at the stage that computes it.
@@ -108,7 +105,7 @@ fn parse_coef(text: &str, dp: &Datapath) -> Result<u64, InputError> {
 }
 
 /// Runs `eval`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let c = parse_c(&args.c, &dp)?;
     let n = parse_n(&args.n, &dp)?;
@@ -171,10 +168,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         latency: dp.latency(),
         stages,
     };
-    if args.json {
-        print_json(&report);
+    if print.json {
+        print_json(&report)?;
     } else {
-        println!(
+        outln!(
             "W={} form={} hash={}  c={} (code {:#x})  n={}  coef={} ({})",
             report.bits,
             report.form,
@@ -184,19 +181,19 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             report.n,
             report.coef,
             report.coef_kind
-        );
-        println!("exact f = {:.12}", report.f_exact);
-        println!("exact F = {:.12}", report.out_exact);
-        println!(
+        )?;
+        outln!("exact f = {:.12}", report.f_exact)?;
+        outln!("exact F = {:.12}", report.out_exact)?;
+        outln!(
             "model F = {:.12} ({:#x}), error {:.4} ulp{}",
             report.out_model,
             trace.out(),
             report.error_ulps,
             if report.saturated { ", saturated" } else { "" }
-        );
-        println!("stages ({} cycles):", report.latency);
+        )?;
+        outln!("stages ({} cycles):", report.latency)?;
         for s in &report.stages {
-            println!(
+            outln!(
                 "  {:<8} {:<4} {:<12} {:<10} {:>34}  {}",
                 s.stage,
                 s.signal,
@@ -204,7 +201,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 s.format,
                 s.raw_hex,
                 s.value
-            );
+            )?;
         }
     }
     Ok(0)

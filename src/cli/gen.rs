@@ -2,7 +2,7 @@
 //! (a self-checking testbench, a cocotb test, a Makefile and a FuseSoC core file) of one
 //! configuration.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use crate::fsutil::OutputDir;
@@ -24,9 +24,6 @@ pub struct Args {
     /// all.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Print the result as JSON (the manifest plus the files written) instead of text.
-    #[arg(long)]
-    json: bool,
 }
 
 /// What `gen --json` prints: the manifest and the files written.
@@ -45,7 +42,7 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `gen`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let options = args.coef.options(&dp)?;
     let selection = args.selection.selection(&dp)?;
@@ -105,14 +102,14 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     });
     out.write("manifest.json", manifest.text().as_bytes())?;
     let written = out.commit()?;
-    if args.json {
+    if print.json {
         print_json(&Report {
             manifest,
             written: written.iter().map(|p| p.display().to_string()).collect(),
-        });
+        })?;
         return Ok(0);
     }
-    println!(
+    outln!(
         "W={} form={} hash={} latency={} cycles, {}-entry table, {} Newton step(s); {}",
         dp.config.bits,
         dp.config.form.name(),
@@ -121,11 +118,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         dp.table.len(),
         dp.newton_steps,
         options.describe()
-    );
+    )?;
     for path in &written {
-        println!("  {}", path.display());
+        outln!("  {}", path.display())?;
     }
-    println!(
+    outln!(
         "  ({} {} vectors; `make -C {dir}` runs {}, \
          `fusesoc --cores-root {dir} run --target sim {}` the testbench)",
         inputs.len(),
@@ -136,6 +133,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         },
         fusesoc::vlnv(&options.top),
         dir = args.out.display()
-    );
+    )?;
     Ok(0)
 }

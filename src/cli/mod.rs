@@ -1,5 +1,12 @@
 //! The command line: parsing and dispatch only; every subcommand calls into the library.
 
+/// Writes one line on stdout through [`output::write_line`]; `?` passes a closed pipe on.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::output::write_line(format_args!($($arg)*))
+    };
+}
+
 mod check;
 mod coef;
 mod common;
@@ -8,23 +15,56 @@ mod cosim;
 mod eval;
 #[path = "gen.rs"]
 mod gen_cmd;
+mod output;
 mod render;
 mod rtlargs;
 mod schemas;
 mod sweep;
 mod synth;
+mod values;
 mod vectors;
 
 use crate::error::InputError;
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 pub use common::{DatapathArgs, parse_c, parse_n_list};
+pub use output::CLOSED_PIPE_STATUS;
 
 /// schlick-rtl: bit-accurate fixed-point modified Schlick lobe, its Verilog and its proofs.
 #[derive(Parser, Debug)]
 #[command(name = "schlick-rtl", version, about)]
 pub struct Cli {
+    /// How results are printed (global: before or after the subcommand).
+    #[command(flatten)]
+    output: Output,
     #[command(subcommand)]
     command: Command,
+}
+
+/// The output options, one group shared by every subcommand.
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+#[group(id = "output", multiple = false)]
+pub struct Output {
+    /// Print the result as one JSON document on stdout instead of text (its schema: `schemas`).
+    #[arg(long, global = true)]
+    pub json: bool,
+}
+
+impl Cli {
+    /// Parses a command line (the program name first), as `schlick-rtl` itself does: every
+    /// flag that takes a value also takes a negative number, so its range check names it.
+    pub fn parse_args<I, T>(args: I) -> Result<Cli, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let mut matches = values::negative_numbers(Cli::command()).try_get_matches_from(args)?;
+        Cli::from_arg_matches_mut(&mut matches)
+    }
+
+    /// Whether `--json` was given.
+    pub fn json(&self) -> bool {
+        self.output.json
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -64,6 +104,8 @@ pub enum Failure {
     Io(String),
     /// A failed check or a tool that failed: exit status 1.
     Other(String),
+    /// Stdout was closed under us (`| head -1`): a quiet end, [`CLOSED_PIPE_STATUS`].
+    ClosedPipe,
 }
 
 impl From<InputError> for Failure {
@@ -89,56 +131,54 @@ impl From<crate::verify::vectors::VectorsError> for Failure {
 
 /// Runs the command line; returns the process exit status.
 pub fn run() -> i32 {
-    let cli = match Cli::try_parse() {
+    let cli = match Cli::parse_args(std::env::args_os()) {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
-                || matches!(
-                    e.kind(),
-                    ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-                )
-            {
-                let _ = e.print();
-                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                    2
-                } else {
-                    0
-                };
+            match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+                    let _ = e.print();
+                    return 0;
+                }
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+                    let _ = e.print();
+                    return 2;
+                }
+                _ => {
+                    output::error_line(format_args!("{}", values::one_line(&e)));
+                    return 2;
+                }
             }
-            // One line: clap's first line names the argument and what is wrong with it.
-            let text = e.render().to_string();
-            let line = text.lines().next().unwrap_or("error: bad arguments");
-            eprintln!("{}", line.trim_start_matches("error: ").trim());
-            return 2;
         }
     };
-    let result = match cli.command {
-        Command::Eval(args) => eval::run(args),
-        Command::Coef(args) => coef::run(args),
-        Command::Check(args) => check::run(args),
-        Command::Sweep(args) => sweep::run(args),
-        Command::SweepJob(args) => sweep::run_job(args),
-        Command::Synth(args) => synth::run(args),
-        Command::Render(args) => render::run(args),
-        Command::Gen(args) => gen_cmd::run(args),
-        Command::Vectors(args) => vectors::run(args),
-        Command::Cosim(args) => cosim::run(args),
-        Command::Compare(args) => compare::run(args),
-        Command::Schemas(args) => schemas::run(args),
-    };
+    let out = cli.output;
+    let result = output::catching_closed_stdout(|| match cli.command {
+        Command::Eval(args) => eval::run(args, out),
+        Command::Coef(args) => coef::run(args, out),
+        Command::Check(args) => check::run(args, out),
+        Command::Sweep(args) => sweep::run(args, out),
+        Command::SweepJob(args) => sweep::run_job(args, out),
+        Command::Synth(args) => synth::run(args, out),
+        Command::Render(args) => render::run(args, out),
+        Command::Gen(args) => gen_cmd::run(args, out),
+        Command::Vectors(args) => vectors::run(args, out),
+        Command::Cosim(args) => cosim::run(args, out),
+        Command::Compare(args) => compare::run(args, out),
+        Command::Schemas(args) => schemas::run(args, out),
+    });
     match result {
         Ok(code) => code,
+        Err(Failure::ClosedPipe) => CLOSED_PIPE_STATUS,
         Err(Failure::Input(e)) => {
-            eprintln!("{e}");
+            output::error_line(format_args!("{e}"));
             2
         }
         Err(Failure::Io(msg)) => {
-            eprintln!("error: {msg}");
+            output::error_line(format_args!("error: {msg}"));
             2
         }
         Err(Failure::Other(msg)) => {
-            eprintln!("error: {msg}");
+            output::error_line(format_args!("error: {msg}"));
             1
         }
     }

@@ -1,6 +1,6 @@
 //! `schlick-rtl render`: a scene through the exact lobe, the model and the RTL.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{ConfigArgs, print_json};
 use crate::error::InputError;
 use crate::scene::specular::Evaluation;
@@ -32,9 +32,6 @@ pub struct Args {
     /// with it.
     #[arg(long, value_name = "WxH")]
     size: Option<String>,
-    /// Print the summary (summary.json) as JSON instead of text.
-    #[arg(long)]
-    json: bool,
     /// Keep the general unit (coefficient and n as inputs) instead of specializing it to the
     /// scene's materials and effects.
     #[arg(long)]
@@ -120,7 +117,7 @@ fn resize(scene: &mut scene::format::Scene, [w, h]: [u32; 2]) {
 }
 
 /// Runs `render`; exit 1 when the RTL disagrees with the model.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let simulator = match args.sim.as_str() {
         "verilator" => Simulator::Verilator,
         "icarus" => Simulator::Icarus,
@@ -180,13 +177,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .as_ref()
             .is_some_and(|r| r.vector_mismatches > 0 || !r.png_identical)
     }));
-    if args.json {
-        print_json(&rendered.summary);
+    if print.json {
+        print_json(&rendered.summary)?;
         return Ok(status);
     }
     for w in &rendered.summary.widths {
         let c = &w.counts;
-        println!(
+        outln!(
             "W={:<2} {} pixels, {} specular samples, {} distinct (c, material) pairs, {} distinct vectors (saving x{:.1}); model vs exact: max {} levels, mean {:.4}, PSNR {}",
             w.bits,
             c.pixels,
@@ -199,19 +196,19 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             w.model_vs_exact
                 .psnr_db
                 .map_or("inf (identical)".to_string(), |p| format!("{p:.2} dB")),
-        );
+        )?;
         if let Some(rtl) = &w.rtl {
-            println!(
+            outln!(
                 "      rtl ({:?}): {} vectors simulated, {} mismatches, rtl.png {} model.png",
                 rtl.simulator,
                 c.vectors_simulated,
                 rtl.vector_mismatches,
                 if rtl.png_identical { "==" } else { "!=" }
-            );
+            )?;
         }
     }
     for (path, _) in &rendered.files {
-        println!("wrote {}", args.out.join(path).display());
+        outln!("wrote {}", args.out.join(path).display())?;
     }
     Ok(status)
 }

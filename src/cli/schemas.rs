@@ -1,7 +1,7 @@
 //! `schlick-rtl schemas`: writes the schema of every public format the tool writes, as the
 //! repository keeps them in `schemas/`.
 
-use super::Failure;
+use super::{Failure, Output};
 use crate::formats::{self, PublicFormat};
 use crate::fsutil::OutputDir;
 use serde_json::Value;
@@ -105,7 +105,7 @@ fn junit() -> Entry {
 }
 
 /// Runs `schemas`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, _print: Output) -> Result<i32, Failure> {
     let mut out = OutputDir::create(&args.out)?;
     let entries = all();
     for e in &entries {
@@ -116,13 +116,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     }
     out.commit()?;
     for e in &entries {
-        println!(
+        outln!(
             "{} v{}: {} ({})",
             e.name,
             e.version,
             formats::schema_file(e.name, e.version),
             e.written_by
-        );
+        )?;
     }
     Ok(0)
 }

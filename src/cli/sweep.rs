@@ -1,7 +1,7 @@
 //! `schlick-rtl sweep` (accuracy, area and time per width and target, beside the baselines;
 //! `--plan` and `--collect` for farms) and `schlick-rtl sweep-job` (one result of a plan).
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{ConfigArgs, YosysArgs, print_json};
 use crate::error::InputError;
 use crate::sweep::{self, SweepOptions};
@@ -155,9 +155,6 @@ pub struct Args {
     /// Assemble the outputs from the cache alone and list the jobs still missing.
     #[arg(long)]
     collect: bool,
-    /// Print the summary as JSON.
-    #[arg(long)]
-    json: bool,
     /// Output directory (sweep.csv, sweep.json, report.md, plots, cache/).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
@@ -196,7 +193,7 @@ fn check_tools(options: &SweepOptions) -> Result<(), InputError> {
 }
 
 /// Runs `sweep`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let bits = sweep::parse_bits(&args.bits)?;
     if !(1..=64).contains(&args.jobs) {
         return Err(InputError::new("--jobs", args.jobs, "1..=64").into());
@@ -204,7 +201,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     let mut options = args.config.options(bits, args.out.clone(), args.synth)?;
     options.designs = parse_designs(&args.designs)?;
     options.jobs = args.jobs;
-    options.progress = !args.json;
+    options.progress = !print.json;
     if let Some(file) = &args.plan {
         check_tools(&options)?;
         let jobs = sweep::plan(&options).map_err(Failure::Other)?;
@@ -228,23 +225,23 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         crate::fsutil::write_atomic(file, text.as_bytes())?;
         let estimate = sweep::estimate_plan(&options).map_err(Failure::Other)?;
         let wall = estimate.wall_seconds(args.machines);
-        if args.json {
+        if print.json {
             print_json(&PlanReport {
                 plan: file.display().to_string(),
                 jobs: jobs.iter().map(|j| j.describe()).collect(),
                 estimate,
                 machines: args.machines,
                 wall_seconds: wall,
-            });
+            })?;
         } else {
-            println!(
+            outln!(
                 "sweep: {} jobs missing from {} -> {}",
                 jobs.len(),
                 options.cache_dir().display(),
                 file.display()
-            );
+            )?;
             if estimate.estimated_jobs > 0 {
-                println!(
+                outln!(
                     "estimate ({} of {} synthesis jobs scaled from measured runs in the cache): {:.1} h of tool time; longest job {:.0} min ({}); on {} machines about {:.1} h of wall time",
                     estimate.estimated_jobs,
                     estimate.synth_jobs,
@@ -253,52 +250,52 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                     estimate.longest_job,
                     args.machines,
                     wall / 3600.0
-                );
+                )?;
             }
         }
         return Ok(0);
     }
     if args.collect {
         let (summary, missing) = sweep::collect(&options).map_err(Failure::Other)?;
-        if args.json {
+        if print.json {
             print_json(&CollectReport {
                 rows: summary.rows.len(),
                 report: options.out.join("report.md").display().to_string(),
                 missing: missing.iter().map(|j| j.describe()).collect(),
-            });
+            })?;
         } else {
             for j in &missing {
-                println!("missing: {}", j.describe());
+                outln!("missing: {}", j.describe())?;
             }
-            println!(
+            outln!(
                 "sweep: {} rows assembled from the cache, {} jobs missing -> {}",
                 summary.rows.len(),
                 missing.len(),
                 options.out.join("report.md").display()
-            );
+            )?;
         }
         return Ok(0);
     }
     check_tools(&options)?;
     crate::eda::interrupt::install("rerun the same command to resume");
     let summary = sweep::run(&options).map_err(Failure::Other)?;
-    if args.json {
+    if print.json {
         print_json(&RunReport {
             rows: summary.rows,
             computed: summary.computed,
             cached: summary.cached,
             longest_runs: summary.longest,
             report: options.out.join("report.md").display().to_string(),
-        });
+        })?;
     } else {
-        println!(
+        outln!(
             "sweep: {} rows over {} widths ({} results computed, {} from cache) -> {}",
             summary.rows.len(),
             summary.widths.len(),
             summary.computed,
             summary.cached,
             options.out.join("report.md").display()
-        );
+        )?;
     }
     Ok(0)
 }
@@ -323,13 +320,10 @@ pub struct JobArgs {
     /// or the tools here give another.
     #[arg(long, value_name = "KEY")]
     key: Option<String>,
-    /// Print the result (the cache entry's path) as JSON.
-    #[arg(long)]
-    json: bool,
 }
 
 /// Runs `sweep-job`.
-pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
+pub fn run_job(args: JobArgs, print: Output) -> Result<i32, Failure> {
     let Some(cache) = args.config.cache_dir.clone() else {
         return Err(InputError::new(
             "--cache-dir",
@@ -364,12 +358,12 @@ pub fn run_job(args: JobArgs) -> Result<i32, Failure> {
     }
     crate::eda::interrupt::install("no cache entry was written; rerun the job");
     let path = sweep::run_job(&options, &args.job, args.key.as_deref()).map_err(Failure::Other)?;
-    if args.json {
+    if print.json {
         print_json(&JobReport {
             entry: path.display().to_string(),
-        });
+        })?;
     } else {
-        println!("sweep-job: {}", path.display());
+        outln!("sweep-job: {}", path.display())?;
     }
     Ok(0)
 }

@@ -1,7 +1,7 @@
 //! `schlick-rtl synth`: one design, one target: its cells, whether it fits, its Fmax and
 //! latency, and the tools that measured them.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{DatapathArgs, YosysArgs, print_json};
 use crate::eda::synth::{self, Flow, SynthOptions};
 use crate::eda::target::Target;
@@ -29,9 +29,6 @@ pub struct Args {
     /// Keep the tools' files and logs in DIR (default: a temporary folder, removed).
     #[arg(long, value_name = "DIR")]
     keep: Option<PathBuf>,
-    /// Print the result as JSON.
-    #[arg(long)]
-    json: bool,
 }
 
 /// What `synth --json` prints.
@@ -74,7 +71,7 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `synth`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let target = dp.config.target;
     let (yosys, booth) = args.yosys.choice()?;
@@ -163,12 +160,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         note: note.join("; "),
         tools: r.tools.clone(),
     };
-    if args.json {
-        print_json(&report);
+    if print.json {
+        print_json(&report)?;
         return Ok(0);
     }
     let opt = |v: Option<u64>| v.map_or("–".to_string(), |x| x.to_string());
-    println!(
+    outln!(
         "{} at W = {} ({}{}) on {}: {}",
         report.design,
         report.bits,
@@ -183,9 +180,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             (true, false) => "fits",
             (false, _) => "does not fit",
         }
-    );
+    )?;
     if fpga {
-        println!(
+        outln!(
             "  LUT4 sites {}  (LUT4 {}, carries {})  FFs {}  DSPs {}  BRAMs {} ({} bits)",
             opt(report.luts),
             opt(report.lut4),
@@ -194,29 +191,29 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             opt(report.dsps),
             opt(report.brams),
             opt(report.ram_bits)
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "  gates {}  flip-flops {}  NAND2 equivalents {:.0}  depth {} gate levels",
             opt(report.gates),
             report.ffs,
             report.nand2_eq.unwrap_or(0.0),
             report.depth.map_or("–".into(), |d| d.to_string())
-        );
+        )?;
     }
     match fmax {
-        Some(f) => println!(
+        Some(f) => outln!(
             "  Fmax {f:.1} MHz, latency {latency} cycles = {:.1} ns",
             f64::from(latency) * 1000.0 / f
-        ),
-        None => println!("  latency {latency} cycles (no Fmax)"),
+        )?,
+        None => outln!("  latency {latency} cycles (no Fmax)")?,
     }
     if let Some(cp) = &report.critical_path {
-        println!("  critical path: {cp}");
+        outln!("  critical path: {cp}")?;
     }
     if !report.note.is_empty() {
-        println!("  note: {}", report.note);
+        outln!("  note: {}", report.note)?;
     }
-    println!("  tools: {}", report.tools.join("; "));
+    outln!("  tools: {}", report.tools.join("; "))?;
     Ok(0)
 }

@@ -1,6 +1,6 @@
 //! `schlick-rtl vectors`: test vectors with every stage value, from the model.
 
-use super::Failure;
+use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::SelectionArgs;
 use crate::verify::vectors;
@@ -16,9 +16,6 @@ pub struct Args {
     /// The file to write (atomically).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// Print the result as JSON instead of text.
-    #[arg(long)]
-    json: bool,
 }
 
 /// What `vectors --json` prints.
@@ -48,7 +45,7 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `vectors`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let selection = args.selection.selection(&dp)?;
     let inputs = vectors::inputs(&dp, &selection)?;
@@ -57,7 +54,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .iter()
         .map(|c| format!("{}:{}", c.name, c.format.notation()))
         .collect();
-    if args.json {
+    if print.json {
         print_json(&Report {
             file: args.out.display().to_string(),
             count: inputs.len(),
@@ -67,10 +64,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             config_hash: dp.hash.clone(),
             latency: dp.latency(),
             columns,
-        });
+        })?;
         return Ok(0);
     }
-    println!(
+    outln!(
         "{}: {} {} vectors, W={} form={} hash={}, {} columns",
         args.out.display(),
         inputs.len(),
@@ -79,6 +76,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         dp.config.form.name(),
         dp.hash,
         columns.len()
-    );
+    )?;
     Ok(0)
 }
