@@ -2,6 +2,7 @@
 
 use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
+use super::values::count;
 use crate::error::InputError;
 use crate::verify::contract::{self, CheckReport};
 
@@ -14,10 +15,10 @@ pub struct Args {
     #[arg(long, conflicts_with = "random")]
     exhaustive: bool,
     /// K random inputs plus all the hard cases (without a mode: --random 10000000).
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", value_parser = count())]
     random: Option<u64>,
     /// Seed of the random inputs.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = count())]
     seed: u64,
 }
 

@@ -1,6 +1,8 @@
 //! `schlick-rtl coef`: the normalization, exact and fitted, continuous and as built.
 
+use super::values::int_in;
 use super::{Failure, Output};
+use crate::datapath::{MAX_BITS, MIN_BITS};
 use super::common::{ConfigArgs, parse_n_list, print_json};
 use crate::datapath::Datapath;
 use crate::math::reference::{self, Form};
@@ -18,7 +20,7 @@ pub struct Args {
     #[arg(long, default_value = "1,2,10,100,1000")]
     n: String,
     /// Also report the quantized unit at this width (its coefficient and ρ_q).
-    #[arg(long, value_name = "W")]
+    #[arg(long, value_name = "W", value_parser = int_in(MIN_BITS, MAX_BITS))]
     bits: Option<u32>,
     #[command(flatten)]
     config: ConfigArgs,

@@ -1,7 +1,7 @@
 //! `schlick-rtl compare`: the modified lobe beside Phong, Schlick and Gauss, measured.
 
 use super::{Failure, Output};
-use super::common::{ConfigArgs, DatapathArgs, parse_n_list, print_json};
+use super::common::{ConfigArgs, DatapathArgs, LobeArgs, parse_n_list, print_json};
 use crate::compare::{self, PhongMatch, Row};
 use crate::error::InputError;
 use crate::fsutil;
@@ -18,12 +18,10 @@ pub struct Args {
     /// Exponents: a list `10,100,1000`, a range `1..1023` (inclusive), or both.
     #[arg(long, default_value = "10,100,1000")]
     n: String,
-    /// Which reading of the modified lobe: integral (default) or printed.
-    #[arg(long, value_name = "FORM", default_value = "integral")]
-    form: Form,
-    /// Largest exponent of the unit (1..=4095): bounds --n and the --phong-n search.
-    #[arg(long, value_name = "N", default_value_t = 1023)]
-    n_max: u32,
+    /// The modified lobe's form, and the unit's largest exponent (bounds --n and the
+    /// --phong-n search).
+    #[command(flatten)]
+    lobe: LobeArgs,
     /// Instead: the unit's integer exponent whose half-width matches cos^N ψ (N in [1, 1e6]).
     #[arg(long, value_name = "N", conflicts_with = "n")]
     phong_n: Option<String>,
@@ -76,13 +74,12 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp_args = DatapathArgs {
         bits: None,
         config: ConfigArgs {
-            form: Some(args.form),
-            n_max: Some(args.n_max),
+            lobe: args.lobe.clone(),
             ..ConfigArgs::default()
         },
     };
     let config = dp_args.config()?;
-    let form = args.form;
+    let form = config.form;
     if let Some(text) = &args.phong_n {
         let phong_n = parse_phong_n(text)?;
         let m = compare::match_phong(form, phong_n, config.n_max);

@@ -1,6 +1,7 @@
 //! `schlick-rtl cosim`: generate, build, run the RTL against the model's vectors — the
 //! generated design, its AXI4-Stream wrapper, or a user's own copy (`--rtl DIR`).
 
+use super::values::{int_in, probability};
 use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
@@ -26,7 +27,7 @@ pub struct Args {
     selection: SelectionArgs,
     /// verilator (default), icarus, or ghdl (the VHDL design, --hdl vhdl).
     #[arg(long, value_name = "SIM", default_value = "verilator")]
-    sim: String,
+    sim: Simulator,
     /// Run this vectors file instead of generating vectors (e.g. a hand-edited one). It is
     /// checked completely first, and its header gives the configuration (--bits, --form, …
     /// may be left out; given, they must agree with it).
@@ -38,10 +39,10 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     rtl: Option<PathBuf>,
     /// Probability of a bubble (in_valid low; AXI4-Stream: s_axis_tvalid low) per cycle.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = probability())]
     bubbles: f64,
     /// Probability of a stall (ce low; AXI4-Stream: m_axis_tready low) per cycle.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = probability())]
     stalls: f64,
     /// Write a waveform to FILE (.vcd or .fst): the cycles before the first mismatch
     /// (Verilator), or the whole run with --trace-all.
@@ -56,7 +57,7 @@ pub struct Args {
     junit: Option<PathBuf>,
     /// Verilator: independent simulation threads, each on a contiguous share of the vectors
     /// (default 0: automatic, one per million vectors up to the number of cores).
-    #[arg(long)]
+    #[arg(long, value_parser = int_in(0usize, 64))]
     jobs: Option<usize>,
     /// Do not stop at the first mismatch.
     #[arg(long)]
@@ -90,12 +91,12 @@ fn from_header(args: &DatapathArgs, header: &Header, path: &Path) -> Result<(), 
         ),
         (
             "--form",
-            c.form.map(|f| f.name().into()),
+            c.lobe.form.map(|f| f.name().into()),
             h.form.name().into(),
         ),
         (
             "--n-max",
-            c.n_max.map(|v| v.to_string()),
+            c.lobe.n_max.map(|v| v.to_string()),
             h.n_max.to_string(),
         ),
         (
@@ -323,10 +324,7 @@ impl crate::formats::PublicFormat for Report {
 
 /// Runs `cosim`; with `--vectors` the file's header supplies the configuration flags left out.
 pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
-    let sim: Simulator = args
-        .sim
-        .parse()
-        .map_err(|_| InputError::new("--sim", &args.sim, "verilator, icarus or ghdl"))?;
+    let sim = args.sim;
     let dp = match &args.vectors {
         Some(path) => {
             let (header, dp) = vectors::check_file(path)?;
@@ -360,9 +358,6 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     // Only the Verilator testbench replays a failure window; everything else traces it all.
     let trace_all = args.trace_all || sim != Simulator::Verilator || kit_run;
     let jobs = args.jobs.unwrap_or(0);
-    if jobs > 64 {
-        return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());
-    }
     cosim::require(sim).map_err(failure)?;
     let rtl_sources = args
         .rtl

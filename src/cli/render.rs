@@ -2,6 +2,7 @@
 
 use super::{Failure, Output};
 use super::common::{ConfigArgs, print_json};
+use super::values::{List, list_of};
 use crate::error::InputError;
 use crate::scene::specular::Evaluation;
 use crate::scene::{self, RenderError, RenderOptions, Simulator};
@@ -16,18 +17,18 @@ pub struct Args {
     /// Width W, or a list `8,10,12,16` for a width strip (default: the scene's unit.bits).
     #[arg(long, value_name = "W[,W...]")]
     bits: Option<String>,
-    /// Which evaluations to write: exact, model, rtl or all (a comma list is accepted).
-    #[arg(long, value_name = "EVAL", default_value = "all")]
-    eval: String,
+    /// Which evaluations to write (a comma list is accepted).
+    #[arg(long, value_name = "EVAL", default_value = "all", value_parser = list_of::<EvalChoice>())]
+    eval: List<EvalChoice>,
     /// Output directory.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Crop of the width strip X,Y,W,H (default: the scene's [strip], else the whole image).
     #[arg(long, value_name = "X,Y,W,H")]
     crop: Option<String>,
-    /// Simulator for the RTL evaluation: verilator or icarus.
+    /// Simulator for the RTL evaluation.
     #[arg(long, value_name = "SIM", default_value = "verilator")]
-    sim: String,
+    sim: Simulator,
     /// Render at WxH pixels instead of the scene's image size; the scene's strip crop scales
     /// with it.
     #[arg(long, value_name = "WxH")]
@@ -52,27 +53,30 @@ fn parse_bits(text: &str) -> Result<Vec<u32>, InputError> {
         .collect()
 }
 
-fn parse_evals(text: &str) -> Result<BTreeSet<Evaluation>, InputError> {
-    let legal = "exact, model, rtl or all (or a comma list)";
-    let mut out = BTreeSet::new();
-    for part in text.split(',').map(str::trim) {
-        match part {
-            "exact" => {
-                out.insert(Evaluation::Exact);
-            }
-            "model" => {
-                out.insert(Evaluation::Model);
-            }
-            "rtl" => {
-                out.insert(Evaluation::Rtl);
-            }
-            "all" => {
-                out.extend([Evaluation::Exact, Evaluation::Model, Evaluation::Rtl]);
-            }
-            _ => return Err(InputError::new("--eval", text, legal)),
-        }
-    }
-    Ok(out)
+/// `--eval`: one evaluation, or all three.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum EvalChoice {
+    /// f64 with the continuous cosine and the exact coef(n).
+    Exact,
+    /// The bit-accurate model.
+    Model,
+    /// The generated Verilog in a simulator.
+    Rtl,
+    /// All three.
+    All,
+}
+
+/// The evaluations a list of choices names.
+fn evals(choices: &[EvalChoice]) -> BTreeSet<Evaluation> {
+    choices
+        .iter()
+        .flat_map(|c| match c {
+            EvalChoice::Exact => vec![Evaluation::Exact],
+            EvalChoice::Model => vec![Evaluation::Model],
+            EvalChoice::Rtl => vec![Evaluation::Rtl],
+            EvalChoice::All => vec![Evaluation::Exact, Evaluation::Model, Evaluation::Rtl],
+        })
+        .collect()
 }
 
 fn parse_crop(text: &str) -> Result<[u32; 4], InputError> {
@@ -118,11 +122,7 @@ fn resize(scene: &mut scene::format::Scene, [w, h]: [u32; 2]) {
 
 /// Runs `render`; exit 1 when the RTL disagrees with the model.
 pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
-    let simulator = match args.sim.as_str() {
-        "verilator" => Simulator::Verilator,
-        "icarus" => Simulator::Icarus,
-        other => return Err(InputError::new("--sim", other, "verilator or icarus").into()),
-    };
+    let simulator = args.sim;
     let options = RenderOptions {
         bits: args
             .bits
@@ -130,7 +130,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
             .map(parse_bits)
             .transpose()?
             .unwrap_or_default(),
-        evals: parse_evals(&args.eval)?,
+        evals: evals(&args.eval.0),
         crop: args.crop.as_deref().map(parse_crop).transpose()?,
         simulator,
         specialize: !args.no_specialize,

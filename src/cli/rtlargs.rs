@@ -2,6 +2,7 @@
 //! enters the design.
 
 use super::common::{parse_n, parse_n_list};
+use super::values::{CoefChoice, count};
 use crate::datapath::Datapath;
 use crate::error::InputError;
 use crate::rtl::{CoefMode, Hdl, Interface, RtlOptions};
@@ -16,7 +17,7 @@ pub struct SelectionArgs {
     #[arg(long, conflicts_with_all = ["random", "hard"])]
     pub exhaustive: bool,
     /// The hard cases plus K random inputs (random c, n and coefficient).
-    #[arg(long, value_name = "K", conflicts_with = "hard")]
+    #[arg(long, value_name = "K", conflicts_with = "hard", value_parser = count())]
     pub random: Option<u64>,
     /// The hard cases of docs/math.md (the default).
     #[arg(long)]
@@ -25,7 +26,7 @@ pub struct SelectionArgs {
     #[arg(long, value_name = "LIST")]
     pub n: Option<String>,
     /// Seed of the random vectors and of the bubble/stall pattern.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = count())]
     pub seed: u64,
 }
 
@@ -77,11 +78,11 @@ pub struct CoefArgs {
     pub top: String,
     /// `pipeline`: in_valid/ce/out_valid; `axis`: an AXI4-Stream wrapper (s_axis_*, m_axis_*,
     /// backpressure through a skid buffer) around the pipeline `NAME_core`.
-    #[arg(long, value_name = "pipeline|axis", default_value = "pipeline")]
-    pub interface: String,
+    #[arg(long, value_name = "INTERFACE", default_value = "pipeline")]
+    pub interface: Interface,
     /// `input`: a coef_in port (per-material value); `const`: a constant parameter.
-    #[arg(long = "coef", value_name = "input|const", default_value = "input")]
-    pub coef_mode: String,
+    #[arg(long = "coef", value_name = "MODE", default_value = "input")]
+    pub coef_mode: CoefChoice,
     /// The language of the design written or simulated: verilog (`*.v`) or vhdl (VHDL-2008,
     /// `*.vhd`, simulated by `cosim --sim ghdl`) [default: vhdl with --sim ghdl, else verilog].
     #[arg(long, value_enum, value_name = "HDL")]
@@ -119,8 +120,8 @@ impl CoefArgs {
 
     /// The design options.
     pub fn options(&self, dp: &Datapath) -> Result<RtlOptions, InputError> {
-        let coef = match self.coef_mode.as_str() {
-            "input" => {
+        let coef = match self.coef_mode {
+            CoefChoice::Input => {
                 if self.coef_value.is_some() || self.coef_n.is_some() {
                     return Err(InputError::new(
                         "--coef-value/--coef-n",
@@ -130,7 +131,7 @@ impl CoefArgs {
                 }
                 CoefMode::Input
             }
-            "const" | "constant" => {
+            CoefChoice::Const => {
                 let raw = match (&self.coef_value, &self.coef_n) {
                     (Some(text), _) => {
                         let max = dp.coef.value(dp.coef.max_raw());
@@ -152,13 +153,8 @@ impl CoefArgs {
                 };
                 CoefMode::Constant(raw)
             }
-            other => return Err(InputError::new("--coef", other, "input or const")),
         };
-        let interface = match self.interface.as_str() {
-            "pipeline" => Interface::Pipeline,
-            "axis" => Interface::Axis,
-            other => return Err(InputError::new("--interface", other, "pipeline or axis")),
-        };
+        let interface = self.interface;
 
         let options = RtlOptions {
             coef,

@@ -3,6 +3,8 @@
 
 use super::{Failure, Output};
 use super::common::{ConfigArgs, YosysArgs, print_json};
+use super::values::{Design, List, count, int_in, list_of, one_of, seconds, within};
+use crate::datapath::{MAX_BITS, MIN_BITS};
 use crate::error::InputError;
 use crate::sweep::{self, SweepOptions};
 use std::path::PathBuf;
@@ -19,19 +21,24 @@ pub struct SweepConfig {
     #[arg(long)]
     no_pnr: bool,
     /// Widest W checked exhaustively (6..=16); sampled above.
-    #[arg(long, value_name = "W", default_value_t = 16)]
+    #[arg(long, value_name = "W", default_value_t = 16, value_parser = int_in(6u32, 16))]
     exhaustive_max_bits: u32,
     /// Random inputs per width above the exhaustive limit (besides the hard cases).
-    #[arg(long, value_name = "K", default_value_t = 10_000_000)]
+    #[arg(long, value_name = "K", default_value_t = 10_000_000, value_parser = count())]
     random: u64,
     /// Seed of the random inputs.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = count())]
     seed: u64,
     /// Clock cycles of each Verilator throughput run (1000..=100000000).
-    #[arg(long, value_name = "CYCLES", default_value_t = 200_000)]
+    #[arg(
+        long,
+        value_name = "CYCLES",
+        default_value_t = 200_000,
+        value_parser = int_in(1000u64, 100_000_000)
+    )]
     sim_cycles: u64,
     /// Time limit of each tool run in seconds (60..=86400); a run stopped there is reported.
-    #[arg(long, value_name = "SECONDS", default_value_t = 900)]
+    #[arg(long, value_name = "SECONDS", default_value_t = 900, value_parser = seconds())]
     tool_limit: u64,
     /// Cache directory (default OUT/cache); results are keyed by everything they depend on.
     #[arg(long, value_name = "DIR")]
@@ -52,27 +59,6 @@ impl SweepConfig {
                 "--n-frac-bits",
                 base.n_frac,
                 "0 (the sweep checks integer exponents)",
-            ));
-        }
-        if !(6..=16).contains(&self.exhaustive_max_bits) {
-            return Err(InputError::new(
-                "--exhaustive-max-bits",
-                self.exhaustive_max_bits,
-                "6..=16",
-            ));
-        }
-        if !(1000..=100_000_000).contains(&self.sim_cycles) {
-            return Err(InputError::new(
-                "--sim-cycles",
-                self.sim_cycles,
-                "1000..=100000000",
-            ));
-        }
-        if !(60..=86_400).contains(&self.tool_limit) {
-            return Err(InputError::new(
-                "--tool-limit",
-                self.tool_limit,
-                "60..=86400 seconds",
             ));
         }
         let targets = self
@@ -135,22 +121,29 @@ pub struct Args {
     #[arg(long)]
     synth: bool,
     /// Synthesis runs in parallel (1..=64).
-    #[arg(long, value_name = "J", default_value_t = 1)]
+    #[arg(long, value_name = "J", default_value_t = 1, value_parser = int_in(1usize, 64))]
     jobs: usize,
     /// Designs to include, comma-separated: unit, naive_divide, naive_square, multiplier,
     /// pipelined_divide.
     #[arg(
         long,
         value_name = "LIST",
-        default_value = "unit,naive_divide,naive_square,multiplier,pipelined_divide"
+        default_value = "unit,naive_divide,naive_square,multiplier,pipelined_divide",
+        value_parser = list_of::<Design>()
     )]
-    designs: String,
+    designs: List<Design>,
     /// Write the missing jobs to FILE, one `schlick-rtl sweep-job …` command a line (for GNU
     /// Parallel, Slurm or any job engine); compute nothing.
     #[arg(long, value_name = "FILE", conflicts_with = "collect")]
     plan: Option<PathBuf>,
     /// With --plan: the number of machines (one job slot each) to estimate the wall time for.
-    #[arg(long, value_name = "M", default_value_t = 100, requires = "plan")]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 100,
+        requires = "plan",
+        value_parser = within(1usize.., "1 or more")
+    )]
     machines: usize,
     /// Assemble the outputs from the cache alone and list the jobs still missing.
     #[arg(long)]
@@ -158,23 +151,6 @@ pub struct Args {
     /// Output directory (sweep.csv, sweep.json, report.md, plots, cache/).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-}
-
-fn parse_designs(text: &str) -> Result<Vec<String>, InputError> {
-    let legal = "a comma-separated subset of unit, naive_divide, naive_square, multiplier, pipelined_divide";
-    let designs: Vec<String> = text
-        .split(',')
-        .map(|d| d.trim().to_string())
-        .filter(|d| !d.is_empty())
-        .collect();
-    if designs.is_empty()
-        || designs
-            .iter()
-            .any(|d| !sweep::row::DESIGNS.contains(&d.as_str()))
-    {
-        return Err(InputError::new("--designs", text, legal));
-    }
-    Ok(designs)
 }
 
 fn check_tools(options: &SweepOptions) -> Result<(), InputError> {
@@ -195,11 +171,8 @@ fn check_tools(options: &SweepOptions) -> Result<(), InputError> {
 /// Runs `sweep`.
 pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let bits = sweep::parse_bits(&args.bits)?;
-    if !(1..=64).contains(&args.jobs) {
-        return Err(InputError::new("--jobs", args.jobs, "1..=64").into());
-    }
     let mut options = args.config.options(bits, args.out.clone(), args.synth)?;
-    options.designs = parse_designs(&args.designs)?;
+    options.designs = args.designs.0.iter().map(|d| d.0.to_string()).collect();
     options.jobs = args.jobs;
     options.progress = !print.json;
     if let Some(file) = &args.plan {
@@ -304,16 +277,16 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
 #[derive(clap::Args, Debug)]
 pub struct JobArgs {
     /// W: the one width of this job.
-    #[arg(long, value_name = "W")]
+    #[arg(long, value_name = "W", value_parser = int_in(MIN_BITS, MAX_BITS))]
     bits: u32,
     /// What to compute: accuracy (one width, or with --design unit one --reciprocal/--output
     /// pair other than the default), synth (one design on one target) or sim (one design's
     /// Verilator run).
-    #[arg(long, value_name = "JOB", value_parser = ["accuracy", "synth", "sim"])]
+    #[arg(long, value_name = "JOB", value_parser = one_of(&["accuracy", "synth", "sim"]))]
     job: String,
     /// The design (synth and sim jobs; `unit` for the accuracy of one unit configuration).
     #[arg(long, value_name = "DESIGN", required_if_eq_any = [("job", "synth"), ("job", "sim")])]
-    design: Option<String>,
+    design: Option<Design>,
     #[command(flatten)]
     config: SweepConfig,
     /// The cache entry this job must produce (from the plan); refused when the configuration
@@ -339,16 +312,18 @@ pub fn run_job(args: JobArgs, print: Output) -> Result<i32, Failure> {
         .options(vec![args.bits], work.path().to_path_buf(), synth)?;
     options.cache = Some(cache);
     options.progress = false;
-    if let Some(d) = &args.design {
-        options.designs = parse_designs(d)?;
-        if options.designs.len() != 1 {
-            return Err(InputError::new("--design", d, "one design").into());
-        }
+    if let Some(d) = args.design {
+        options.designs = vec![d.0.to_string()];
     }
     if synth && options.targets.len() != 1 {
         return Err(InputError::new(
             "--target",
-            args.config.config.target.as_deref().unwrap_or("hx8k"),
+            options
+                .targets
+                .iter()
+                .map(|t| t.name())
+                .collect::<Vec<_>>()
+                .join(","),
             "one target",
         )
         .into());

@@ -3,6 +3,7 @@
 
 use super::{Failure, Output};
 use super::common::{DatapathArgs, YosysArgs, print_json};
+use super::values::{Design, seconds};
 use crate::eda::synth::{self, Flow, SynthOptions};
 use crate::eda::target::Target;
 use crate::error::InputError;
@@ -13,9 +14,9 @@ use std::time::Duration;
 /// Arguments of `synth`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The design: unit, naive_divide, naive_square, multiplier or pipelined_divide.
+    /// The design.
     #[arg(long, value_name = "DESIGN", default_value = "unit")]
-    design: String,
+    design: Design,
     #[command(flatten)]
     datapath: DatapathArgs,
     #[command(flatten)]
@@ -24,7 +25,7 @@ pub struct Args {
     #[arg(long)]
     no_pnr: bool,
     /// Time limit of each tool run in seconds (60..=86400).
-    #[arg(long, value_name = "SECONDS", default_value_t = 3600)]
+    #[arg(long, value_name = "SECONDS", default_value_t = 3600, value_parser = seconds())]
     tool_limit: u64,
     /// Keep the tools' files and logs in DIR (default: a temporary folder, removed).
     #[arg(long, value_name = "DIR")]
@@ -75,13 +76,11 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let target = dp.config.target;
     let (yosys, booth) = args.yosys.choice()?;
-    if !(60..=86_400).contains(&args.tool_limit) {
-        return Err(InputError::new("--tool-limit", args.tool_limit, "60..=86400 seconds").into());
-    }
-    let design = crate::sweep::design_source(&dp, &args.design).ok_or_else(|| {
+    let design_name = args.design.0;
+    let design = crate::sweep::design_source(&dp, design_name).ok_or_else(|| {
         InputError::new(
             "--design",
-            &args.design,
+            design_name,
             "unit, naive_divide, naive_square, multiplier or pipelined_divide",
         )
     })?;
@@ -113,12 +112,12 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     };
     crate::eda::interrupt::install("no result was written");
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
-    let latency = crate::sweep::design_latency(&dp, &args.design);
+    let latency = crate::sweep::design_latency(&dp, design_name);
     let unit = crate::sweep::UnitChoice {
         reciprocal: dp.config.reciprocal,
         output: dp.config.output,
     };
-    let (reciprocal, output) = crate::sweep::design_choice(unit, &args.design);
+    let (reciprocal, output) = crate::sweep::design_choice(unit, design_name);
     let fpga = target != Target::Gates;
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);
     let mut note = Vec::new();
@@ -132,7 +131,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         note.push(t.note.clone());
     }
     let report = Report {
-        design: args.design.clone(),
+        design: design_name.to_string(),
         target: target.name().into(),
         flow: flow.name(),
         bits: dp.config.bits,

@@ -42,11 +42,6 @@ impl Reciprocal {
             .find(|r| r.name() == text.trim())
             .ok_or_else(|| InputError::new("--reciprocal", text, "newton, table or digit"))
     }
-
-    /// Parses a comma list (`sweep`).
-    pub fn parse_list(text: &str) -> Result<Vec<Reciprocal>, InputError> {
-        parse_list(text, Reciprocal::parse)
-    }
 }
 
 /// The number format of the output port.
@@ -94,32 +89,10 @@ impl OutputFormat {
             .ok_or_else(|| InputError::new("--output", text, "fixed, float, binary16 or binary32"))
     }
 
-    /// Parses a comma list (`sweep`).
-    pub fn parse_list(text: &str) -> Result<Vec<OutputFormat>, InputError> {
-        parse_list(text, OutputFormat::parse)
-    }
-
     /// Whether the format is a floating one (relative precision).
     pub fn is_float(self) -> bool {
         self != OutputFormat::Fixed
     }
-}
-
-fn parse_list<T: PartialEq>(
-    text: &str,
-    one: impl Fn(&str) -> Result<T, InputError>,
-) -> Result<Vec<T>, InputError> {
-    let mut out = Vec::new();
-    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
-        let item = one(part)?;
-        if !out.contains(&item) {
-            out.push(item);
-        }
-    }
-    if out.is_empty() {
-        one("")?;
-    }
-    Ok(out)
 }
 
 /// The bit layout of a floating output: `[sign][exponent][fraction]`, the sign bit (always 0)

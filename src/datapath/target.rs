@@ -55,26 +55,6 @@ impl Target {
             .ok_or_else(|| InputError::new("--target", text, "hx8k, up5k, ecp5 or gates"))
     }
 
-    /// Parses a comma list of targets (each once, in the given order).
-    pub fn parse_list(text: &str) -> Result<Vec<Target>, InputError> {
-        let mut out = Vec::new();
-        for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-            let t = Target::parse(part).map_err(|_| {
-                InputError::new("--target", text, "a comma list of hx8k, up5k, ecp5, gates")
-            })?;
-            if !out.contains(&t) {
-                out.push(t);
-            }
-        }
-        if out.is_empty() {
-            return Err(InputError::new(
-                "--target",
-                text,
-                "a comma list of hx8k, up5k, ecp5, gates",
-            ));
-        }
-        Ok(out)
-    }
 }
 
 impl std::fmt::Display for Target {

@@ -266,16 +266,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn names_round_trip_and_lists_parse() {
+    fn names_round_trip() {
         for t in Target::ALL {
             assert_eq!(Target::parse(t.name()).unwrap(), t);
         }
-        assert_eq!(
-            Target::parse_list("ecp5, hx8k,ecp5").unwrap(),
-            vec![Target::Ecp5, Target::Hx8k]
-        );
-        assert!(Target::parse_list("ecp5,xc7").is_err());
-        assert!(Target::parse_list(" , ").is_err());
     }
 
     #[test]

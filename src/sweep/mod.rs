@@ -232,7 +232,8 @@ pub fn parse_bits(text: &str) -> Result<Vec<u32>, InputError> {
         Ok(w)
     };
     let mut out = Vec::new();
-    for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+    // An empty item (`8,,12`, a trailing comma) is refused like any other bad one.
+    for part in text.split(',').map(str::trim) {
         if let Some((lo, hi)) = part.split_once("..") {
             let (lo, hi) = (one(lo)?, one(hi.trim_start_matches('='))?);
             if hi < lo {
