@@ -61,6 +61,11 @@ impl Cli {
         Cli::from_arg_matches_mut(&mut matches)
     }
 
+    /// The one line a parse error is reported as (the flag, the value, what is legal).
+    pub fn error_line(e: &clap::Error) -> String {
+        values::one_line(e)
+    }
+
     /// Whether `--json` was given.
     pub fn json(&self) -> bool {
         self.output.json
@@ -181,5 +186,28 @@ pub fn run() -> i32 {
             output::error_line(format_args!("error: {msg}"));
             1
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// clap's own consistency checks, on the command as `run` builds it.
+    #[test]
+    fn the_command_line_is_consistent() {
+        values::negative_numbers(Cli::command()).debug_assert();
+    }
+
+    /// Global `--json`, before or after the subcommand.
+    #[test]
+    fn json_is_global() {
+        for args in [
+            ["schlick-rtl", "--json", "coef"],
+            ["schlick-rtl", "coef", "--json"],
+        ] {
+            assert!(Cli::parse_args(args).unwrap().json());
+        }
+        assert!(!Cli::parse_args(["schlick-rtl", "coef"]).unwrap().json());
     }
 }
