@@ -48,76 +48,328 @@ const fn case(args: &'static [&'static str], expect: Expect) -> Case {
 /// The table. Every subcommand appears; the flags are those each one takes.
 const CASES: &[Case] = &[
     // --- numbers: negative, huge, not a number, out of range ---------------------------
-    case(&["eval", "--c", "0.5", "--n", "10", "--bits", "-4"], Refused(&["--bits", "-4", "6..=32"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--bits", "1000000000000"], Refused(&["--bits", "6..=32"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--bits", "x"], Refused(&["--bits", "6..=32"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--n-max", "-1"], Refused(&["--n-max", "1..=4095"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--n-frac-bits", "-1"], Refused(&["--n-frac-bits", "0..=8"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--target-mhz", "-5"], Refused(&["--target-mhz", "1..=2000"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--target-mhz", "nan"], Refused(&["--target-mhz", "1..=2000"])),
-    case(&["eval", "--c", "-0.5", "--n", "10"], Refused(&["--c", "[0, 1]"])),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--bits", "-4"],
+        Refused(&["--bits", "-4", "6..=32"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--bits", "1000000000000"],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--bits", "x"],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--n-max", "-1"],
+        Refused(&["--n-max", "1..=4095"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--n-frac-bits", "-1"],
+        Refused(&["--n-frac-bits", "0..=8"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--target-mhz", "-5"],
+        Refused(&["--target-mhz", "1..=2000"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--target-mhz", "nan"],
+        Refused(&["--target-mhz", "1..=2000"]),
+    ),
+    case(
+        &["eval", "--c", "-0.5", "--n", "10"],
+        Refused(&["--c", "[0, 1]"]),
+    ),
     case(&["coef", "--bits", "-4"], Refused(&["--bits", "6..=32"])),
-    case(&["check", "--bits", "8", "--random", "-1"], Refused(&["--random", "0.."])),
-    case(&["check", "--bits", "8", "--seed", "-1"], Refused(&["--seed", "0.."])),
-    case(&["check", "--bits", "99999999999999999999"], Refused(&["--bits", "6..=32"])),
-    case(&["vectors", "--bits", "-8", "--out", "{tmp}/v.txt"], Refused(&["--bits", "6..=32"])),
-    case(&["vectors", "--random", "-3", "--out", "{tmp}/v.txt"], Refused(&["--random", "0.."])),
-    case(&["gen", "--bits", "0", "--out", "{tmp}/g"], Refused(&["--bits", "6..=32"])),
-    case(&["gen", "--seed", "-2", "--out", "{tmp}/g"], Refused(&["--seed", "0.."])),
-    case(&["cosim", "--stalls", "-0.1"], Refused(&["--stalls", "-0.1", "[0, 1)"])),
-    case(&["cosim", "--bubbles", "1.5"], Refused(&["--bubbles", "[0, 1)"])),
+    case(
+        &["check", "--bits", "8", "--random", "-1"],
+        Refused(&["--random", "0.."]),
+    ),
+    case(
+        &["check", "--bits", "8", "--seed", "-1"],
+        Refused(&["--seed", "0.."]),
+    ),
+    case(
+        &["check", "--bits", "99999999999999999999"],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["vectors", "--bits", "-8", "--out", "{tmp}/v.txt"],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["vectors", "--random", "-3", "--out", "{tmp}/v.txt"],
+        Refused(&["--random", "0.."]),
+    ),
+    case(
+        &["gen", "--bits", "0", "--out", "{tmp}/g"],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["gen", "--seed", "-2", "--out", "{tmp}/g"],
+        Refused(&["--seed", "0.."]),
+    ),
+    case(
+        &["cosim", "--stalls", "-0.1"],
+        Refused(&["--stalls", "-0.1", "[0, 1)"]),
+    ),
+    case(
+        &["cosim", "--bubbles", "1.5"],
+        Refused(&["--bubbles", "[0, 1)"]),
+    ),
     case(&["cosim", "--jobs", "-1"], Refused(&["--jobs", "0..=64"])),
     case(&["cosim", "--jobs", "65"], Refused(&["--jobs", "0..=64"])),
-    case(&["synth", "--tool-limit", "-60"], Refused(&["--tool-limit", "60..=86400"])),
+    case(
+        &["synth", "--tool-limit", "-60"],
+        Refused(&["--tool-limit", "60..=86400"]),
+    ),
     case(&["synth", "--bits", "-4"], Refused(&["--bits", "6..=32"])),
-    case(&["sweep", "--jobs", "0", "--out", "{tmp}/s"], Refused(&["--jobs", "1..=64"])),
-    case(&["sweep", "--jobs", "-2", "--out", "{tmp}/s"], Refused(&["--jobs", "1..=64"])),
-    case(&["sweep", "--sim-cycles", "-1", "--out", "{tmp}/s"], Refused(&["--sim-cycles", "1000..=100000000"])),
-    case(&["sweep", "--exhaustive-max-bits", "17", "--out", "{tmp}/s"], Refused(&["--exhaustive-max-bits", "6..=16"])),
-    case(&["sweep", "--tool-limit", "5", "--out", "{tmp}/s"], Refused(&["--tool-limit", "60..=86400"])),
-    case(&["sweep", "--plan", "{tmp}/p.txt", "--machines", "0", "--out", "{tmp}/s"], Refused(&["--machines", "1 or more"])),
-    case(&["sweep-job", "--bits", "-6", "--job", "accuracy", "--cache-dir", "{tmp}/c"], Refused(&["--bits", "6..=32"])),
-    case(&["compare", "--n-max", "-3"], Refused(&["--n-max", "1..=4095"])),
-    case(&["compare", "--phong-n", "-3"], Refused(&["--phong-n", "[1, 1000000]"])),
-    case(&["render", "{tmp}/scene.toml", "--bits", "-8", "--out", "{tmp}/r"], Refused(&["--bits"])),
-    case(&["render", "{tmp}/scene.toml", "--size", "-3x4", "--out", "{tmp}/r"], Refused(&["--size", "WxH"])),
-    case(&["render", "{tmp}/scene.toml", "--crop", "1,-2,3,4", "--out", "{tmp}/r"], Refused(&["--crop", "X,Y,W,H"])),
+    case(
+        &["sweep", "--jobs", "0", "--out", "{tmp}/s"],
+        Refused(&["--jobs", "1..=64"]),
+    ),
+    case(
+        &["sweep", "--jobs", "-2", "--out", "{tmp}/s"],
+        Refused(&["--jobs", "1..=64"]),
+    ),
+    case(
+        &["sweep", "--sim-cycles", "-1", "--out", "{tmp}/s"],
+        Refused(&["--sim-cycles", "1000..=100000000"]),
+    ),
+    case(
+        &["sweep", "--exhaustive-max-bits", "17", "--out", "{tmp}/s"],
+        Refused(&["--exhaustive-max-bits", "6..=16"]),
+    ),
+    case(
+        &["sweep", "--tool-limit", "5", "--out", "{tmp}/s"],
+        Refused(&["--tool-limit", "60..=86400"]),
+    ),
+    case(
+        &[
+            "sweep",
+            "--plan",
+            "{tmp}/p.txt",
+            "--machines",
+            "0",
+            "--out",
+            "{tmp}/s",
+        ],
+        Refused(&["--machines", "1 or more"]),
+    ),
+    case(
+        &[
+            "sweep-job",
+            "--bits",
+            "-6",
+            "--job",
+            "accuracy",
+            "--cache-dir",
+            "{tmp}/c",
+        ],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["compare", "--n-max", "-3"],
+        Refused(&["--n-max", "1..=4095"]),
+    ),
+    case(
+        &["compare", "--phong-n", "-3"],
+        Refused(&["--phong-n", "[1, 1000000]"]),
+    ),
+    case(
+        &[
+            "render",
+            "{tmp}/scene.toml",
+            "--bits",
+            "-8",
+            "--out",
+            "{tmp}/r",
+        ],
+        Refused(&["--bits"]),
+    ),
+    case(
+        &[
+            "render",
+            "{tmp}/scene.toml",
+            "--size",
+            "-3x4",
+            "--out",
+            "{tmp}/r",
+        ],
+        Refused(&["--size", "WxH"]),
+    ),
+    case(
+        &[
+            "render",
+            "{tmp}/scene.toml",
+            "--crop",
+            "1,-2,3,4",
+            "--out",
+            "{tmp}/r",
+        ],
+        Refused(&["--crop", "X,Y,W,H"]),
+    ),
     // --- lists: empty items, trailing commas, unknown names ------------------------------
-    case(&["coef", "--n", "1,,2"], Refused(&["--n", "1,,2", "no empty item"])),
+    case(
+        &["coef", "--n", "1,,2"],
+        Refused(&["--n", "1,,2", "no empty item"]),
+    ),
     case(&["coef", "--n", "1,2,"], Refused(&["--n", "no empty item"])),
-    case(&["compare", "--n", ",10"], Refused(&["--n", "no empty item"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--target", "hx8k,,ecp5"], Refused(&["--target", "hx8k, up5k, ecp5, gates"])),
-    case(&["sweep", "--target", "hx8k,,ecp5", "--out", "{tmp}/s"], Refused(&["--target", "hx8k,,ecp5", "no empty item"])),
-    case(&["sweep", "--target", "hx8k,", "--out", "{tmp}/s"], Refused(&["--target", "no empty item"])),
-    case(&["sweep", "--reciprocal", "newton,,table", "--out", "{tmp}/s"], Refused(&["--reciprocal", "newton, table, digit"])),
-    case(&["sweep", "--output", "fixed,", "--out", "{tmp}/s"], Refused(&["--output", "fixed, float, binary16, binary32"])),
-    case(&["sweep", "--designs", "unit,,multiplier", "--out", "{tmp}/s"], Refused(&["--designs", "pipelined_divide"])),
-    case(&["sweep", "--bits", "8,,10", "--out", "{tmp}/s"], Refused(&["--bits", "6..=32"])),
-    case(&["sweep", "--bits", "8,", "--out", "{tmp}/s"], Refused(&["--bits", "6..=32"])),
-    case(&["render", "{tmp}/scene.toml", "--eval", "exact,,model", "--out", "{tmp}/r"], Refused(&["--eval", "exact, model, rtl, all"])),
-    case(&["render", "{tmp}/scene.toml", "--bits", "8,,10", "--out", "{tmp}/r"], Refused(&["--bits", "6..=32"])),
-    case(&["gen", "--exhaustive", "--n", "1,,5", "--out", "{tmp}/g"], Refused(&["--n", "no empty item"])),
+    case(
+        &["compare", "--n", ",10"],
+        Refused(&["--n", "no empty item"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--target", "hx8k,,ecp5"],
+        Refused(&["--target", "hx8k, up5k, ecp5, gates"]),
+    ),
+    case(
+        &["sweep", "--target", "hx8k,,ecp5", "--out", "{tmp}/s"],
+        Refused(&["--target", "hx8k,,ecp5", "no empty item"]),
+    ),
+    case(
+        &["sweep", "--target", "hx8k,", "--out", "{tmp}/s"],
+        Refused(&["--target", "no empty item"]),
+    ),
+    case(
+        &["sweep", "--reciprocal", "newton,,table", "--out", "{tmp}/s"],
+        Refused(&["--reciprocal", "newton, table, digit"]),
+    ),
+    case(
+        &["sweep", "--output", "fixed,", "--out", "{tmp}/s"],
+        Refused(&["--output", "fixed, float, binary16, binary32"]),
+    ),
+    case(
+        &["sweep", "--designs", "unit,,multiplier", "--out", "{tmp}/s"],
+        Refused(&["--designs", "pipelined_divide"]),
+    ),
+    case(
+        &["sweep", "--bits", "8,,10", "--out", "{tmp}/s"],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["sweep", "--bits", "8,", "--out", "{tmp}/s"],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &[
+            "render",
+            "{tmp}/scene.toml",
+            "--eval",
+            "exact,,model",
+            "--out",
+            "{tmp}/r",
+        ],
+        Refused(&["--eval", "exact, model, rtl, all"]),
+    ),
+    case(
+        &[
+            "render",
+            "{tmp}/scene.toml",
+            "--bits",
+            "8,,10",
+            "--out",
+            "{tmp}/r",
+        ],
+        Refused(&["--bits", "6..=32"]),
+    ),
+    case(
+        &["gen", "--exhaustive", "--n", "1,,5", "--out", "{tmp}/g"],
+        Refused(&["--n", "no empty item"]),
+    ),
     // --- names: each from its type, listed -----------------------------------------------
-    case(&["eval", "--c", "0.5", "--n", "10", "--form", "odd"], Refused(&["--form", "integral, printed"])),
-    case(&["compare", "--form", "odd"], Refused(&["--form", "integral, printed"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--pipeline", "max"], Refused(&["--pipeline", "auto, min"])),
-    case(&["check", "--output", "half"], Refused(&["--output", "binary16"])),
-    case(&["synth", "--design", "divider"], Refused(&["--design", "naive_divide"])),
-    case(&["synth", "--yosys", "old"], Refused(&["--yosys", "system, current"])),
-    case(&["sweep-job", "--bits", "8", "--job", "fit", "--cache-dir", "{tmp}/c"], Refused(&["--job", "accuracy"])),
-    case(&["cosim", "--sim", "modelsim"], Refused(&["--sim", "verilator, icarus, ghdl"])),
-    case(&["render", "{tmp}/scene.toml", "--sim", "ghdl", "--out", "{tmp}/r"], Refused(&["--sim", "verilator, icarus"])),
-    case(&["gen", "--interface", "apb", "--out", "{tmp}/g"], Refused(&["--interface", "pipeline, axis"])),
-    case(&["gen", "--coef", "table", "--out", "{tmp}/g"], Refused(&["--coef", "input, const"])),
-    case(&["gen", "--hdl", "systemc", "--out", "{tmp}/g"], Refused(&["--hdl", "verilog, vhdl"])),
-    case(&["eval", "--c", "0.5", "--n", "10", "--bogus"], Refused(&["--bogus"])),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--form", "odd"],
+        Refused(&["--form", "integral, printed"]),
+    ),
+    case(
+        &["compare", "--form", "odd"],
+        Refused(&["--form", "integral, printed"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--pipeline", "max"],
+        Refused(&["--pipeline", "auto, min"]),
+    ),
+    case(
+        &["check", "--output", "half"],
+        Refused(&["--output", "binary16"]),
+    ),
+    case(
+        &["synth", "--design", "divider"],
+        Refused(&["--design", "naive_divide"]),
+    ),
+    case(
+        &["synth", "--yosys", "old"],
+        Refused(&["--yosys", "system, current"]),
+    ),
+    case(
+        &[
+            "sweep-job",
+            "--bits",
+            "8",
+            "--job",
+            "fit",
+            "--cache-dir",
+            "{tmp}/c",
+        ],
+        Refused(&["--job", "accuracy"]),
+    ),
+    case(
+        &["cosim", "--sim", "modelsim"],
+        Refused(&["--sim", "verilator, icarus, ghdl"]),
+    ),
+    case(
+        &[
+            "render",
+            "{tmp}/scene.toml",
+            "--sim",
+            "ghdl",
+            "--out",
+            "{tmp}/r",
+        ],
+        Refused(&["--sim", "verilator, icarus"]),
+    ),
+    case(
+        &["gen", "--interface", "apb", "--out", "{tmp}/g"],
+        Refused(&["--interface", "pipeline, axis"]),
+    ),
+    case(
+        &["gen", "--coef", "table", "--out", "{tmp}/g"],
+        Refused(&["--coef", "input, const"]),
+    ),
+    case(
+        &["gen", "--hdl", "systemc", "--out", "{tmp}/g"],
+        Refused(&["--hdl", "verilog, vhdl"]),
+    ),
+    case(
+        &["eval", "--c", "0.5", "--n", "10", "--bogus"],
+        Refused(&["--bogus"]),
+    ),
     // --- files: missing, a directory, garbage ----------------------------------------------
-    case(&["render", "{tmp}/missing.toml", "--out", "{tmp}/r"], Refused(&["missing.toml"])),
-    case(&["render", "{tmp}/adir", "--out", "{tmp}/r"], Refused(&["adir"])),
-    case(&["render", "{tmp}/garbage.txt", "--out", "{tmp}/r"], Refused(&["garbage.txt"])),
-    case(&["cosim", "--vectors", "{tmp}/missing.txt", "--sim", "icarus"], Refused(&["missing.txt"])),
-    case(&["cosim", "--vectors", "{tmp}/adir", "--sim", "icarus"], Refused(&["adir"])),
-    case(&["cosim", "--rtl", "{tmp}/adir", "--sim", "icarus"], Refused(&["--rtl", "adir"])),
+    case(
+        &["render", "{tmp}/missing.toml", "--out", "{tmp}/r"],
+        Refused(&["missing.toml"]),
+    ),
+    case(
+        &["render", "{tmp}/adir", "--out", "{tmp}/r"],
+        Refused(&["adir"]),
+    ),
+    case(
+        &["render", "{tmp}/garbage.txt", "--out", "{tmp}/r"],
+        Refused(&["garbage.txt"]),
+    ),
+    case(
+        &["cosim", "--vectors", "{tmp}/missing.txt", "--sim", "icarus"],
+        Refused(&["missing.txt"]),
+    ),
+    case(
+        &["cosim", "--vectors", "{tmp}/adir", "--sim", "icarus"],
+        Refused(&["adir"]),
+    ),
+    case(
+        &["cosim", "--rtl", "{tmp}/adir", "--sim", "icarus"],
+        Refused(&["--rtl", "adir"]),
+    ),
     // --- closed pipes -------------------------------------------------------------------------
     case(&["coef", "--n", "1..1000"], ClosedPipe),
     case(&["coef", "--n", "1..100", "--json"], ClosedPipe),
@@ -127,16 +379,53 @@ const CASES: &[Case] = &[
     case(&["eval", "--c", "0.5", "--n", "10"], ClosedPipe),
     case(&["eval", "--c", "0.5", "--n", "10", "--json"], ClosedPipe),
     case(&["check", "--bits", "8", "--random", "1000"], ClosedPipe),
-    case(&["check", "--bits", "8", "--exhaustive", "--json"], ClosedPipe),
+    case(
+        &["check", "--bits", "8", "--exhaustive", "--json"],
+        ClosedPipe,
+    ),
     case(&["gen", "--bits", "8", "--out", "{tmp}/g"], ClosedPipe),
-    case(&["vectors", "--bits", "8", "--out", "{tmp}/v.txt"], ClosedPipe),
+    case(
+        &["vectors", "--bits", "8", "--out", "{tmp}/v.txt"],
+        ClosedPipe,
+    ),
     case(&["schemas", "--out", "{tmp}/schemas"], ClosedPipe),
-    case(&["sweep", "--bits", "8", "--plan", "{tmp}/plan.txt", "--out", "{tmp}/s"], ClosedPipe),
-    case(&["sweep", "--bits", "8", "--collect", "--out", "{tmp}/s"], ClosedPipe),
-    case(&["cosim", "--sim", "icarus", "--bits", "8", "--build-dir", "{tmp}/b"], ClosedPipe),
+    case(
+        &[
+            "sweep",
+            "--bits",
+            "8",
+            "--plan",
+            "{tmp}/plan.txt",
+            "--out",
+            "{tmp}/s",
+        ],
+        ClosedPipe,
+    ),
+    case(
+        &["sweep", "--bits", "8", "--collect", "--out", "{tmp}/s"],
+        ClosedPipe,
+    ),
+    case(
+        &[
+            "cosim",
+            "--sim",
+            "icarus",
+            "--bits",
+            "8",
+            "--build-dir",
+            "{tmp}/b",
+        ],
+        ClosedPipe,
+    ),
     // --- signals --------------------------------------------------------------------------------
-    case(&["sweep", "--bits", "14..16", "--out", "{tmp}/s"], Signal(libc::SIGTERM, 1500)),
-    case(&["sweep", "--bits", "14..16", "--out", "{tmp}/s"], Signal(libc::SIGINT, 1500)),
+    case(
+        &["sweep", "--bits", "14..16", "--out", "{tmp}/s"],
+        Signal(libc::SIGTERM, 1500),
+    ),
+    case(
+        &["sweep", "--bits", "14..16", "--out", "{tmp}/s"],
+        Signal(libc::SIGINT, 1500),
+    ),
 ];
 
 // TODO(merge): cases of issue 23 items 1, 2, 4 and 5, fixed by the other helpers' branches;

@@ -18,7 +18,9 @@ pub fn check_vectors_file(data: &[u8]) {
             assert!(!e.legal.is_empty(), "{e}");
         }
     }
-    if let Some(first) = std::str::from_utf8(data).ok().and_then(|t| t.lines().next())
+    if let Some(first) = std::str::from_utf8(data)
+        .ok()
+        .and_then(|t| t.lines().next())
         && let Err(why) = vectors::Header::parse(first)
     {
         assert!(!why.is_empty());

@@ -1,8 +1,8 @@
 //! `schlick-rtl check`: the accuracy contract of docs/math.md §4 at one width.
 
-use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::values::count;
+use super::{Failure, Output};
 use crate::error::InputError;
 use crate::verify::contract::{self, CheckReport};
 

@@ -1,10 +1,10 @@
 //! `schlick-rtl coef`: the normalization, exact and fitted, continuous and as built.
 
+use super::common::{ConfigArgs, parse_n_list, print_json};
 use super::values::int_in;
 use super::{Failure, Output};
-use crate::datapath::{MAX_BITS, MIN_BITS};
-use super::common::{ConfigArgs, parse_n_list, print_json};
 use crate::datapath::Datapath;
+use crate::datapath::{MAX_BITS, MIN_BITS};
 use crate::math::reference::{self, Form};
 use crate::verify::energy::{self, LoadedCoef, UnitCoefficient};
 use serde::Serialize;
@@ -181,12 +181,24 @@ fn print_text(form: Form, rows: &[Row], s: &Summary) -> Result<(), Failure> {
     outln!("form {}", form.name())?;
     outln!(
         "{:>8} {:>22} {:>10} {:>14} {:>12} {:>10} {:>10}",
-        "n", "Int (closed form)", "|Δquad|", "coef", "coef_fit", "rho_fit", "albedo≤"
+        "n",
+        "Int (closed form)",
+        "|Δquad|",
+        "coef",
+        "coef_fit",
+        "rho_fit",
+        "albedo≤"
     )?;
     for r in rows {
         outln!(
             "{:>8} {:>22.15e} {:>10.1e} {:>14.9} {:>12.6} {:>10.6} {:>10.6}",
-            r.n, r.int_closed, r.int_rel_diff, r.coef, r.coef_fit, r.rho_fit, r.albedo_max
+            r.n,
+            r.int_closed,
+            r.int_rel_diff,
+            r.coef,
+            r.coef_fit,
+            r.rho_fit,
+            r.albedo_max
         )?;
         if let Some(q) = &r.quantized {
             outln!(
@@ -214,7 +226,8 @@ fn print_text(form: Form, rows: &[Row], s: &Summary) -> Result<(), Failure> {
     )?;
     outln!(
         "closed form vs quadrature: max relative difference {:.2e}; directional albedo max {:.6}",
-        s.max_int_rel_diff, s.albedo_max
+        s.max_int_rel_diff,
+        s.albedo_max
     )?;
     Ok(())
 }

@@ -1,13 +1,13 @@
 //! Arguments shared by the subcommands, and parsing of values with their legal ranges.
 
+use super::Failure;
+use super::values::{List, PipelineMode, int_in, list_of, within};
 use crate::datapath::graph::Pipeline;
 use crate::datapath::output::{OutputFormat, Reciprocal};
 use crate::datapath::{Config, Datapath, MAX_BITS, MAX_N, MIN_BITS, Overrides};
 use crate::eda::target::Target;
 use crate::error::InputError;
 use crate::math::reference::Form;
-use super::Failure;
-use super::values::{List, PipelineMode, int_in, list_of, within};
 use clap::Args;
 
 /// The lobe's flags: which reading, and the exponents' range. Shared by every subcommand

@@ -1,7 +1,7 @@
 //! `schlick-rtl compare`: the modified lobe beside Phong, Schlick and Gauss, measured.
 
-use super::{Failure, Output};
 use super::common::{ConfigArgs, DatapathArgs, LobeArgs, parse_n_list, print_json};
+use super::{Failure, Output};
 use crate::compare::{self, PhongMatch, Row};
 use crate::error::InputError;
 use crate::fsutil;
@@ -130,7 +130,14 @@ fn print_table(form: Form, rows: &[Row]) -> Result<(), Failure> {
     )?;
     outln!(
         "{:>6}  {:<9} {:>9} {:>13} {:>13} {:>14} {:>9} {:>14}",
-        "n", "model", "peak", "half-width°", "tail (1%)°", "epicentre err", "at°", "equiv. Phong n"
+        "n",
+        "model",
+        "peak",
+        "half-width°",
+        "tail (1%)°",
+        "epicentre err",
+        "at°",
+        "equiv. Phong n"
     )?;
     for r in rows {
         outln!(

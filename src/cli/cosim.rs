@@ -1,10 +1,10 @@
 //! `schlick-rtl cosim`: generate, build, run the RTL against the model's vectors — the
 //! generated design, its AXI4-Stream wrapper, or a user's own copy (`--rtl DIR`).
 
-use super::values::{int_in, probability};
-use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
+use super::values::{int_in, probability};
+use super::{Failure, Output};
 use crate::datapath::Datapath;
 use crate::error::InputError;
 use crate::rtl::{Hdl, Interface, RtlOptions};

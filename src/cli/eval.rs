@@ -1,7 +1,7 @@
 //! `schlick-rtl eval`: one input through the exact math and the model, stage by stage.
 
-use super::{Failure, Output};
 use super::common::{DatapathArgs, parse_c, parse_n, print_json};
+use super::{Failure, Output};
 use crate::datapath::Datapath;
 use crate::datapath::evaluate;
 use crate::error::InputError;

@@ -2,9 +2,9 @@
 //! (a self-checking testbench, a cocotb test, a Makefile and a FuseSoC core file) of one
 //! configuration.
 
-use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
+use super::{Failure, Output};
 use crate::fsutil::OutputDir;
 use crate::rtl::manifest::{KitInfo, Manifest, VectorsInfo};
 use crate::rtl::{self, Hdl};

@@ -1,8 +1,8 @@
 //! `schlick-rtl render`: a scene through the exact lobe, the model and the RTL.
 
-use super::{Failure, Output};
 use super::common::{ConfigArgs, print_json};
 use super::values::{List, list_of};
+use super::{Failure, Output};
 use crate::error::InputError;
 use crate::scene::specular::Evaluation;
 use crate::scene::{self, RenderError, RenderOptions, Simulator};

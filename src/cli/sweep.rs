@@ -1,9 +1,9 @@
 //! `schlick-rtl sweep` (accuracy, area and time per width and target, beside the baselines;
 //! `--plan` and `--collect` for farms) and `schlick-rtl sweep-job` (one result of a plan).
 
-use super::{Failure, Output};
 use super::common::{ConfigArgs, YosysArgs, print_json};
 use super::values::{Design, List, count, int_in, list_of, one_of, seconds, within};
+use super::{Failure, Output};
 use crate::datapath::{MAX_BITS, MIN_BITS};
 use crate::error::InputError;
 use crate::sweep::{self, SweepOptions};

@@ -1,9 +1,9 @@
 //! `schlick-rtl synth`: one design, one target: its cells, whether it fits, its Fmax and
 //! latency, and the tools that measured them.
 
-use super::{Failure, Output};
 use super::common::{DatapathArgs, YosysArgs, print_json};
 use super::values::{Design, seconds};
+use super::{Failure, Output};
 use crate::eda::synth::{self, Flow, SynthOptions};
 use crate::eda::target::Target;
 use crate::error::InputError;

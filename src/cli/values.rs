@@ -233,9 +233,9 @@ pub fn negative_numbers(cmd: clap::Command) -> clap::Command {
         .get_subcommands()
         .map(|s| s.get_name().to_string())
         .collect();
-    names.iter().fold(cmd, |cmd, name| {
-        cmd.mut_subcommand(name, negative_numbers)
-    })
+    names
+        .iter()
+        .fold(cmd, |cmd, name| cmd.mut_subcommand(name, negative_numbers))
 }
 
 /// The one line a clap error becomes: an invalid choice as `invalid --form: odd (legal:
@@ -315,8 +315,12 @@ impl clap::ValueEnum for Yosys {
 pub struct Design(pub &'static str);
 
 /// Every design, as [`Design`] values (for `--help` and the parser).
-static DESIGNS: std::sync::LazyLock<Vec<Design>> =
-    std::sync::LazyLock::new(|| crate::sweep::row::DESIGNS.iter().map(|d| Design(d)).collect());
+static DESIGNS: std::sync::LazyLock<Vec<Design>> = std::sync::LazyLock::new(|| {
+    crate::sweep::row::DESIGNS
+        .iter()
+        .map(|d| Design(d))
+        .collect()
+});
 
 impl clap::ValueEnum for Design {
     fn value_variants<'a>() -> &'a [Self] {

@@ -1,8 +1,8 @@
 //! `schlick-rtl vectors`: test vectors with every stage value, from the model.
 
-use super::{Failure, Output};
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::SelectionArgs;
+use super::{Failure, Output};
 use crate::verify::vectors;
 use std::path::PathBuf;
 

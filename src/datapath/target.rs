@@ -54,7 +54,6 @@ impl Target {
             .find(|t| t.name() == text.trim())
             .ok_or_else(|| InputError::new("--target", text, "hx8k, up5k, ecp5 or gates"))
     }
-
 }
 
 impl std::fmt::Display for Target {
