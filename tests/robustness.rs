@@ -420,11 +420,11 @@ const CASES: &[Case] = &[
     // --- signals --------------------------------------------------------------------------------
     case(
         &["sweep", "--bits", "14..16", "--out", "{tmp}/s"],
-        Signal(libc::SIGTERM, 1500),
+        Signal(libc::SIGTERM, 3000),
     ),
     case(
         &["sweep", "--bits", "14..16", "--out", "{tmp}/s"],
-        Signal(libc::SIGINT, 1500),
+        Signal(libc::SIGINT, 3000),
     ),
 ];
 
