@@ -24,14 +24,14 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Crop of the width strip X,Y,W,H (default: the scene's [strip], else the whole image).
-    #[arg(long, value_name = "X,Y,W,H")]
+    #[arg(long, value_name = "X,Y,W,H", allow_hyphen_values = true)]
     crop: Option<String>,
     /// Simulator for the RTL evaluation.
     #[arg(long, value_name = "SIM", default_value = "verilator")]
     sim: Simulator,
     /// Render at WxH pixels instead of the scene's image size; the scene's strip crop scales
     /// with it.
-    #[arg(long, value_name = "WxH")]
+    #[arg(long, value_name = "WxH", allow_hyphen_values = true)]
     size: Option<String>,
     /// Keep the general unit (coefficient and n as inputs) instead of specializing it to the
     /// scene's materials and effects.
