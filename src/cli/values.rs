@@ -343,3 +343,35 @@ impl clap::ValueEnum for Simulator {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A list keeps each item once, in order, and refuses an empty item (`1,,2`, `a,`).
+    #[test]
+    fn lists_keep_each_item_once_and_refuse_empty_ones() {
+        let cmd = clap::Command::new("t");
+        let p = list_of::<OutputFormat>();
+        let parse = |t: &str| p.parse_ref(&cmd, None, OsStr::new(t));
+        assert_eq!(
+            parse("float,fixed,float").unwrap(),
+            List(vec![OutputFormat::Float, OutputFormat::Fixed])
+        );
+        for bad in ["float,,fixed", "float,", ",", "", "half"] {
+            assert!(parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    /// A number is checked against its range whatever its size or sign.
+    #[test]
+    fn numbers_outside_the_range_name_it() {
+        let cmd = clap::Command::new("t");
+        let p = int_in(6u32, 32);
+        for bad in ["-4", "1000000000000", "5", "33", "x", ""] {
+            let e = p.parse_ref(&cmd, None, OsStr::new(bad)).unwrap_err();
+            assert!(e.to_string().contains("6..=32"), "{e}");
+        }
+        assert_eq!(p.parse_ref(&cmd, None, OsStr::new("16")).unwrap(), 16);
+    }
+}

@@ -285,9 +285,5 @@ mod tests {
             assert_eq!(OutputFormat::parse(f.name()).unwrap(), f);
         }
         assert_eq!(Reciprocal::parse("srt").unwrap_err().field, "--reciprocal");
-        assert_eq!(
-            OutputFormat::parse_list("float,fixed,float").unwrap(),
-            vec![OutputFormat::Float, OutputFormat::Fixed]
-        );
     }
 }
