@@ -1,7 +1,7 @@
 //! `schlick-rtl compare`: the modified lobe beside Phong, Schlick and Gauss, measured.
 
-use super::Failure;
-use super::common::{ConfigArgs, DatapathArgs, parse_n_list, print_json};
+use super::common::{ConfigArgs, DatapathArgs, LobeArgs, parse_n_list, print_json};
+use super::{Failure, Output};
 use crate::compare::{self, PhongMatch, Row};
 use crate::error::InputError;
 use crate::fsutil;
@@ -18,21 +18,16 @@ pub struct Args {
     /// Exponents: a list `10,100,1000`, a range `1..1023` (inclusive), or both.
     #[arg(long, default_value = "10,100,1000")]
     n: String,
-    /// Which reading of the modified lobe: integral (default) or printed.
-    #[arg(long, value_name = "FORM", default_value = "integral")]
-    form: Form,
-    /// Largest exponent of the unit (1..=4095): bounds --n and the --phong-n search.
-    #[arg(long, value_name = "N", default_value_t = 1023)]
-    n_max: u32,
+    /// The modified lobe's form, and the unit's largest exponent (bounds --n and the
+    /// --phong-n search).
+    #[command(flatten)]
+    lobe: LobeArgs,
     /// Instead: the unit's integer exponent whose half-width matches cos^N ψ (N in [1, 1e6]).
     #[arg(long, value_name = "N", conflicts_with = "n")]
     phong_n: Option<String>,
     /// Write the plots (SVG and PNG) into this directory.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Machine-readable output.
-    #[arg(long)]
-    json: bool,
 }
 
 /// What `compare --json` prints: the lobes side by side at each n.
@@ -75,20 +70,19 @@ fn write_plots(dir: &Path, form: Form, ns: &[f64], n_max: u32) -> Result<Vec<Str
 }
 
 /// Runs `compare`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     if let Some(dir) = &args.out {
         fsutil::check_output_dir(dir)?;
     }
     let dp_args = DatapathArgs {
         bits: None,
         config: ConfigArgs {
-            form: Some(args.form),
-            n_max: Some(args.n_max),
+            lobe: args.lobe.clone(),
             ..ConfigArgs::default()
         },
     };
     let config = dp_args.config()?;
-    let form = args.form;
+    let form = config.form;
     if let Some(text) = &args.phong_n {
         let phong_n = parse_phong_n(text)?;
         let m = compare::match_phong(form, phong_n, config.n_max);
@@ -103,11 +97,11 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             }
             None => Vec::new(),
         };
-        if args.json {
-            print_json(&m);
+        if print.json {
+            print_json(&m)?;
         } else {
-            print_match(&m);
-            print_files(args.out.as_deref(), &files);
+            print_match(&m)?;
+            print_files(args.out.as_deref(), &files)?;
         }
         return Ok(0);
     }
@@ -121,16 +115,16 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         Some(dir) => write_plots(dir, form, &ns, config.n_max)?,
         None => Vec::new(),
     };
-    if args.json {
+    if print.json {
         print_json(&Report {
             form: form.name(),
             angle: ANGLE,
             rows: &rows,
             files,
-        });
+        })?;
     } else {
-        print_table(form, &rows);
-        print_files(args.out.as_deref(), &files);
+        print_table(form, &rows)?;
+        print_files(args.out.as_deref(), &files)?;
     }
     Ok(0)
 }
@@ -139,17 +133,24 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("none".into(), |x| format!("{x:.digits$}"))
 }
 
-fn print_table(form: Form, rows: &[Row]) {
-    println!("form {}; {ANGLE}", form.name());
-    println!(
+fn print_table(form: Form, rows: &[Row]) -> Result<(), Failure> {
+    outln!("form {}; {ANGLE}", form.name())?;
+    outln!(
         "shape error: each lobe / its own peak against cos^n psi, over the epicentre (cos^n psi >= 1/2)"
-    );
-    println!(
+    )?;
+    outln!(
         "{:>6}  {:<9} {:>9} {:>13} {:>13} {:>14} {:>9} {:>14}",
-        "n", "model", "peak", "half-width°", "tail (1%)°", "epicentre err", "at°", "equiv. Phong n"
-    );
+        "n",
+        "model",
+        "peak",
+        "half-width°",
+        "tail (1%)°",
+        "epicentre err",
+        "at°",
+        "equiv. Phong n"
+    )?;
     for r in rows {
-        println!(
+        outln!(
             "{:>6}  {:<9} {:>9.6} {:>13} {:>13} {:>13.2}% {:>9.4} {:>14}",
             r.n,
             r.model,
@@ -159,12 +160,13 @@ fn print_table(form: Form, rows: &[Row]) {
             100.0 * r.epicentre_max_rel_error,
             r.epicentre_worst_deg,
             opt(r.equivalent_phong_n, 2),
-        );
+        )?;
     }
+    Ok(())
 }
 
-fn print_match(m: &PhongMatch) {
-    println!(
+fn print_match(m: &PhongMatch) -> Result<(), Failure> {
+    outln!(
         "Phong n = {}: half-width {:.4}°; modified lobe ({}) n = {} (of 1..={}): half-width {:.4}°, error {:+.4}°{}",
         m.phong_n,
         m.phong_half_width_deg,
@@ -178,13 +180,15 @@ fn print_match(m: &PhongMatch) {
         } else {
             " (outside the range the unit's exponents span: nearest end)"
         }
-    );
+    )?;
+    Ok(())
 }
 
-fn print_files(dir: Option<&Path>, files: &[String]) {
+fn print_files(dir: Option<&Path>, files: &[String]) -> Result<(), Failure> {
     if let Some(dir) = dir {
         for f in files {
-            println!("wrote {}", dir.join(f).display());
+            outln!("wrote {}", dir.join(f).display())?;
         }
     }
+    Ok(())
 }

@@ -1,9 +1,10 @@
 //! `schlick-rtl cosim`: generate, build, run the RTL against the model's vectors — the
 //! generated design, its AXI4-Stream wrapper, or a user's own copy (`--rtl DIR`).
 
-use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
+use super::values::{int_in, probability};
+use super::{Failure, Output};
 use crate::datapath::Datapath;
 use crate::error::InputError;
 use crate::rtl::{Hdl, Interface, RtlOptions};
@@ -26,7 +27,7 @@ pub struct Args {
     selection: SelectionArgs,
     /// verilator (default), icarus, or ghdl (the VHDL design, --hdl vhdl).
     #[arg(long, value_name = "SIM", default_value = "verilator")]
-    sim: String,
+    sim: Simulator,
     /// Run this vectors file instead of generating vectors (e.g. a hand-edited one). It is
     /// checked completely first, and its header gives the configuration (--bits, --form, …
     /// may be left out; given, they must agree with it).
@@ -38,10 +39,10 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     rtl: Option<PathBuf>,
     /// Probability of a bubble (in_valid low; AXI4-Stream: s_axis_tvalid low) per cycle.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = probability())]
     bubbles: f64,
     /// Probability of a stall (ce low; AXI4-Stream: m_axis_tready low) per cycle.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = probability())]
     stalls: f64,
     /// Write a waveform to FILE (.vcd or .fst): the cycles before the first mismatch
     /// (Verilator), or the whole run with --trace-all.
@@ -56,7 +57,7 @@ pub struct Args {
     junit: Option<PathBuf>,
     /// Verilator: independent simulation threads, each on a contiguous share of the vectors
     /// (default 0: automatic, one per million vectors up to the number of cores).
-    #[arg(long)]
+    #[arg(long, value_parser = int_in(0usize, 64))]
     jobs: Option<usize>,
     /// Do not stop at the first mismatch.
     #[arg(long)]
@@ -68,9 +69,6 @@ pub struct Args {
     /// C++ optimization flag of the Verilator build.
     #[arg(long, default_value = "-O3", allow_hyphen_values = true)]
     cxx_opt: String,
-    /// Print the result as JSON instead of text (the testbench's lines in `lines`).
-    #[arg(long)]
-    json: bool,
 }
 
 fn failure(e: CosimError) -> Failure {
@@ -93,12 +91,12 @@ fn from_header(args: &DatapathArgs, header: &Header, path: &Path) -> Result<(), 
         ),
         (
             "--form",
-            c.form.map(|f| f.name().into()),
+            c.lobe.form.map(|f| f.name().into()),
             h.form.name().into(),
         ),
         (
             "--n-max",
-            c.n_max.map(|v| v.to_string()),
+            c.lobe.n_max.map(|v| v.to_string()),
             h.n_max.to_string(),
         ),
         (
@@ -324,11 +322,8 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `cosim`; with `--vectors` the file's header supplies the configuration flags left out.
-pub fn run(args: Args) -> Result<i32, Failure> {
-    let sim: Simulator = args
-        .sim
-        .parse()
-        .map_err(|_| InputError::new("--sim", &args.sim, "verilator, icarus or ghdl"))?;
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
+    let sim = args.sim;
     // A file's header is checked against the flags first, then its lines.
     let header = match &args.vectors {
         Some(path) => Some(vectors::check_header(path)?),
@@ -372,9 +367,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     // Only the Verilator testbench replays a failure window; everything else traces it all.
     let trace_all = args.trace_all || sim != Simulator::Verilator || kit_run;
     let jobs = args.jobs.unwrap_or(0);
-    if jobs > 64 {
-        return Err(InputError::new("--jobs", jobs, "0..=64 (0: automatic)").into());
-    }
     cosim::require(sim).map_err(failure)?;
     let build_dir = args
         .build_dir
@@ -403,9 +395,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         // A --vectors file was checked completely above; generated vectors are the model's.
         check_expected: false,
     };
-    let text = !args.json;
+    let text = !print.json;
     if text {
-        println!(
+        outln!(
             "cosim W={} form={} hash={} latency={} sim={} {}",
             dp.config.bits,
             dp.config.form.name(),
@@ -413,7 +405,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             dp.latency(),
             sim.name(),
             options.describe()
-        );
+        )?;
     }
     let start = Instant::now();
     let mut inputs = match &args.vectors {
@@ -423,12 +415,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             let selection = args.selection.selection(&dp)?;
             let inputs = vectors::inputs(&dp, &selection)?;
             if text {
-                println!(
+                outln!(
                     "vectors: {} {} (model evaluated in {:.2} s so far)",
                     inputs.len(),
                     args.selection.label(),
                     start.elapsed().as_secs_f64()
-                );
+                )?;
             }
             Some(inputs)
         }
@@ -448,7 +440,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
     if let Some(path) = &args.junit {
         fsutil::write_atomic(path, junit(&dp, &report, wall).as_bytes())?;
     }
-    if args.json {
+    if print.json {
         print_json(&Report {
             simulator: sim.name(),
             bits: dp.config.bits,
@@ -474,7 +466,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             trace: args.trace.as_ref().map(|p| p.display().to_string()),
             junit: args.junit.as_ref().map(|p| p.display().to_string()),
             lines: report.lines.clone(),
-        });
+        })?;
     } else {
         if kit_run {
             for line in report
@@ -482,10 +474,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
                 .iter()
                 .filter(|l| cosim::parse_summary(l).is_none())
             {
-                println!("{line}");
+                outln!("{line}")?;
             }
         }
-        println!(
+        outln!(
             "{}: build {} ({:.2} s), {} vectors in {:.3} s of simulation: {:.3e} vectors/s, {} cycles; wall {:.2} s",
             sim.name(),
             if report.cached { "cached" } else { "fresh" },
@@ -495,8 +487,8 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             report.vectors_per_second,
             report.cycles,
             wall
-        );
-        println!("{}", report.summary());
+        )?;
+        outln!("{}", report.summary())?;
     }
     Ok(if report.ok() { 0 } else { 1 })
 }

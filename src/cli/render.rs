@@ -1,7 +1,8 @@
 //! `schlick-rtl render`: a scene through the exact lobe, the model and the RTL.
 
-use super::Failure;
 use super::common::{ConfigArgs, print_json};
+use super::values::{List, list_of};
+use super::{Failure, Output};
 use crate::error::InputError;
 use crate::scene::specular::Evaluation;
 use crate::scene::{self, RenderError, RenderOptions, Simulator};
@@ -16,25 +17,22 @@ pub struct Args {
     /// Width W, or a list `8,10,12,16` for a width strip (default: the scene's unit.bits).
     #[arg(long, value_name = "W[,W...]")]
     bits: Option<String>,
-    /// Which evaluations to write: exact, model, rtl or all (a comma list is accepted).
-    #[arg(long, value_name = "EVAL", default_value = "all")]
-    eval: String,
+    /// Which evaluations to write (a comma list is accepted).
+    #[arg(long, value_name = "EVAL", default_value = "all", value_parser = list_of::<EvalChoice>())]
+    eval: List<EvalChoice>,
     /// Output directory.
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Crop of the width strip X,Y,W,H (default: the scene's [strip], else the whole image).
-    #[arg(long, value_name = "X,Y,W,H")]
+    #[arg(long, value_name = "X,Y,W,H", allow_hyphen_values = true)]
     crop: Option<String>,
-    /// Simulator for the RTL evaluation: verilator or icarus.
+    /// Simulator for the RTL evaluation.
     #[arg(long, value_name = "SIM", default_value = "verilator")]
-    sim: String,
+    sim: Simulator,
     /// Render at WxH pixels instead of the scene's image size; the scene's strip crop scales
     /// with it.
-    #[arg(long, value_name = "WxH")]
+    #[arg(long, value_name = "WxH", allow_hyphen_values = true)]
     size: Option<String>,
-    /// Print the summary (summary.json) as JSON instead of text.
-    #[arg(long)]
-    json: bool,
     /// Keep the general unit (coefficient and n as inputs) instead of specializing it to the
     /// scene's materials and effects.
     #[arg(long)]
@@ -55,27 +53,30 @@ fn parse_bits(text: &str) -> Result<Vec<u32>, InputError> {
         .collect()
 }
 
-fn parse_evals(text: &str) -> Result<BTreeSet<Evaluation>, InputError> {
-    let legal = "exact, model, rtl or all (or a comma list)";
-    let mut out = BTreeSet::new();
-    for part in text.split(',').map(str::trim) {
-        match part {
-            "exact" => {
-                out.insert(Evaluation::Exact);
-            }
-            "model" => {
-                out.insert(Evaluation::Model);
-            }
-            "rtl" => {
-                out.insert(Evaluation::Rtl);
-            }
-            "all" => {
-                out.extend([Evaluation::Exact, Evaluation::Model, Evaluation::Rtl]);
-            }
-            _ => return Err(InputError::new("--eval", text, legal)),
-        }
-    }
-    Ok(out)
+/// `--eval`: one evaluation, or all three.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum EvalChoice {
+    /// f64 with the continuous cosine and the exact coef(n).
+    Exact,
+    /// The bit-accurate model.
+    Model,
+    /// The generated Verilog in a simulator.
+    Rtl,
+    /// All three.
+    All,
+}
+
+/// The evaluations a list of choices names.
+fn evals(choices: &[EvalChoice]) -> BTreeSet<Evaluation> {
+    choices
+        .iter()
+        .flat_map(|c| match c {
+            EvalChoice::Exact => vec![Evaluation::Exact],
+            EvalChoice::Model => vec![Evaluation::Model],
+            EvalChoice::Rtl => vec![Evaluation::Rtl],
+            EvalChoice::All => vec![Evaluation::Exact, Evaluation::Model, Evaluation::Rtl],
+        })
+        .collect()
 }
 
 fn parse_crop(text: &str) -> Result<[u32; 4], InputError> {
@@ -120,13 +121,9 @@ fn resize(scene: &mut scene::format::Scene, [w, h]: [u32; 2]) {
 }
 
 /// Runs `render`; exit 1 when the RTL disagrees with the model.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     crate::fsutil::check_output_dir(&args.out)?;
-    let simulator = match args.sim.as_str() {
-        "verilator" => Simulator::Verilator,
-        "icarus" => Simulator::Icarus,
-        other => return Err(InputError::new("--sim", other, "verilator or icarus").into()),
-    };
+    let simulator = args.sim;
     let options = RenderOptions {
         bits: args
             .bits
@@ -134,7 +131,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .map(parse_bits)
             .transpose()?
             .unwrap_or_default(),
-        evals: parse_evals(&args.eval)?,
+        evals: evals(&args.eval.0),
         crop: args.crop.as_deref().map(parse_crop).transpose()?,
         simulator,
         specialize: !args.no_specialize,
@@ -181,13 +178,13 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             .as_ref()
             .is_some_and(|r| r.vector_mismatches > 0 || !r.png_identical)
     }));
-    if args.json {
-        print_json(&rendered.summary);
+    if print.json {
+        print_json(&rendered.summary)?;
         return Ok(status);
     }
     for w in &rendered.summary.widths {
         let c = &w.counts;
-        println!(
+        outln!(
             "W={:<2} {} pixels, {} specular samples, {} distinct (c, material) pairs, {} distinct vectors (saving x{:.1}); model vs exact: max {} levels, mean {:.4}, PSNR {}",
             w.bits,
             c.pixels,
@@ -200,19 +197,19 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             w.model_vs_exact
                 .psnr_db
                 .map_or("inf (identical)".to_string(), |p| format!("{p:.2} dB")),
-        );
+        )?;
         if let Some(rtl) = &w.rtl {
-            println!(
+            outln!(
                 "      rtl ({:?}): {} vectors simulated, {} mismatches, rtl.png {} model.png",
                 rtl.simulator,
                 c.vectors_simulated,
                 rtl.vector_mismatches,
                 if rtl.png_identical { "==" } else { "!=" }
-            );
+            )?;
         }
     }
     for (path, _) in &rendered.files {
-        println!("wrote {}", args.out.join(path).display());
+        outln!("wrote {}", args.out.join(path).display())?;
     }
     Ok(status)
 }

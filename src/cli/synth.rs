@@ -1,8 +1,9 @@
 //! `schlick-rtl synth`: one design, one target: its cells, whether it fits, its Fmax and
 //! latency, and the tools that measured them.
 
-use super::Failure;
 use super::common::{DatapathArgs, YosysArgs, print_json};
+use super::values::{Design, seconds};
+use super::{Failure, Output};
 use crate::eda::synth::{self, Flow, SynthOptions};
 use crate::eda::target::Target;
 use crate::error::InputError;
@@ -13,9 +14,9 @@ use std::time::Duration;
 /// Arguments of `synth`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The design: unit, naive_divide, naive_square, multiplier or pipelined_divide.
+    /// The design.
     #[arg(long, value_name = "DESIGN", default_value = "unit")]
-    design: String,
+    design: Design,
     #[command(flatten)]
     datapath: DatapathArgs,
     #[command(flatten)]
@@ -24,14 +25,11 @@ pub struct Args {
     #[arg(long)]
     no_pnr: bool,
     /// Time limit of each tool run in seconds (60..=86400).
-    #[arg(long, value_name = "SECONDS", default_value_t = 3600)]
+    #[arg(long, value_name = "SECONDS", default_value_t = 3600, value_parser = seconds())]
     tool_limit: u64,
     /// Keep the tools' files and logs in DIR (default: a temporary folder, removed).
     #[arg(long, value_name = "DIR")]
     keep: Option<PathBuf>,
-    /// Print the result as JSON.
-    #[arg(long)]
-    json: bool,
 }
 
 /// What `synth --json` prints.
@@ -74,17 +72,15 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `synth`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let dp = args.datapath.datapath()?;
     let target = dp.config.target;
     let (yosys, booth) = args.yosys.choice()?;
-    if !(60..=86_400).contains(&args.tool_limit) {
-        return Err(InputError::new("--tool-limit", args.tool_limit, "60..=86400 seconds").into());
-    }
-    let design = crate::sweep::design_source(&dp, &args.design).ok_or_else(|| {
+    let design_name = args.design.0;
+    let design = crate::sweep::design_source(&dp, design_name).ok_or_else(|| {
         InputError::new(
             "--design",
-            &args.design,
+            design_name,
             "unit, naive_divide, naive_square, multiplier or pipelined_divide",
         )
     })?;
@@ -118,12 +114,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         limit: Duration::from_secs(args.tool_limit),
     };
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
-    let latency = crate::sweep::design_latency(&dp, &args.design);
+    let latency = crate::sweep::design_latency(&dp, design_name);
     let unit = crate::sweep::UnitChoice {
         reciprocal: dp.config.reciprocal,
         output: dp.config.output,
     };
-    let (reciprocal, output) = crate::sweep::design_choice(unit, &args.design);
+    let (reciprocal, output) = crate::sweep::design_choice(unit, design_name);
     let fpga = target != Target::Gates;
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);
     let mut note = Vec::new();
@@ -137,7 +133,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         note.push(t.note.clone());
     }
     let report = Report {
-        design: args.design.clone(),
+        design: design_name.to_string(),
         target: target.name().into(),
         flow: flow.name(),
         bits: dp.config.bits,
@@ -165,12 +161,12 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         note: note.join("; "),
         tools: r.tools.clone(),
     };
-    if args.json {
-        print_json(&report);
+    if print.json {
+        print_json(&report)?;
         return Ok(0);
     }
     let opt = |v: Option<u64>| v.map_or("–".to_string(), |x| x.to_string());
-    println!(
+    outln!(
         "{} at W = {} ({}{}) on {}: {}",
         report.design,
         report.bits,
@@ -185,9 +181,9 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             (true, false) => "fits",
             (false, _) => "does not fit",
         }
-    );
+    )?;
     if fpga {
-        println!(
+        outln!(
             "  LUT4 sites {}  (LUT4 {}, carries {})  FFs {}  DSPs {}  BRAMs {} ({} bits)",
             opt(report.luts),
             opt(report.lut4),
@@ -196,29 +192,29 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             opt(report.dsps),
             opt(report.brams),
             opt(report.ram_bits)
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "  gates {}  flip-flops {}  NAND2 equivalents {:.0}  depth {} gate levels",
             opt(report.gates),
             report.ffs,
             report.nand2_eq.unwrap_or(0.0),
             report.depth.map_or("–".into(), |d| d.to_string())
-        );
+        )?;
     }
     match fmax {
-        Some(f) => println!(
+        Some(f) => outln!(
             "  Fmax {f:.1} MHz, latency {latency} cycles = {:.1} ns",
             f64::from(latency) * 1000.0 / f
-        ),
-        None => println!("  latency {latency} cycles (no Fmax)"),
+        )?,
+        None => outln!("  latency {latency} cycles (no Fmax)")?,
     }
     if let Some(cp) = &report.critical_path {
-        println!("  critical path: {cp}");
+        outln!("  critical path: {cp}")?;
     }
     if !report.note.is_empty() {
-        println!("  note: {}", report.note);
+        outln!("  note: {}", report.note)?;
     }
-    println!("  tools: {}", report.tools.join("; "));
+    outln!("  tools: {}", report.tools.join("; "))?;
     Ok(0)
 }

@@ -1,8 +1,8 @@
 //! `schlick-rtl vectors`: test vectors with every stage value, from the model.
 
-use super::Failure;
 use super::common::{DatapathArgs, print_json};
 use super::rtlargs::SelectionArgs;
+use super::{Failure, Output};
 use crate::verify::vectors;
 use std::path::PathBuf;
 
@@ -16,9 +16,6 @@ pub struct Args {
     /// The file to write (atomically).
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// Print the result as JSON instead of text.
-    #[arg(long)]
-    json: bool,
 }
 
 /// What `vectors --json` prints.
@@ -48,7 +45,7 @@ impl crate::formats::PublicFormat for Report {
 }
 
 /// Runs `vectors`.
-pub fn run(args: Args) -> Result<i32, Failure> {
+pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     crate::fsutil::check_output_file(&args.out)?;
     let dp = args.datapath.datapath()?;
     let selection = args.selection.selection(&dp)?;
@@ -60,7 +57,7 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         .iter()
         .map(|c| format!("{}:{}", c.name, c.format.notation()))
         .collect();
-    if args.json {
+    if print.json {
         print_json(&Report {
             file: args.out.display().to_string(),
             count: count as usize,
@@ -70,10 +67,10 @@ pub fn run(args: Args) -> Result<i32, Failure> {
             config_hash: dp.hash.clone(),
             latency: dp.latency(),
             columns,
-        });
+        })?;
         return Ok(0);
     }
-    println!(
+    outln!(
         "{}: {} {} vectors, W={} form={} hash={}, {} columns",
         args.out.display(),
         count,
@@ -82,6 +79,6 @@ pub fn run(args: Args) -> Result<i32, Failure> {
         dp.config.form.name(),
         dp.hash,
         columns.len()
-    );
+    )?;
     Ok(0)
 }

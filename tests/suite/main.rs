@@ -26,6 +26,7 @@ mod readme_tour;
 mod reference_math;
 mod robust_paths;
 mod robust_vectors;
+mod robustness;
 mod rtl_cli;
 mod rtl_lint;
 mod scene_parse;
