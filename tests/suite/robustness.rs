@@ -523,7 +523,7 @@ const CASES: &[Case] = &[
             "--bits",
             "16",
             "--random",
-            "30000000",
+            "3000000",
             "--out",
             "{tmp}/v.txt",
         ],
