@@ -42,13 +42,8 @@ fn interrupt_run(signal: i32, expected_status: i32) {
         assert!(child.try_wait().unwrap().is_none(), "sweep ended early");
         std::thread::sleep(Duration::from_millis(100));
     }
-    // SAFETY: sends a signal to our own child process.
-    unsafe {
-        libc::kill(child.id() as libc::pid_t, signal);
-    }
-    let output = child.wait_with_output().unwrap();
-    assert_eq!(output.status.code(), Some(expected_status));
-    let err = String::from_utf8_lossy(&output.stderr);
+    let (code, err) = common::signal_and_wait(child, signal);
+    assert_eq!(code, Some(expected_status));
     assert!(
         err.contains("interrupted; rerun the same command to resume"),
         "{err}"

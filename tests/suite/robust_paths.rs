@@ -244,27 +244,13 @@ fn sigterm_during_the_verilator_build_stops_the_compilers_and_removes_the_tempor
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let start = Instant::now();
-    loop {
-        if common::processes_under(&build)
+    common::wait_until("no compiler appeared", 300, 50, || {
+        common::processes_under(&build)
             .iter()
             .any(|(_, c)| c == "cc1plus")
-        {
-            break;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(300),
-            "no compiler appeared"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    // SAFETY: sends a signal to our own child process.
-    unsafe {
-        libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
-    }
-    let output = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&output.stderr);
-    assert_eq!(output.status.code(), Some(143), "{err}");
+    });
+    let (code, err) = common::signal_and_wait(child, libc::SIGTERM);
+    assert_eq!(code, Some(143), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.starts_with("interrupted"), "{err}");
     let deadline = Instant::now() + Duration::from_secs(5);
@@ -419,21 +405,11 @@ fn sigterm_during_gen_removes_its_staged_files() {
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
-        let start = Instant::now();
-        while common::hidden_under(&out).is_empty() {
-            assert!(
-                start.elapsed() < Duration::from_secs(120),
-                "no staged file appeared"
-            );
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        // SAFETY: sends a signal to our own child process.
-        unsafe {
-            libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
-        }
-        let output = child.wait_with_output().unwrap();
-        let err = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(143), "{err}");
+        common::wait_until("no staged file appeared", 120, 20, || {
+            !common::hidden_under(&out).is_empty()
+        });
+        let (code, err) = common::signal_and_wait(child, libc::SIGTERM);
+        assert_eq!(code, Some(143), "{err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         if out == existing {
             assert_eq!(listing(&out), Vec::<String>::new(), "files left");

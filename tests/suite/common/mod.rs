@@ -147,3 +147,29 @@ pub fn hidden_under(dir: &Path) -> Vec<std::path::PathBuf> {
     }
     found
 }
+
+/// Polls `ready` every `poll_ms` until it holds; panics with `what` after `limit_s` seconds.
+pub fn wait_until(what: &str, limit_s: u64, poll_ms: u64, mut ready: impl FnMut() -> bool) {
+    let start = std::time::Instant::now();
+    while !ready() {
+        assert!(
+            start.elapsed() < std::time::Duration::from_secs(limit_s),
+            "{what}"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(poll_ms));
+    }
+}
+
+/// Sends `signal` to `child` (started with its stderr piped) and waits for it; returns its
+/// exit code and stderr.
+pub fn signal_and_wait(child: std::process::Child, signal: i32) -> (Option<i32>, String) {
+    // SAFETY: sends a signal to a child process this test started.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, signal);
+    }
+    let output = child.wait_with_output().unwrap();
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
