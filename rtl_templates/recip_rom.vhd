@@ -1,7 +1,8 @@
 {%- include "header.vhd" %}
 --
--- Reciprocal seed ROM: y0 ({{ entry_format }}) indexed by the top fraction bits of m. Each entry is
--- the code nearest 2/(lo + hi) of its interval of m (datapath::reciprocal_table).
+{%- for line in description %}
+-- {{ line }}
+{%- endfor %}
 
 library ieee;
 use ieee.std_logic_1164.all;
@@ -10,7 +11,7 @@ use ieee.numeric_std.all;
 entity {{ module }} is
     port (
         index : in {{ index_type }};
-        y0 : out {{ out_type }}
+        {{ port }} : out {{ out_type }}
     );
 end entity {{ module }};
 
@@ -22,5 +23,5 @@ architecture rtl of {{ module }} is
 {%- endfor %}
     );
 begin
-    y0 <= TABLE(to_integer(index));
+    {{ port }} <= TABLE(to_integer(index));
 end architecture rtl;

@@ -20,11 +20,22 @@ pub enum Reciprocal {
     /// A radix-2 restoring digit recurrence: one quotient bit per compare-and-subtract, no
     /// product and no table.
     Digit,
+    /// A multipartite table: a table of initial values plus offset tables, summed; no product.
+    Multipartite,
+    /// A piecewise polynomial of degree 2 (or 1, `--override poly_degree=1`) in Horner form,
+    /// its coefficients from a table indexed by m's top bits.
+    Poly,
 }
 
 impl Reciprocal {
     /// Every method, in the order the sweep lists them.
-    pub const ALL: [Reciprocal; 3] = [Reciprocal::Newton, Reciprocal::Table, Reciprocal::Digit];
+    pub const ALL: [Reciprocal; 5] = [
+        Reciprocal::Newton,
+        Reciprocal::Table,
+        Reciprocal::Digit,
+        Reciprocal::Multipartite,
+        Reciprocal::Poly,
+    ];
 
     /// The method's name on the command line and in reports.
     pub fn name(self) -> &'static str {
@@ -32,6 +43,8 @@ impl Reciprocal {
             Reciprocal::Newton => "newton",
             Reciprocal::Table => "table",
             Reciprocal::Digit => "digit",
+            Reciprocal::Multipartite => "multipartite",
+            Reciprocal::Poly => "poly",
         }
     }
 
@@ -40,7 +53,13 @@ impl Reciprocal {
         Reciprocal::ALL
             .into_iter()
             .find(|r| r.name() == text.trim())
-            .ok_or_else(|| InputError::new("--reciprocal", text, "newton, table or digit"))
+            .ok_or_else(|| {
+                InputError::new(
+                    "--reciprocal",
+                    text,
+                    "newton, table, digit, multipartite or poly",
+                )
+            })
     }
 }
 

@@ -5,6 +5,18 @@
 
 use crate::datapath::graph::{Graph, NodeId, Op, Port, RoundMode};
 
+/// The ROM submodule a `Table` node is: the seed table (named `y0`) is `<top>_recip_rom` with
+/// output port `y0`; any other table (the multipartite and polynomial reciprocals') is
+/// `<top>_<node>_rom` with output port `value`.
+pub(crate) fn rom_module(graph: &Graph, id: NodeId, top: &str) -> (String, &'static str) {
+    let name = &graph.nodes[id].name;
+    if name == "y0" {
+        (format!("{top}_recip_rom"), "y0")
+    } else {
+        (format!("{top}_{name}_rom"), "value")
+    }
+}
+
 /// A declared wire or register.
 #[derive(Clone, Debug)]
 pub(crate) struct Net {
@@ -279,8 +291,9 @@ pub fn register_levels(graph: &Graph) -> Vec<std::ops::Range<u32>> {
         .collect()
 }
 
-/// The stages and constants of a scheduled graph. `lzc` and `rom` name the submodules.
-pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<Constant>, Vec<StageView>) {
+/// The stages and constants of a scheduled graph. `lzc` names the leading-zero counters, `top`
+/// prefixes the ROMs ([`rom_module`]).
+pub(crate) fn stages(graph: &Graph, lzc: &str, top: &str) -> (Vec<Constant>, Vec<StageView>) {
     let stage = &graph.schedule.stage;
     let levels = register_levels(graph);
     // How node `id` is read in stage `s`.
@@ -323,7 +336,7 @@ pub(crate) fn stages(graph: &Graph, lzc: &str, rom: &str) -> (Vec<Constant>, Vec
             if node.signal.is_some() {
                 names.push(format!("{} {}", node.name, node.format.notation()));
             }
-            node_lines(graph, id, &|o| read(o, s), lzc, rom, &mut ops);
+            node_lines(graph, id, &|o| read(o, s), lzc, top, &mut ops);
         }
         let regs = graph
             .nodes
@@ -378,7 +391,7 @@ fn node_lines(
     id: NodeId,
     read: &dyn Fn(NodeId) -> Expr,
     lzc: &str,
-    rom: &str,
+    top: &str,
     out: &mut Vec<OpLine>,
 ) {
     let node = &graph.nodes[id];
@@ -498,13 +511,14 @@ fn node_lines(
         ),
         Op::Concat(hi, lo) => (Expr::Concat(Box::new(read(hi)), Box::new(read(lo))), 0),
         Op::Table { index, .. } => {
+            let (module, port) = rom_module(graph, id, top);
             push(
                 Line::Instance {
-                    module: rom.into(),
+                    module,
                     instance: format!("{name}_rom"),
                     in_port: "index".into(),
                     input: read(index).to_string(),
-                    out_port: "y0".into(),
+                    out_port: port.into(),
                     output: Net::new(name, width),
                 },
                 note,

@@ -22,6 +22,7 @@ pub mod vhdl;
 
 use crate::datapath::graph::{CoefSource, Graph, NodeId, Op, Variant};
 use crate::datapath::output::{Encoding, Reciprocal};
+use crate::datapath::spec::TableReciprocal;
 use crate::datapath::{Datapath, Format};
 use askama::Template;
 use emit::{Line, StageView, lit, range};
@@ -268,22 +269,39 @@ impl LzcUnit {
 
 /// The modules of a design and their names, shared by the Verilog and the VHDL emitters so
 /// the two cannot differ in what they contain.
-pub(crate) struct Parts<'a> {
-    dp: &'a Datapath,
+pub(crate) struct Parts {
     core: String,
     /// The base name of the leading-zero counters (`<top>_lzc`).
     pub(crate) lzc_module: String,
-    /// The reciprocal ROM's name (`<top>_recip_rom`).
-    pub(crate) rom_module: String,
+    /// The prefix of the ROMs' names (the top's name, [`emit::rom_module`]).
+    pub(crate) rom_prefix: String,
     /// The leading-zero counters, in graph order, each once.
     pub(crate) lzcs: Vec<LzcUnit>,
-    /// Whether the graph reads the reciprocal table.
-    pub(crate) has_table: bool,
+    /// The ROMs, one per table the graph reads, in graph order.
+    pub(crate) roms: Vec<RomUnit>,
 }
 
-impl<'a> Parts<'a> {
+/// One ROM submodule: a `Table` node of the graph.
+pub(crate) struct RomUnit {
+    /// Its module name.
+    pub(crate) module: String,
+    /// Its output port.
+    pub(crate) port: &'static str,
+    /// Index bits.
+    pub(crate) index_bits: u32,
+    /// Entry bits.
+    pub(crate) entry_bits: u32,
+    /// (index, entry, what the entry stands for).
+    pub(crate) entries: Vec<(u128, u128, String)>,
+    /// The header's title.
+    pub(crate) title: String,
+    /// The lines under the header saying what the table holds.
+    pub(crate) description: Vec<String>,
+}
+
+impl Parts {
     /// The parts of `dp` (already specialized to the options).
-    pub(crate) fn new(dp: &'a Datapath, options: &RtlOptions) -> Parts<'a> {
+    pub(crate) fn new(dp: &Datapath, options: &RtlOptions) -> Parts {
         let graph = &dp.graph;
         let top = options.top.as_str();
         let lzc_module = format!("{top}_lzc");
@@ -309,16 +327,19 @@ impl<'a> Parts<'a> {
                 },
             });
         }
+        let roms = graph
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, node)| matches!(node.op, Op::Table { .. }))
+            .map(|(id, _)| rom_unit(dp, id, top))
+            .collect();
         Parts {
-            dp,
             core: options.core(),
             lzc_module,
-            rom_module: format!("{top}_recip_rom"),
+            rom_prefix: top.to_string(),
             lzcs,
-            has_table: graph
-                .nodes
-                .iter()
-                .any(|node| matches!(node.op, Op::Table { .. })),
+            roms,
         }
     }
 
@@ -326,34 +347,140 @@ impl<'a> Parts<'a> {
     pub(crate) fn top_title(&self) -> String {
         format!("{}: normalized modified Schlick lobe, pipelined", self.core)
     }
+}
 
-    /// The ROM's header title.
-    pub(crate) fn rom_title(&self) -> String {
-        format!(
-            "{}: reciprocal seed table, contents from datapath::reciprocal_table",
-            self.rom_module
-        )
-    }
-
-    /// The ROM's entries: (index, y0 code, the interval of m it serves and its value).
-    pub(crate) fn rom_entries(&self) -> Vec<(u128, u128, String)> {
-        let dp = self.dp;
-        dp.table
-            .iter()
-            .enumerate()
-            .map(|(i, &y)| {
-                let lo = 1.0 + i as f64 / dp.table.len() as f64;
-                (
+/// The ROM of table node `id`: its name, entries and the comments that say what each holds.
+fn rom_unit(dp: &Datapath, id: NodeId, top: &str) -> RomUnit {
+    let graph = &dp.graph;
+    let node = &graph.nodes[id];
+    let Op::Table { index, ref entries } = node.op else {
+        unreachable!("rom_unit of a table node")
+    };
+    let (module, port) = emit::rom_module(graph, id, top);
+    let index_bits = graph.nodes[index].format.width();
+    let entry_bits = node.format.width();
+    let count = entries.len() as f64;
+    let span = |i: usize, of: f64| (1.0 + i as f64 / of, 1.0 + (i + 1) as f64 / of);
+    let mut rows: Vec<(u128, u128, String)> = Vec::with_capacity(entries.len());
+    let (title, description) = match (&dp.approx, node.name.as_str()) {
+        (Some(TableReciprocal::Poly(poly)), _) => {
+            let (w0, w1) = (poly.c0.width(), poly.c1.width());
+            for (i, &e) in entries.iter().enumerate() {
+                let field = |lo: u32, w: u32| ((e >> lo) & ((1u64 << w) - 1)) as u128;
+                let (lo, hi) = span(i, count);
+                rows.push((
+                    i as u128,
+                    e as u128,
+                    format!(
+                        "m in [{lo:.6}, {hi:.6}): c0 = {}, C1 = {}, C2 = {}",
+                        poly.c0.value(field(0, w0)),
+                        poly.c1.value(field(w0, w1)),
+                        poly.c2.value(field(w0 + w1, poly.c2.width()))
+                    ),
+                ));
+            }
+            (
+                "piecewise-polynomial coefficients, from datapath::spec::choose_poly",
+                vec![
+                    format!(
+                        "Coefficient ROM of the degree-{} polynomial reciprocal: one word per segment of m (its",
+                        poly.degree
+                    ),
+                    format!(
+                        "top {} fraction bits): c0 ({}) in bits 0.., C1 ({}) above it, C2 ({}) on top.",
+                        poly.index_bits,
+                        poly.c0.notation(),
+                        poly.c1.notation(),
+                        poly.c2.notation()
+                    ),
+                ],
+            )
+        }
+        (Some(TableReciprocal::Multipartite(table)), "tiv") => {
+            for (i, &e) in entries.iter().enumerate() {
+                let (lo, hi) = span(i, count);
+                rows.push((
+                    i as u128,
+                    e as u128,
+                    format!("m in [{lo:.6}, {hi:.6}): {}", table.y.value(e as u128)),
+                ));
+            }
+            (
+                "multipartite table of initial values, from datapath::spec::choose_multipartite",
+                vec![
+                    format!(
+                        "Table of initial values ({}) of the multipartite reciprocal, indexed by the top {}",
+                        table.y.notation(),
+                        table.tiv_bits
+                    ),
+                    "fraction bits of m; the offset tables' sum is subtracted from it.".to_string(),
+                ],
+            )
+        }
+        (Some(TableReciprocal::Multipartite(table)), name) => {
+            let offset = table
+                .offsets
+                .iter()
+                .find(|o| o.entries == *entries)
+                .expect("an offset table of the spec");
+            for (i, &e) in entries.iter().enumerate() {
+                rows.push((
+                    i as u128,
+                    e as u128,
+                    format!(
+                        "C = {}, B = {}: {} ulp of y",
+                        i >> offset.b_bits,
+                        i & ((1 << offset.b_bits) - 1),
+                        e
+                    ),
+                ));
+            }
+            (
+                "multipartite offset table, from datapath::spec::choose_multipartite",
+                vec![
+                    format!(
+                        "Offset table {name} of the multipartite reciprocal: index C (m's top {} fraction bits)",
+                        offset.c_bits
+                    ),
+                    format!(
+                        "and B (fraction bits {}..{}), entry slope(C)*B in units of 2^-{}.",
+                        offset.b_lo,
+                        offset.b_lo + offset.b_bits,
+                        table.y.frac_bits
+                    ),
+                ],
+            )
+        }
+        (None, _) => {
+            for (i, &y) in entries.iter().enumerate() {
+                let (lo, hi) = span(i, count);
+                rows.push((
                     i as u128,
                     y as u128,
+                    format!("m in [{lo:.6}, {hi:.6}): y0 = {}", dp.y0.value(y as u128)),
+                ));
+            }
+            (
+                "reciprocal seed table, contents from datapath::reciprocal_table",
+                vec![
                     format!(
-                        "m in [{lo:.6}, {:.6}): y0 = {}",
-                        lo + 1.0 / dp.table.len() as f64,
-                        dp.y0.value(y as u128)
+                        "Reciprocal seed ROM: y0 ({}) indexed by the top fraction bits of m. Each entry is",
+                        dp.y0.notation()
                     ),
-                )
-            })
-            .collect()
+                    "the code nearest 2/(lo + hi) of its interval of m (datapath::reciprocal_table)."
+                        .to_string(),
+                ],
+            )
+        }
+    };
+    RomUnit {
+        title: format!("{module}: {title}"),
+        module,
+        port,
+        index_bits,
+        entry_bits,
+        entries: rows,
+        description,
     }
 }
 
@@ -386,10 +513,11 @@ struct LzcTemplate<'a> {
 struct RomTemplate<'a> {
     header: &'a [String],
     module: &'a str,
+    port: &'a str,
+    description: &'a [String],
     index_range: String,
     out_range: String,
     entries: Vec<(String, String, String)>,
-    entry_format: String,
 }
 
 /// The header comment: full configuration, hash, options, schedule, stage formats.
@@ -439,6 +567,10 @@ fn header_lines(dp: &Datapath, graph: &Graph, options: &RtlOptions, what: &str) 
                 )),
             schedule.critical(),
             match cfg.reciprocal {
+                Reciprocal::Multipartite | Reciprocal::Poly => dp
+                    .approx
+                    .as_ref()
+                    .map_or_else(String::new, TableReciprocal::describe),
                 Reciprocal::Digit => format!(
                     "radix-2 digit recurrence, {} quotient bits ({})",
                     dp.digit_bits + 1,
@@ -501,7 +633,7 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     let top = options.top.as_str();
     let core = options.core();
     let parts = Parts::new(dp, options);
-    let (lzc_module, rom_module) = (&parts.lzc_module, &parts.rom_module);
+    let lzc_module = &parts.lzc_module;
 
     let mut ports = vec![
         "input  wire clk".to_string(),
@@ -514,7 +646,7 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
     }
     ports.push("output wire out_valid".to_string());
     ports.push(format!("output wire {}out", range(dp.out.width())));
-    let (constants, stages) = emit::stages(graph, lzc_module, rom_module);
+    let (constants, stages) = emit::stages(graph, lzc_module, &parts.rom_prefix);
     let latency = graph.latency();
     let out_reg = emit::register_name(graph, graph.output, latency);
     let out_valid_reg = format!("p{latency}_valid");
@@ -565,28 +697,32 @@ pub fn generate(dp: &Datapath, options: &RtlOptions) -> RtlDesign {
         lzc_files.push((format!("{}.v", unit.module), text));
     }
 
-    let t = dp.table_bits;
-    let entries = parts
-        .rom_entries()
-        .into_iter()
-        .map(|(i, y, comment)| (lit(i, t), lit(y, dp.y0.width()), comment))
-        .collect();
-    let rom_header = header_lines(dp, graph, options, &parts.rom_title());
-    let rom_text = RomTemplate {
-        header: &rom_header[..6],
-        module: rom_module,
-        index_range: range(t),
-        out_range: range(dp.y0.width()),
-        entries,
-        entry_format: dp.y0.notation(),
-    }
-    .render()
-    .expect("rom template renders")
-        + "\n";
-
     let mut files = lzc_files;
-    if parts.has_table {
-        files.push((format!("{rom_module}.v"), rom_text));
+    for rom in &parts.roms {
+        let header = header_lines(dp, graph, options, &rom.title);
+        let text = RomTemplate {
+            header: &header[..6],
+            module: &rom.module,
+            port: rom.port,
+            description: &rom.description,
+            index_range: range(rom.index_bits),
+            out_range: range(rom.entry_bits),
+            entries: rom
+                .entries
+                .iter()
+                .map(|(i, y, comment)| {
+                    (
+                        lit(*i, rom.index_bits),
+                        lit(*y, rom.entry_bits),
+                        comment.clone(),
+                    )
+                })
+                .collect(),
+        }
+        .render()
+        .expect("rom template renders")
+            + "\n";
+        files.push((format!("{}.v", rom.module), text));
     }
     files.push((format!("{core}.v"), top_text));
     let ports = match options.interface {

@@ -382,11 +382,12 @@ struct LzcTemplate<'a> {
 struct RomTemplate<'a> {
     header: &'a [String],
     module: &'a str,
+    port: &'a str,
+    description: &'a [String],
     index_type: String,
     out_type: String,
     entries: Vec<(u128, String, String)>,
     last: usize,
-    entry_format: String,
 }
 
 /// The VHDL port declarations of the pipeline (the Verilog's, `out` named [`OUT_PORT`]).
@@ -451,29 +452,30 @@ pub fn generate_probed(dp: &Datapath, options: &RtlOptions, probes: bool) -> Rtl
             + "\n";
         files.push((format!("{}.vhd", unit.module), text));
     }
-    if parts.has_table {
-        let header = super::header_lines(dp, graph, options, &parts.rom_title());
-        let entries: Vec<(u128, String, String)> = parts
-            .rom_entries()
-            .into_iter()
-            .map(|(i, y, comment)| (i, lit(y, dp.y0.width()), comment))
+    for rom in &parts.roms {
+        let header = super::header_lines(dp, graph, options, &rom.title);
+        let entries: Vec<(u128, String, String)> = rom
+            .entries
+            .iter()
+            .map(|(i, y, comment)| (*i, lit(*y, rom.entry_bits), comment.clone()))
             .collect();
         let text = RomTemplate {
             header: &header[..6],
-            module: &parts.rom_module,
-            index_type: ty(dp.table_bits),
-            out_type: ty(dp.y0.width()),
+            module: &rom.module,
+            port: rom.port,
+            description: &rom.description,
+            index_type: ty(rom.index_bits),
+            out_type: ty(rom.entry_bits),
             last: entries.len() - 1,
             entries,
-            entry_format: dp.y0.notation(),
         }
         .render()
         .expect("rom template renders")
             + "\n";
-        files.push((format!("{}.vhd", parts.rom_module), text));
+        files.push((format!("{}.vhd", rom.module), text));
     }
 
-    let (constants, stages) = emit::stages(graph, &parts.lzc_module, &parts.rom_module);
+    let (constants, stages) = emit::stages(graph, &parts.lzc_module, &parts.rom_prefix);
     let constants: Vec<(String, String, String, String)> = constants
         .iter()
         .map(|c| {

@@ -1,14 +1,20 @@
 //! The reciprocal y ≈ 1/m (docs/math.md): a seed table refined by Newton–Raphson steps (with
-//! the narrow-offset update where the range analysis allows it), or a digit recurrence.
+//! the narrow-offset update where the range analysis allows it), a digit recurrence, a
+//! multipartite table or a piecewise polynomial.
 
 use super::builder::Builder;
 use super::ir::{NodeId, Op, RoundMode};
 use crate::datapath::format::{Format, Signal};
-use crate::datapath::spec::Spec;
+use crate::datapath::spec::{MultipartiteReciprocal, PolyReciprocal, Spec, TableReciprocal};
 
 /// y ≈ 1/m by the spec's method: the digit recurrence when it has quotient bits, else the
 /// table seed and the Newton steps. The result is tagged as the last estimate.
 pub(super) fn reciprocal(b: &mut Builder, dp: &Spec, m: NodeId) -> NodeId {
+    match &dp.approx {
+        Some(TableReciprocal::Poly(poly)) => return polynomial(b, poly, m),
+        Some(TableReciprocal::Multipartite(table)) => return multipartite(b, table, m),
+        None => {}
+    }
     if dp.digit_bits > 0 {
         return digit_recurrence(b, m, dp.digit_bits, dp.y0);
     }
@@ -231,6 +237,182 @@ fn digit_recurrence(b: &mut Builder, m: NodeId, bits: u32, format: Format) -> No
         Op::Slice(acc, 0),
         format,
         "y0 = 1/m by digit recurrence, truncated",
+    );
+    b.tag(y, Signal::Y0)
+}
+
+/// y = c0 − τ·2^−k·(C1 − C2·τ'·2^−k) (degree 2) or c0 − τ·2^−k·C1 (degree 1), the
+/// coefficients sliced from one table word indexed by m's top k fraction bits, each product
+/// truncated ([`PolyReciprocal`]). The 2^−k factors are the products' extra fraction bits.
+fn polynomial(b: &mut Builder, poly: &PolyReciprocal, m: NodeId) -> NodeId {
+    let k = poly.index_bits;
+    let t = poly.tau_bits;
+    let (w0, w1) = (poly.c0.width(), poly.c1.width());
+    let index = b.push(
+        "poly_index",
+        Op::Slice(m, t),
+        Format::new(k, 0),
+        "segment: the top fraction bits of m",
+    );
+    let entry = b.push(
+        "coeffs",
+        Op::Table {
+            index,
+            entries: poly.entries.clone(),
+        },
+        Format::new(poly.entry_bits(), 0),
+        "coefficient word: c0 | C1 | C2 of the segment",
+    );
+    let c0 = b.push(
+        "c0",
+        Op::Slice(entry, 0),
+        poly.c0,
+        "c0: 1/m at the segment's start",
+    );
+    let c1 = b.push(
+        "c1",
+        Op::Slice(entry, w0),
+        poly.c1,
+        "C1: the slope, times 2^k",
+    );
+    let tau = b.push(
+        "tau",
+        Op::Slice(m, 0),
+        Format::new(0, t),
+        "tau: m's fraction bits below the segment",
+    );
+    let s1 = if poly.degree == 2 {
+        let c2 = b.push(
+            "c2",
+            Op::Slice(entry, w0 + w1),
+            poly.c2,
+            "C2: the curvature, times 2^2k",
+        );
+        let tau2 = b.push(
+            "tau_hi",
+            Op::Slice(m, t - poly.tau2_bits),
+            Format::new(0, poly.tau2_bits),
+            "the top bits of tau, enough for the C2 term",
+        );
+        let p1 = b.mul(
+            "c2_tau",
+            c2,
+            tau2,
+            Format::new(0, poly.c2.frac_bits + poly.tau2_bits + k),
+            &format!("C2*tau_hi*2^-{k}, exact"),
+        );
+        let p1 = b.round(
+            "c2_tau_t",
+            p1,
+            RoundMode::Truncate,
+            Format::new(0, poly.c1.frac_bits),
+            "truncated to C1's bits",
+        );
+        b.push(
+            "s1",
+            Op::Sub(c1, p1),
+            poly.c1,
+            &format!("s1 = C1 - C2*tau_hi*2^-{k}"),
+        )
+    } else {
+        c1
+    };
+    let p2 = b.mul(
+        "s1_tau",
+        s1,
+        tau,
+        Format::new(0, poly.c1.frac_bits + t + k),
+        &format!("{}*tau*2^-{k}, exact", b.nodes[s1].name),
+    );
+    let p2 = b.round(
+        "s1_tau_t",
+        p2,
+        RoundMode::Truncate,
+        Format::new(0, poly.c0.frac_bits),
+        "truncated to y's bits",
+    );
+    let y = b.push(
+        "y0",
+        Op::Sub(c0, p2),
+        poly.c0,
+        "y0 = 1/m by the segment's polynomial",
+    );
+    b.tag(y, Signal::Y0)
+}
+
+/// y = TIV(A) − Σ TO_i(C_i, B_i) ([`MultipartiteReciprocal`]): A the top α fraction bits of m;
+/// each offset table indexed by its C (top bits) and B (a field of m). The offsets are codes in
+/// units of y's last bit, held as integers of their entries' width.
+fn multipartite(b: &mut Builder, table: &MultipartiteReciprocal, m: NodeId) -> NodeId {
+    let f = b.format(m).frac_bits;
+    let index = b.push(
+        "tiv_index",
+        Op::Slice(m, f - table.tiv_bits),
+        Format::new(table.tiv_bits, 0),
+        "A: the top fraction bits of m",
+    );
+    let tiv = b.push(
+        "tiv",
+        Op::Table {
+            index,
+            entries: table.tiv.clone(),
+        },
+        table.y,
+        "initial value of the segment",
+    );
+    let mut sum: Option<(NodeId, u64)> = None;
+    for (i, o) in table.offsets.iter().enumerate() {
+        let i = i + 1;
+        let c = b.push(
+            &format!("to{i}_c"),
+            Op::Slice(m, f - o.c_bits),
+            Format::new(o.c_bits, 0),
+            "C: the top bits of m that pick the slope",
+        );
+        let field = b.push(
+            &format!("to{i}_b"),
+            Op::Slice(m, o.b_lo),
+            Format::new(o.b_bits, 0),
+            &format!("B: bits {}..{} of m's fraction", o.b_lo, o.b_lo + o.b_bits),
+        );
+        let idx = b.push(
+            &format!("to{i}_index"),
+            Op::Concat(c, field),
+            Format::new(o.c_bits + o.b_bits, 0),
+            "C and B",
+        );
+        let offset = b.push(
+            &format!("to{i}"),
+            Op::Table {
+                index: idx,
+                entries: o.entries.clone(),
+            },
+            Format::new(o.entry_bits, 0),
+            &format!("offset: slope(C)*B in units of 2^-{}", table.y.frac_bits),
+        );
+        let max = o.entries.iter().copied().max().unwrap_or(0);
+        sum = Some(match sum {
+            None => (offset, max),
+            Some((acc, acc_max)) => {
+                let total = acc_max + max;
+                let bits = 64 - total.leading_zeros();
+                let id = b.add(
+                    &format!("offsets{i}"),
+                    acc,
+                    offset,
+                    Format::new(bits.max(1), 0),
+                    &format!("offset tables 1..{i}, summed"),
+                );
+                (id, total)
+            }
+        });
+    }
+    let (offsets, _) = sum.expect("at least one offset table");
+    let y = b.push(
+        "y0",
+        Op::Sub(tiv, offsets),
+        table.y,
+        "y0 = TIV - the offsets",
     );
     b.tag(y, Signal::Y0)
 }

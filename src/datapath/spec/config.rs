@@ -49,11 +49,15 @@ pub struct Overrides {
     pub coef_frac: Option<u32>,
     /// Integer bits of the output.
     pub out_int: Option<u32>,
+    /// Degree of the `poly` reciprocal (1 or 2; 2 when unset). Left out of the hash when
+    /// unset, so the other methods' hashes stay as they were.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poly_degree: Option<u32>,
 }
 
 impl Overrides {
     /// Names accepted by [`Overrides::set`].
-    pub const NAMES: [&'static str; 9] = [
+    pub const NAMES: [&'static str; 10] = [
         "scale_frac",
         "table_bits",
         "table_entry_frac",
@@ -63,6 +67,7 @@ impl Overrides {
         "coef_int",
         "coef_frac",
         "out_int",
+        "poly_degree",
     ];
 
     /// Sets one override from `name=value` text.
@@ -79,6 +84,7 @@ impl Overrides {
             "table_bits" => (1, MAX_TABLE_BITS),
             "newton_steps" => (0, MAX_NEWTON_STEPS),
             "table_entry_frac" => (1, MAX_ENTRY_FRAC),
+            "poly_degree" => (1, 2),
             _ => (0, 127),
         };
         let range = || InputError::new(format!("--override {name}"), value, format!("{lo}..={hi}"));
@@ -96,6 +102,7 @@ impl Overrides {
             "coef_int" => &mut self.coef_int,
             "coef_frac" => &mut self.coef_frac,
             "out_int" => &mut self.out_int,
+            "poly_degree" => &mut self.poly_degree,
             _ => return Err(InputError::new("--override", name, legal)),
         };
         *slot = Some(value);
@@ -114,6 +121,7 @@ impl Overrides {
             self.coef_int,
             self.coef_frac,
             self.out_int,
+            self.poly_degree,
         ];
         Self::NAMES
             .iter()

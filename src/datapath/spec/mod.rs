@@ -11,10 +11,12 @@
 //! `a = n·u`, the reciprocal, rounding of `f = s·r` — are each held to 1/8 ulp of the output, so
 //! with the final round-to-nearest (1/2 ulp) the output is within 7/8 ulp of exact: faithful.
 
+mod approx;
 mod budget;
 mod config;
 mod reciprocal;
 
+pub use approx::{MultipartiteReciprocal, OffsetTable, PolyReciprocal, TableReciprocal};
 pub use budget::ErrorBudget;
 pub use config::*;
 pub use reciprocal::{MAX_TABLE_ALONE_BITS, reciprocal_table, table_rel_error};
@@ -78,7 +80,11 @@ impl Spec {
         let kappa = self.config.form.kappa();
         let d_rel = kappa * 0.5 * (-(self.a.frac_bits as f64)).exp2() / self.ranges.d_min;
         let mut budget = self.budget.clone();
-        if self.newton_steps == 0 && self.digit_bits == 0 && budget.reciprocal_rel_error > 0.0 {
+        if self.approx.is_none()
+            && self.newton_steps == 0
+            && self.digit_bits == 0
+            && budget.reciprocal_rel_error > 0.0
+        {
             // y = table[m] alone: cutting m to the index bits picks the interval m lies in, so
             // the error is the table's own (exact in f64), without the 2^−frac that
             // `reciprocal_rel_error` adds for truncating m before Newton steps.
@@ -141,6 +147,9 @@ pub struct Spec {
     /// Quotient bits of the digit-recurrence reciprocal (0 for the other methods).
     #[serde(skip_serializing_if = "is_default")]
     pub digit_bits: u32,
+    /// The multipartite or polynomial reciprocal (its tables, widths and bound).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub approx: Option<TableReciprocal>,
     /// Index bits of the table.
     pub table_bits: u32,
     /// Table contents: y0 raw codes, indexed by the top `table_bits` fraction bits of m.
@@ -216,8 +225,10 @@ impl Spec {
             table_bits,
             newton_steps,
             digit_bits,
+            ref approx,
             ..
         } = recip.method;
+        let approx = approx.clone();
         Ok(Spec {
             config: config.clone(),
             c,
@@ -240,6 +251,7 @@ impl Spec {
             encoding,
             float,
             digit_bits,
+            approx,
             table_bits,
             table: recip.table,
             newton_steps,
@@ -425,6 +437,7 @@ impl ReciprocalChoice {
             newton_steps,
             newton_frac,
             digit_bits,
+            ref approx,
         } = method;
         if config.reciprocal == Reciprocal::Newton && newton_frac <= table_bits {
             return Err(InputError::new(
@@ -457,7 +470,9 @@ impl ReciprocalChoice {
                 ),
             ));
         }
-        let (table_error, recip_error) = if digit_bits > 0 {
+        let (table_error, recip_error) = if let Some(approx) = approx {
+            (0.0, approx.bound())
+        } else if digit_bits > 0 {
             (0.0, digit_bound(digit_bits, newton_frac))
         } else {
             let err = table_rel_error(&table, table_bits, entry_frac);
@@ -518,7 +533,9 @@ impl Formats {
         let e_bits = int_bits_for(max_exponent as f64).max(1);
         let m = Format::new(1, method.newton_frac);
         // The reciprocal's estimate: a table entry below 1, or a quotient that is 1 at m = 1.
-        let y0 = if method.digit_bits > 0 {
+        let y0 = if let Some(approx) = &method.approx {
+            approx.y()
+        } else if method.digit_bits > 0 {
             Format::new(1, method.digit_bits)
         } else {
             Format::new(0, method.entry_frac)

@@ -2,6 +2,7 @@
 //! error bounds and offsets, and the choice of each method's widths for an error target.
 
 use super::super::output::Reciprocal;
+use super::approx::{TableReciprocal, choose_multipartite, choose_poly};
 use super::config::{AUTO_TABLE_BITS, MAX_NEWTON_STEPS, MAX_TABLE_BITS, Overrides};
 use crate::error::InputError;
 
@@ -81,6 +82,22 @@ pub(super) struct Method {
     /// Fraction bits of m (and of the Newton iterates).
     pub(super) newton_frac: u32,
     pub(super) digit_bits: u32,
+    /// The multipartite or polynomial reciprocal, with its tables and bound.
+    pub(super) approx: Option<TableReciprocal>,
+}
+
+impl Method {
+    /// A method built from tables and arithmetic alone: m at its F bits, no seed table.
+    fn approx(approx: TableReciprocal) -> Method {
+        Method {
+            table_bits: 0,
+            entry_frac: 0,
+            newton_steps: 0,
+            newton_frac: approx.m_frac(),
+            digit_bits: 0,
+            approx: Some(approx),
+        }
+    }
 }
 
 /// Picks the reciprocal's widths for `method` to meet `target` (relative error).
@@ -102,8 +119,17 @@ pub(super) fn choose_method(
                 newton_steps,
                 newton_frac,
                 digit_bits: 0,
+                approx: None,
             })
         }
+        Reciprocal::Multipartite => Ok(Method::approx(TableReciprocal::Multipartite(
+            choose_multipartite(target)?,
+        ))),
+        Reciprocal::Poly => Ok(Method::approx(TableReciprocal::Poly(choose_poly(
+            ov.poly_degree.unwrap_or(2),
+            ov.table_bits,
+            target,
+        )?))),
         Reciprocal::Table => {
             // m needs only the index bits: its truncation picks the same interval, whose
             // worst error the table's bound already covers.
@@ -118,6 +144,7 @@ pub(super) fn choose_method(
                             newton_steps: 0,
                             newton_frac: t,
                             digit_bits: 0,
+                            approx: None,
                         });
                     }
                 }
@@ -139,6 +166,7 @@ pub(super) fn choose_method(
                 newton_steps: 0,
                 newton_frac: bits,
                 digit_bits: bits,
+                approx: None,
             })
         }
     }
