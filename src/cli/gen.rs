@@ -38,7 +38,7 @@ pub struct Report {
 
 impl crate::formats::PublicFormat for Report {
     const NAME: &'static str = "gen";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 }
 
 /// Runs `gen`.
@@ -120,13 +120,12 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         return Ok(0);
     }
     outln!(
-        "W={} form={} hash={} latency={} cycles, {}-entry table, {} Newton step(s); {}",
+        "W={} form={} hash={} latency={} cycles, {}; {}",
         dp.config.bits,
         dp.config.form.name(),
         dp.hash,
         dp.latency(),
-        dp.table.len(),
-        dp.newton_steps,
+        dp.reciprocal_summary(),
         options.describe()
     )?;
     for path in &written {

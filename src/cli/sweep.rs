@@ -392,7 +392,7 @@ pub struct RunReport {
 
 impl crate::formats::PublicFormat for RunReport {
     const NAME: &'static str = "sweep-run";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 }
 
 /// What `sweep-job --json` prints.

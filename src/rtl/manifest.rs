@@ -106,6 +106,19 @@ pub struct TableInfo {
     pub bits: u64,
 }
 
+/// One table of a multipartite or polynomial reciprocal.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct ReciprocalTableInfo {
+    /// The table's node (and the `<top>_<name>_rom` module).
+    pub name: String,
+    /// Index bits.
+    pub index_bits: u32,
+    /// Entries.
+    pub entries: usize,
+    /// Bits of an entry.
+    pub entry_bits: u32,
+}
+
 /// One register of a stage.
 #[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct RegisterInfo {
@@ -204,6 +217,10 @@ pub struct Manifest {
     pub formats: BTreeMap<String, FormatInfo>,
     /// The seed table.
     pub table: TableInfo,
+    /// The tables of a multipartite or polynomial reciprocal (absent for the other methods,
+    /// whose one table is `table`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub reciprocal_tables: Vec<ReciprocalTableInfo>,
     /// Newton steps.
     pub newton_steps: u32,
     /// The largest exponent e of d.
@@ -238,7 +255,7 @@ pub struct Manifest {
 
 impl crate::formats::PublicFormat for Manifest {
     const NAME: &'static str = "manifest";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 }
 
 impl Manifest {
@@ -368,6 +385,17 @@ pub(super) fn build(
             entry_format: dp.y0.notation(),
             bits: dp.table.len() as u64 * dp.y0.width() as u64,
         },
+        reciprocal_tables: dp
+            .approx
+            .iter()
+            .flat_map(|approx| approx.tables())
+            .map(|(name, index_bits, entries, entry_bits)| ReciprocalTableInfo {
+                name,
+                index_bits,
+                entries,
+                entry_bits,
+            })
+            .collect(),
         newton_steps: dp.newton_steps,
         max_exponent: dp.max_exponent,
         stages,

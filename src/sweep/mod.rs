@@ -2124,7 +2124,7 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
     }
     if unit {
         let table = src.scheduled;
-        row.table_rom_bits = Some((table.table.len() as u64) * u64::from(table.y0.width()));
+        row.table_rom_bits = Some(table.table_bits_total());
         match src.accuracy.and_then(|a| a.1) {
             Some(e) => {
                 row.rho_n_count = Some(e.n_count);
@@ -2302,7 +2302,7 @@ pub struct SweepFile {
 impl crate::formats::PublicFormat for SweepFile {
     const NAME: &'static str = "sweep";
     // Version 2 named itself with `"schema": "schlick-rtl sweep v2"`.
-    const VERSION: u32 = 3;
+    const VERSION: u32 = 4;
 }
 
 fn write_outputs(

@@ -29,7 +29,7 @@ pub struct Row {
     pub form: String,
     /// The unit's reciprocal method (`None` for the baselines, which divide).
     #[serde(default)]
-    /// The unit's reciprocal method: newton, table or digit (empty for the baselines, which
+    /// The unit's reciprocal method: newton, table, digit, multipartite or poly (empty for the baselines, which
     /// divide).
     pub reciprocal: Option<String>,
     /// The output format (`fixed` for every baseline).
@@ -159,4 +159,4 @@ pub const CSV_VERSION_COLUMN: &str = "format_version";
 
 /// The version of `sweep.csv`: bumped whenever [`Row`] changes (the schema test holds it to
 /// `schemas/sweep-csv.v<N>.schema.json`).
-pub const CSV_VERSION: u32 = 1;
+pub const CSV_VERSION: u32 = 2;

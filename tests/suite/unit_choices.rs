@@ -24,7 +24,8 @@ fn unit(bits: u32, reciprocal: Reciprocal, output: OutputFormat) -> Result<Datap
     Datapath::new(&config).map_err(|e| e.to_string())
 }
 
-/// Every combination that builds at `bits`; the refused ones name `--reciprocal`.
+/// Every combination that builds at `bits`; the refused ones (a table alone, a multipartite
+/// table or a polynomial beyond their table limits) name `--reciprocal`.
 fn built(bits: u32) -> Vec<Datapath> {
     let mut out = Vec::new();
     for r in Reciprocal::ALL {
@@ -32,7 +33,15 @@ fn built(bits: u32) -> Vec<Datapath> {
             match unit(bits, r, o) {
                 Ok(dp) => out.push(dp),
                 Err(e) => {
-                    assert_eq!(r, Reciprocal::Table, "{} {}: {e}", r.name(), o.name());
+                    assert!(
+                        matches!(
+                            r,
+                            Reciprocal::Table | Reciprocal::Multipartite | Reciprocal::Poly
+                        ),
+                        "{} {}: {e}",
+                        r.name(),
+                        o.name()
+                    );
                     assert!(e.contains("--reciprocal"), "{e}");
                 }
             }
@@ -45,8 +54,9 @@ fn built(bits: u32) -> Vec<Datapath> {
 fn every_method_and_format_is_faithful_exhaustively_at_small_widths() {
     for bits in [6, 8, 10] {
         let units = built(bits);
-        // Newton and digit always build; a table alone builds for some float formats.
-        assert!(units.len() >= 9, "W={bits}: {} built", units.len());
+        // Newton, digit, multipartite and poly build with every format at these widths; a
+        // table alone with some float formats.
+        assert!(units.len() >= 17, "W={bits}: {} built", units.len());
         for dp in units {
             let report = contract::check_exhaustive(&dp, &contract::Model);
             let cfg = &dp.config;

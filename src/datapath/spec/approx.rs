@@ -16,6 +16,9 @@ use serde::{Deserialize, Serialize};
 /// Widest operand of the polynomial's products that still fits the common 18×18 DSP tile
 /// (ECP5, Gowin, Nexus): the search prefers the smallest table whose products fit it.
 pub const POLY_TILE_BITS: u32 = 18;
+/// How many index bits more than the smallest table the polynomial may take to fit its products
+/// into the 18×18 tile (a table up to 4× larger, instead of a second DSP tile per product).
+pub const POLY_TILE_EXTRA_BITS: u32 = 2;
 /// Widest index of the polynomial's coefficient table.
 pub const MAX_POLY_INDEX_BITS: u32 = 12;
 /// Widest index of the multipartite table of initial values (and of an offset table).
@@ -375,9 +378,9 @@ fn poly_candidate(s: &PolyShape) -> Option<(PolyReciprocal, u32)> {
     ))
 }
 
-/// Picks a piecewise polynomial for `target`: the smallest table whose products fit the 18×18
-/// tile ([`POLY_TILE_BITS`]) if any meets the target, else the smallest that does; within a
-/// table size, the fewest guard bits. `index_bits` fixes k.
+/// Picks a piecewise polynomial for `target`: the smallest table that meets it, or one with up
+/// to [`POLY_TILE_EXTRA_BITS`] more index bits if that makes its products fit the 18×18 tile
+/// ([`POLY_TILE_BITS`]); within a table size, the fewest guard bits. `index_bits` fixes k.
 pub fn choose_poly(
     degree: u32,
     index_bits: Option<u32>,
@@ -388,25 +391,26 @@ pub fn choose_poly(
         Some(k) => vec![k],
         None => (1..=MAX_POLY_INDEX_BITS).collect(),
     };
-    let mut fallback = None;
+    let mut first: Option<PolyReciprocal> = None;
     for &k in &ks {
-        for g in 1..=4 {
-            let Some(shape) = PolyShape::new(degree, k, bits, g) else {
-                continue;
-            };
-            let Some((poly, widest)) = poly_candidate(&shape) else {
-                continue;
-            };
-            if poly.bound <= target {
-                if widest <= POLY_TILE_BITS {
-                    return Ok(poly);
-                }
-                fallback.get_or_insert(poly);
-                break;
+        if first
+            .as_ref()
+            .is_some_and(|p| k > p.index_bits + POLY_TILE_EXTRA_BITS)
+        {
+            break;
+        }
+        let passing = (1..=4).find_map(|g| {
+            let shape = PolyShape::new(degree, k, bits, g)?;
+            poly_candidate(&shape).filter(|(poly, _)| poly.bound <= target)
+        });
+        if let Some((poly, widest)) = passing {
+            if widest <= POLY_TILE_BITS {
+                return Ok(poly);
             }
+            first.get_or_insert(poly);
         }
     }
-    fallback.ok_or_else(|| {
+    first.ok_or_else(|| {
         InputError::new(
             "--reciprocal",
             "poly",

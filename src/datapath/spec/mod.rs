@@ -280,6 +280,38 @@ impl Spec {
         }
     }
 
+    /// The reciprocal's tables in a few words: `512-entry table, 1 Newton step(s)`, or the
+    /// multipartite or polynomial tables.
+    pub fn reciprocal_summary(&self) -> String {
+        match &self.approx {
+            Some(approx) => approx
+                .tables()
+                .iter()
+                .map(|(name, _, entries, bits)| format!("{name} {entries}x{bits}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+                + match approx {
+                    TableReciprocal::Poly(p) => format!(" (degree-{} polynomial)", p.degree),
+                    TableReciprocal::Multipartite(_) => " (multipartite table)".to_string(),
+                }
+                .as_str(),
+            None => format!(
+                "{}-entry table, {} Newton step(s)",
+                self.table.len(),
+                self.newton_steps
+            ),
+        }
+    }
+
+    /// Bits of every table the reciprocal reads (the seed table, or the multipartite or
+    /// polynomial tables).
+    pub fn table_bits_total(&self) -> u64 {
+        match &self.approx {
+            Some(approx) => approx.table_bits_total(),
+            None => self.table.len() as u64 * u64::from(self.y0.width()),
+        }
+    }
+
     /// The last Newton estimate (or the table entry when there are no steps).
     pub fn final_estimate(&self) -> Signal {
         if self.newton_steps == 0 {
