@@ -2,7 +2,7 @@
 //! latency, and the tools that measured them.
 
 use super::common::{DatapathArgs, YosysArgs, print_json};
-use super::values::{Design, seconds};
+use super::values::{SynthDesign, seconds};
 use super::{Failure, Output};
 use crate::eda::synth::{self, Flow, SynthOptions};
 use crate::eda::target::Target;
@@ -16,7 +16,7 @@ use std::time::Duration;
 pub struct Args {
     /// The design.
     #[arg(long, value_name = "DESIGN", default_value = "unit")]
-    design: Design,
+    design: SynthDesign,
     #[command(flatten)]
     datapath: DatapathArgs,
     #[command(flatten)]
@@ -73,17 +73,24 @@ impl crate::formats::PublicFormat for Report {
 
 /// Runs `synth`.
 pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
-    let dp = args.datapath.datapath()?;
-    let target = dp.config.target;
+    let config = args.datapath.config()?;
+    let target = config.target;
     let (yosys, booth) = args.yosys.choice()?;
     let design_name = args.design.0;
-    let design = crate::sweep::design_source(&dp, design_name).ok_or_else(|| {
-        InputError::new(
-            "--design",
-            design_name,
-            "unit, naive_divide, naive_square, multiplier or pipelined_divide",
-        )
-    })?;
+    let alone = design_name == crate::sweep::RECIPROCAL_DESIGN;
+    let (dp, design) = if alone {
+        crate::sweep::reciprocal_design(&config)?
+    } else {
+        let dp = crate::datapath::Datapath::new(&config)?;
+        let design = crate::sweep::design_source(&dp, design_name).ok_or_else(|| {
+            InputError::new(
+                "--design",
+                design_name,
+                "unit, naive_divide, naive_square, multiplier, pipelined_divide or reciprocal",
+            )
+        })?;
+        (dp, design)
+    };
     let flow = Flow {
         target,
         yosys,
@@ -114,12 +121,21 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         limit: Duration::from_secs(args.tool_limit),
     };
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
-    let latency = crate::sweep::design_latency(&dp, design_name);
+    let latency = if alone {
+        dp.latency()
+    } else {
+        crate::sweep::design_latency(&dp, design_name)
+    };
     let unit = crate::sweep::UnitChoice {
         reciprocal: dp.config.reciprocal,
         output: dp.config.output,
     };
-    let (reciprocal, output) = crate::sweep::design_choice(unit, design_name);
+    let (reciprocal, output) = if alone {
+        // y is UQ1.W whatever the unit's output format.
+        (Some(dp.config.reciprocal), crate::datapath::output::OutputFormat::Fixed)
+    } else {
+        crate::sweep::design_choice(unit, design_name)
+    };
     let fpga = target != Target::Gates;
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);
     let mut note = Vec::new();

@@ -331,6 +331,34 @@ impl clap::ValueEnum for Design {
     }
 }
 
+/// One design of `synth`: a sweep design ([`Design`]) or the reciprocal alone
+/// ([`crate::sweep::RECIPROCAL_DESIGN`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SynthDesign(pub &'static str);
+
+/// Every design of `synth`.
+static SYNTH_DESIGNS: std::sync::LazyLock<Vec<SynthDesign>> = std::sync::LazyLock::new(|| {
+    crate::sweep::row::DESIGNS
+        .iter()
+        .chain(std::iter::once(&crate::sweep::RECIPROCAL_DESIGN))
+        .map(|d| SynthDesign(d))
+        .collect()
+});
+
+impl clap::ValueEnum for SynthDesign {
+    fn value_variants<'a>() -> &'a [Self] {
+        &SYNTH_DESIGNS
+    }
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        let value = PossibleValue::new(self.0);
+        Some(if self.0 == crate::sweep::RECIPROCAL_DESIGN {
+            value.help("the unit's reciprocal m -> y alone, faithful at W bits")
+        } else {
+            value
+        })
+    }
+}
+
 impl clap::ValueEnum for Simulator {
     fn value_variants<'a>() -> &'a [Self] {
         &[Simulator::Verilator, Simulator::Icarus, Simulator::Ghdl]

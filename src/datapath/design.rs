@@ -4,6 +4,8 @@
 
 use super::graph::{self, DelayModel, Graph, Variant};
 use super::model::{Plan, Trace, evaluate_plan};
+use super::format::Format;
+use super::output::Encoding;
 use super::spec::{Config, Spec};
 use crate::error::InputError;
 use serde::Serialize;
@@ -74,6 +76,34 @@ impl Datapath {
         datapath.graph = datapath.design(Variant::default());
         datapath.plan = Plan::compile(&datapath.graph);
         datapath.fast = datapath.fast_plan(Variant::default());
+        datapath.hash = datapath.compute_hash();
+        Ok(datapath)
+    }
+
+    /// The reciprocal alone (`synth --design reciprocal`): m (UQ1.W) → y rounded to UQ1.W,
+    /// faithful, by the configuration's method chosen for that precision
+    /// ([`Spec::for_reciprocal_alone`]), scheduled with `delays`. Its model reads m in c's
+    /// place ([`evaluate`]`(dp, m, 0, 0)`).
+    pub fn reciprocal_alone(config: &Config, delays: DelayModel) -> Result<Self, InputError> {
+        let bits = config.bits;
+        let mut spec = Spec::for_reciprocal_alone(config, bits)?;
+        let port = Format::new(1, bits);
+        spec.out = port;
+        spec.encoding = Encoding::Fixed(port);
+        spec.float = None;
+        let build = |tiles| {
+            graph::build_reciprocal(&spec, port, port, &delays, config.pipeline, tiles)
+        };
+        let graph = build(true);
+        let fast = Plan::compile_fast(&build(false));
+        let mut datapath = Datapath {
+            plan: Plan::compile(&graph),
+            fast,
+            graph,
+            delays,
+            hash: String::new(),
+            spec,
+        };
         datapath.hash = datapath.compute_hash();
         Ok(datapath)
     }

@@ -259,6 +259,12 @@ impl Datapath {
     pub fn new(config: &Config) -> Result<Datapath, InputError> {
         Datapath::with_delays(config, config.target.delay_model())
     }
+
+    /// The reciprocal alone of a configuration ([`Datapath::reciprocal_alone`]), scheduled
+    /// with its target's delays.
+    pub fn reciprocal_for_target(config: &Config) -> Result<Datapath, InputError> {
+        Datapath::reciprocal_alone(config, config.target.delay_model())
+    }
 }
 
 #[cfg(test)]

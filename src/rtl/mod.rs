@@ -279,6 +279,8 @@ pub(crate) struct Parts {
     pub(crate) lzcs: Vec<LzcUnit>,
     /// The ROMs, one per table the graph reads, in graph order.
     pub(crate) roms: Vec<RomUnit>,
+    /// Whether the graph is the reciprocal alone (its input is m).
+    reciprocal_alone: bool,
 }
 
 /// One ROM submodule: a `Table` node of the graph.
@@ -335,6 +337,10 @@ impl Parts {
             .map(|(id, _)| rom_unit(dp, id, top))
             .collect();
         Parts {
+            reciprocal_alone: graph
+                .ports()
+                .iter()
+                .any(|&(_, port)| port == crate::datapath::graph::Port::M),
             core: options.core(),
             lzc_module,
             rom_prefix: top.to_string(),
@@ -345,7 +351,11 @@ impl Parts {
 
     /// The top's header title.
     pub(crate) fn top_title(&self) -> String {
-        format!("{}: normalized modified Schlick lobe, pipelined", self.core)
+        if self.reciprocal_alone {
+            format!("{}: the lobe's reciprocal y = 1/m alone, pipelined", self.core)
+        } else {
+            format!("{}: normalized modified Schlick lobe, pipelined", self.core)
+        }
     }
 }
 

@@ -121,10 +121,10 @@ pub struct Front<'a> {
     pub timed: bool,
 }
 
-/// The objectives of a row, each to be minimized: area; speed as −Fmax (on `gates` the logic
-/// depth); latency in ns when `timed`, else in cycles. A missing figure (not placed) counts
-/// as the worst.
-fn objectives(r: &Row, timed: bool) -> Option<[f64; 3]> {
+/// The objectives of a row, each to be minimized: area; DSP blocks; block RAMs; speed as −Fmax
+/// (on `gates` the logic depth); latency in ns when `timed`, else in cycles. A missing figure
+/// (not placed) counts as the worst; a device without DSPs or BRAMs counts zero of them.
+fn objectives(r: &Row, timed: bool) -> Option<[f64; 5]> {
     let worst = f64::INFINITY;
     let gates = r.target == Target::Gates.name();
     let speed = if gates {
@@ -137,16 +137,17 @@ fn objectives(r: &Row, timed: bool) -> Option<[f64; 3]> {
     } else {
         f64::from(r.latency_cycles)
     };
-    Some([area(r)?, speed, latency])
+    let count = |n: Option<u64>| n.unwrap_or(0) as f64;
+    Some([area(r)?, count(r.dsps), count(r.brams), speed, latency])
 }
 
 /// Whether `a` is no worse than `b` everywhere and better somewhere.
-fn dominates(a: &[f64; 3], b: &[f64; 3]) -> bool {
+fn dominates(a: &[f64; 5], b: &[f64; 5]) -> bool {
     a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
 }
 
 /// Per width and flow, the Pareto front of every built unit configuration (faithful or not;
-/// the report marks which) over (area, Fmax, latency): area as [`area`]; on `gates` the
+/// the report marks which) over (area, DSPs, BRAMs, Fmax, latency): area as [`area`]; on `gates` the
 /// logic depth stands for Fmax; latency in ns where any configuration there was placed, else
 /// in cycles; a missing Fmax or latency (not placed) counts as the worst.
 pub fn pareto_fronts(rows: &[Row]) -> Vec<Front<'_>> {
@@ -158,7 +159,7 @@ pub fn pareto_fronts(rows: &[Row]) -> Vec<Front<'_>> {
                 .filter(|r| r.not_built.is_none() && area(r).is_some())
                 .collect();
             let timed = built.iter().any(|r| r.latency_ns.is_some());
-            let points: Vec<(&Row, [f64; 3])> = built
+            let points: Vec<(&Row, [f64; 5])> = built
                 .iter()
                 .filter_map(|&r| Some((r, objectives(r, timed)?)))
                 .collect();
@@ -245,7 +246,7 @@ pub fn markdown(rows: &[Row]) -> String {
         }
     }
     md += "\n## Pareto front of the unit configurations\n\n";
-    md += "Per width and target, the built configurations that no other beats on area, Fmax (on `gates` the logic depth) and latency at once — latency in ns where anything was placed, else in cycles; a missing Fmax (not placed) counts as the worst. Configurations that are not faithful are compared too and marked.\n\n";
+    md += "Per width and target, the built configurations that no other beats on area, DSP blocks, block RAMs, Fmax (on `gates` the logic depth) and latency at once — latency in ns where anything was placed, else in cycles; a missing Fmax (not placed) counts as the worst. Configurations that are not faithful are compared too and marked.\n\n";
     for f in pareto_fronts(rows) {
         if f.compared == 0 {
             md += &format!(
@@ -269,10 +270,12 @@ pub fn markdown(rows: &[Row]) -> String {
                     format!("{} cycles", r.latency_cycles)
                 };
                 format!(
-                    "{} ({} {}, {speed}, {latency}{})",
+                    "{} ({} {}, {} DSPs, {} BRAMs, {speed}, {latency}{})",
                     config_name(r),
                     fmt_opt(area(r), 0),
                     area_measure(&r.target),
+                    fmt_count(r.dsps),
+                    fmt_count(r.brams),
                     if faithful(r) { "" } else { ", not faithful" }
                 )
             })

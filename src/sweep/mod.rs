@@ -787,6 +787,29 @@ pub fn unit_design(dp: &Datapath) -> Design {
     }
 }
 
+/// The design name of the reciprocal alone (`synth --design reciprocal`; not a sweep design).
+pub const RECIPROCAL_DESIGN: &str = "reciprocal";
+
+/// The reciprocal alone of a configuration ([`Datapath::reciprocal_alone`]), and its
+/// Verilog (top `schlick_recip`).
+pub fn reciprocal_design(
+    config: &crate::datapath::Config,
+) -> Result<(Datapath, Design), crate::error::InputError> {
+    let alone = Datapath::reciprocal_for_target(config)?;
+    let options = crate::rtl::RtlOptions {
+        top: "schlick_recip".into(),
+        ..crate::rtl::RtlOptions::default()
+    };
+    let d = crate::rtl::generate(&alone, &options);
+    Ok((
+        alone,
+        Design {
+            top: d.top,
+            files: d.files,
+        },
+    ))
+}
+
 /// The Verilog of a design of [`DESIGNS`] at the datapath's width and formats.
 pub fn design_source(dp: &Datapath, design: &str) -> Option<Design> {
     if design == "unit" {

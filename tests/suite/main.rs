@@ -36,5 +36,6 @@ mod slurm;
 mod specialize_synth;
 mod sweep_outputs;
 mod synth_flow;
+mod table_reciprocals;
 mod targets;
 mod unit_choices;

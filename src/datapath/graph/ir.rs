@@ -18,6 +18,9 @@ pub enum Port {
     N,
     /// The per-material coefficient.
     Coef,
+    /// m ∈ [1, 2), the input of the reciprocal alone (`synth --design reciprocal`); it takes
+    /// c's place among the three inputs.
+    M,
 }
 
 impl Port {
@@ -25,7 +28,7 @@ impl Port {
     #[inline(always)]
     pub fn pick(self, c: u64, n: u64, coef: u64) -> u64 {
         match self {
-            Port::C => c,
+            Port::C | Port::M => c,
             Port::N => n,
             Port::Coef => coef,
         }
@@ -37,6 +40,7 @@ impl Port {
             Port::C => "c",
             Port::N => "n",
             Port::Coef => "coef",
+            Port::M => "m",
         }
     }
 }

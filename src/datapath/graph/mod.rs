@@ -33,4 +33,4 @@ pub use builder::Builder;
 pub use ir::{CoefSource, Graph, Node, NodeId, Op, Port, RoundMode, Variant};
 pub use schedule::{DelayModel, Schedule};
 pub use tiling::THIN_TILE_BITS;
-pub use unit::{build, build_untiled};
+pub use unit::{build, build_reciprocal, build_untiled};

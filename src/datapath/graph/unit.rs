@@ -58,6 +58,38 @@ fn build_with(
     finish(b, out, variant, model, pipeline)
 }
 
+/// The reciprocal alone (`synth --design reciprocal`): input m (`m_in`, UQ1.P) widened or cut
+/// to the spec's m, the spec's reciprocal, and y rounded to nearest in `out` (UQ1.P), products
+/// tiled and stages cut as the unit's.
+pub fn build_reciprocal(
+    dp: &Spec,
+    m_in: Format,
+    out: Format,
+    model: &DelayModel,
+    pipeline: Pipeline,
+    tiles: bool,
+) -> Graph {
+    let mut b = Builder::new(model, model.budget(dp.config.bits, pipeline), tiles, false);
+    let input = b.push("m_port", Op::Input(Port::M), m_in, "input m, UQ1.P");
+    let m = if m_in.frac_bits < dp.m.frac_bits {
+        let shift = dp.m.frac_bits - m_in.frac_bits;
+        let wide = b.shl(input, shift);
+        b.push("m", Op::Slice(wide, 0), dp.m, "m at the reciprocal's bits")
+    } else {
+        b.round("m", input, RoundMode::Truncate, dp.m, "m at the reciprocal's bits")
+    };
+    b.tag(m, Signal::M);
+    let y = reciprocal(&mut b, dp, m);
+    let y_out = b.round(
+        "y_out",
+        y,
+        RoundMode::Nearest,
+        out,
+        "y rounded to nearest at P bits",
+    );
+    finish(b, y_out, Variant::default(), model, pipeline)
+}
+
 /// s = c², exact; u = 1 − s, exact (s ≤ 1).
 fn square(b: &mut Builder, dp: &Spec, c: NodeId) -> (NodeId, NodeId) {
     let w = dp.config.bits;

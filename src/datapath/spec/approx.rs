@@ -253,6 +253,8 @@ fn chebyshev_fit(m0: f64, h: f64, degree: u32) -> [f64; 3] {
 
 /// The widths of a polynomial candidate: index bits k, guard bits g over the target's bits.
 struct PolyShape {
+    /// Whether m is exact at its F bits (the reciprocal alone) rather than truncated to them.
+    m_exact: bool,
     degree: u32,
     k: u32,
     f: u32,
@@ -263,8 +265,8 @@ struct PolyShape {
 }
 
 impl PolyShape {
-    fn new(degree: u32, k: u32, bits: u32, g: u32) -> Option<PolyShape> {
-        let f = bits + g;
+    fn new(degree: u32, k: u32, bits: u32, g: u32, m_bits: Option<u32>) -> Option<PolyShape> {
+        let f = m_bits.unwrap_or(bits + g);
         // Degree 2 needs C2 and τ' of at least one bit: 2k ≤ the precision.
         if f <= k || (degree == 2 && bits + g + 1 <= 2 * k) {
             return None;
@@ -277,6 +279,7 @@ impl PolyShape {
             (0, 0)
         };
         Some(PolyShape {
+            m_exact: m_bits.is_some(),
             degree,
             k,
             f,
@@ -319,7 +322,12 @@ fn poly_candidate(s: &PolyShape) -> Option<(PolyReciprocal, u32)> {
         return None;
     }
     let ulp_y = (-(s.fy as f64)).exp2();
-    let ulp_f = (-(s.f as f64)).exp2();
+    // m's truncation to F bits moves m by less than 2^−F (none when m is exact).
+    let ulp_f = if s.m_exact {
+        0.0
+    } else {
+        (-(s.f as f64)).exp2()
+    };
     let mut entries = Vec::with_capacity(segments as usize);
     let mut bound: f64 = 0.0;
     for &(m0, a0, c1, c2) in &raw {
@@ -385,6 +393,7 @@ pub fn choose_poly(
     degree: u32,
     index_bits: Option<u32>,
     target: f64,
+    m_bits: Option<u32>,
 ) -> Result<PolyReciprocal, InputError> {
     let bits = target_bits(target);
     let ks: Vec<u32> = match index_bits {
@@ -400,7 +409,7 @@ pub fn choose_poly(
             break;
         }
         let passing = (1..=4).find_map(|g| {
-            let shape = PolyShape::new(degree, k, bits, g)?;
+            let shape = PolyShape::new(degree, k, bits, g, m_bits)?;
             poly_candidate(&shape).filter(|(poly, _)| poly.bound <= target)
         });
         if let Some((poly, widest)) = passing {
@@ -463,6 +472,8 @@ fn offset_spread(m_a: f64, slopes: &[(f64, f64)]) -> (f64, f64) {
 
 /// The widths of a multipartite candidate.
 struct MultipartiteShape {
+    /// Whether m is exact at its F bits.
+    m_exact: bool,
     f: u32,
     fy: u32,
     alpha: u32,
@@ -517,7 +528,8 @@ fn multipartite_candidate(s: &MultipartiteShape) -> MultipartiteReciprocal {
         let (lo, hi) = offset_spread(m_a, &slopes);
         tiv.push((0.5 * (lo + hi) * scale_y).round() as u64);
         let half = 0.5 * (hi - lo);
-        bound = bound.max((half + rounding) * (m_a + seg) + x_ulp);
+        let truncation = if s.m_exact { 0.0 } else { x_ulp };
+        bound = bound.max((half + rounding) * (m_a + seg) + truncation);
     }
     MultipartiteReciprocal {
         tiv_bits: s.alpha,
@@ -531,28 +543,33 @@ fn multipartite_candidate(s: &MultipartiteShape) -> MultipartiteReciprocal {
 /// Picks a multipartite table for `target`: over 1 to 3 offset tables, every split of the
 /// input and the fewest slope bits each table's share of the error allows, the candidate of
 /// fewest table bits that meets the target.
-pub fn choose_multipartite(target: f64) -> Result<MultipartiteReciprocal, InputError> {
+pub fn choose_multipartite(
+    target: f64,
+    m_bits: Option<u32>,
+) -> Result<MultipartiteReciprocal, InputError> {
     // The search takes up to a few tenths of a second; a process asks for few targets.
     static CHOSEN: std::sync::OnceLock<
-        std::sync::Mutex<std::collections::HashMap<u64, MultipartiteReciprocal>>,
+        std::sync::Mutex<std::collections::HashMap<(u64, Option<u32>), MultipartiteReciprocal>>,
     > = std::sync::OnceLock::new();
     let memo = CHOSEN.get_or_init(Default::default);
-    if let Some(found) = memo.lock().expect("memo").get(&target.to_bits()) {
+    let key = (target.to_bits(), m_bits);
+    if let Some(found) = memo.lock().expect("memo").get(&key) {
         return Ok(found.clone());
     }
-    let chosen = search_multipartite(target)?;
-    memo.lock()
-        .expect("memo")
-        .insert(target.to_bits(), chosen.clone());
+    let chosen = search_multipartite(target, m_bits)?;
+    memo.lock().expect("memo").insert(key, chosen.clone());
     Ok(chosen)
 }
 
 /// The search behind [`choose_multipartite`].
-fn search_multipartite(target: f64) -> Result<MultipartiteReciprocal, InputError> {
+fn search_multipartite(
+    target: f64,
+    m_bits: Option<u32>,
+) -> Result<MultipartiteReciprocal, InputError> {
     let bits = target_bits(target);
     let mut best: Option<(u64, MultipartiteReciprocal)> = None;
     for g in 1..=3u32 {
-        let f = bits + g;
+        let f = m_bits.unwrap_or(bits + g);
         for count in 1..=3u32 {
             let fy = bits + g + 1 + u32::BITS - count.leading_zeros();
             for (alpha, slack) in (f.div_ceil(2)..=(f - count).min(MAX_MULTIPARTITE_INDEX_BITS))
@@ -580,6 +597,7 @@ fn search_multipartite(target: f64) -> Result<MultipartiteReciprocal, InputError
                     continue;
                 }
                 let shape = MultipartiteShape {
+                    m_exact: m_bits.is_some(),
                     f,
                     fy,
                     alpha,
@@ -685,9 +703,9 @@ mod tests {
         for bits in [10, 14, 17] {
             let target = (-(bits as f64)).exp2();
             let choices = [
-                TableReciprocal::Poly(choose_poly(1, None, target).unwrap()),
-                TableReciprocal::Poly(choose_poly(2, None, target).unwrap()),
-                TableReciprocal::Multipartite(choose_multipartite(target).unwrap()),
+                TableReciprocal::Poly(choose_poly(1, None, target, None).unwrap()),
+                TableReciprocal::Poly(choose_poly(2, None, target, None).unwrap()),
+                TableReciprocal::Multipartite(choose_multipartite(target, None).unwrap()),
             ];
             for recip in choices {
                 let f = m_bits(&recip);
@@ -707,7 +725,7 @@ mod tests {
     #[test]
     fn a_corrupted_entry_breaks_the_bound() {
         let target = (-14f64).exp2();
-        let mut poly = choose_poly(2, None, target).unwrap();
+        let mut poly = choose_poly(2, None, target, None).unwrap();
         poly.entries[3] += 1 << 4;
         let recip = TableReciprocal::Poly(poly);
         assert!(measured(&recip, m_bits(&recip)) > recip.bound());

@@ -195,7 +195,7 @@ impl Spec {
             w,
         );
         let targets = Targets::new(config, &ranges);
-        let recip = ReciprocalChoice::new(config, &targets)?;
+        let recip = ReciprocalChoice::new(config, &targets, None)?;
         let fm = Formats::new(config, &ranges, n, &targets, &recip.method);
 
         // The float output's layout and widths.
@@ -319,6 +319,50 @@ impl Spec {
         } else {
             Signal::Y(self.newton_steps as u8)
         }
+    }
+}
+
+/// Relative error asked of the reciprocal alone at P bits: y is then rounded to P bits, so
+/// |y − 1/m| < 2^−(P+1) before that rounding keeps it faithful (y ≤ 1).
+pub fn reciprocal_alone_target(bits: u32) -> f64 {
+    0.999 * (-(bits as f64 + 1.0)).exp2()
+}
+
+impl Spec {
+    /// The unit's specification with its reciprocal chosen instead for the reciprocal alone
+    /// (`synth --design reciprocal`): m exact with `bits` fraction bits, y faithful to 2^−bits
+    /// after rounding ([`reciprocal_alone_target`]). The method's widths follow the same rules
+    /// as in the unit; only the target differs.
+    pub fn for_reciprocal_alone(config: &Config, bits: u32) -> Result<Spec, InputError> {
+        // The unit's own reciprocal may not build (a table alone at W = 16): the rest of the
+        // spec is the default method's.
+        let base = Config {
+            reciprocal: Reciprocal::Newton,
+            ..config.clone()
+        };
+        let mut spec = Spec::new(&base)?;
+        spec.config = config.clone();
+        let target = reciprocal_alone_target(bits);
+        let targets = Targets {
+            recip_target: target,
+            newton_frac_base: ((-target.log2()).ceil() as u32) + 3,
+            ..Targets::new(config, &spec.ranges)
+        };
+        let recip = ReciprocalChoice::new(config, &targets, Some(bits))?;
+        let fm = Formats::new(config, &spec.ranges, spec.n, &targets, &recip.method);
+        spec.m = fm.m;
+        spec.y0 = fm.y0;
+        spec.q = fm.q;
+        spec.y = fm.y;
+        spec.table_bits = recip.method.table_bits;
+        spec.newton_steps = recip.method.newton_steps;
+        spec.digit_bits = recip.method.digit_bits;
+        spec.approx = recip.method.approx.clone();
+        spec.table = recip.table;
+        spec.newton_offset_bits = recip.newton_offset_bits;
+        spec.budget.reciprocal_rel_error = recip.recip_error;
+        spec.budget.table_rel_error = recip.table_error;
+        Ok(spec)
     }
 }
 
@@ -454,7 +498,11 @@ struct ReciprocalChoice {
 impl ReciprocalChoice {
     /// Chooses the method's widths to meet the target, refusing overrides that cannot be
     /// built (m no wider than the index, entries that round up to 1 or overflow u64).
-    fn new(config: &Config, targets: &Targets) -> Result<ReciprocalChoice, InputError> {
+    fn new(
+        config: &Config,
+        targets: &Targets,
+        m_bits: Option<u32>,
+    ) -> Result<ReciprocalChoice, InputError> {
         let method = choose_method(
             config.reciprocal,
             &config.overrides,
@@ -462,6 +510,7 @@ impl ReciprocalChoice {
             targets.recip_target,
             config.bits,
             targets.p,
+            m_bits,
         )?;
         let Method {
             table_bits,

@@ -108,6 +108,7 @@ pub(super) fn choose_method(
     target: f64,
     w: u32,
     p: u32,
+    m_bits: Option<u32>,
 ) -> Result<Method, InputError> {
     match method {
         Reciprocal::Newton => {
@@ -123,12 +124,13 @@ pub(super) fn choose_method(
             })
         }
         Reciprocal::Multipartite => Ok(Method::approx(TableReciprocal::Multipartite(
-            choose_multipartite(target)?,
+            choose_multipartite(target, m_bits)?,
         ))),
         Reciprocal::Poly => Ok(Method::approx(TableReciprocal::Poly(choose_poly(
             ov.poly_degree.unwrap_or(2),
             ov.table_bits,
             target,
+            m_bits,
         )?))),
         Reciprocal::Table => {
             // m needs only the index bits: its truncation picks the same interval, whose
