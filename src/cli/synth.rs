@@ -132,7 +132,10 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     };
     let (reciprocal, output) = if alone {
         // y is UQ1.W whatever the unit's output format.
-        (Some(dp.config.reciprocal), crate::datapath::output::OutputFormat::Fixed)
+        (
+            Some(dp.config.reciprocal),
+            crate::datapath::output::OutputFormat::Fixed,
+        )
     } else {
         crate::sweep::design_choice(unit, design_name)
     };

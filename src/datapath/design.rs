@@ -2,9 +2,9 @@
 //! delays, scheduled, compiled for the model, and hashed. The layer above the graph and the
 //! model; everything downstream (RTL, vectors, co-simulation, sweep, scenes) reads it.
 
+use super::format::Format;
 use super::graph::{self, DelayModel, Graph, Variant};
 use super::model::{Plan, Trace, evaluate_plan};
-use super::format::Format;
 use super::output::Encoding;
 use super::spec::{Config, Spec};
 use crate::error::InputError;
@@ -91,9 +91,8 @@ impl Datapath {
         spec.out = port;
         spec.encoding = Encoding::Fixed(port);
         spec.float = None;
-        let build = |tiles| {
-            graph::build_reciprocal(&spec, port, port, &delays, config.pipeline, tiles)
-        };
+        let build =
+            |tiles| graph::build_reciprocal(&spec, port, port, &delays, config.pipeline, tiles);
         let graph = build(true);
         let fast = Plan::compile_fast(&build(false));
         let mut datapath = Datapath {

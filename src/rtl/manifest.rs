@@ -389,12 +389,14 @@ pub(super) fn build(
             .approx
             .iter()
             .flat_map(|approx| approx.tables())
-            .map(|(name, index_bits, entries, entry_bits)| ReciprocalTableInfo {
-                name,
-                index_bits,
-                entries,
-                entry_bits,
-            })
+            .map(
+                |(name, index_bits, entries, entry_bits)| ReciprocalTableInfo {
+                    name,
+                    index_bits,
+                    entries,
+                    entry_bits,
+                },
+            )
             .collect(),
         newton_steps: dp.newton_steps,
         max_exponent: dp.max_exponent,

@@ -352,7 +352,10 @@ impl Parts {
     /// The top's header title.
     pub(crate) fn top_title(&self) -> String {
         if self.reciprocal_alone {
-            format!("{}: the lobe's reciprocal y = 1/m alone, pipelined", self.core)
+            format!(
+                "{}: the lobe's reciprocal y = 1/m alone, pipelined",
+                self.core
+            )
         } else {
             format!("{}: normalized modified Schlick lobe, pipelined", self.core)
         }

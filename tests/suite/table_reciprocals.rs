@@ -60,14 +60,15 @@ fn faithful_exhaustively_at_12_bits_with_every_format() {
         assert!(report.passed, "{what}: {:?}", report.errors);
         assert!(report.errors.inputs > 4_000_000, "{what}");
         assert!(
-            report.errors.max_ulps <= report.bound_ulps && report.bound_ulps == dp.error_bound_ulps(),
+            report.errors.max_ulps <= report.bound_ulps
+                && report.bound_ulps == dp.error_bound_ulps(),
             "{what}: max {} bound {}",
             report.errors.max_ulps,
             report.bound_ulps
         );
     }
     // binary32's 2^-28 asks more than 2^16 TIV entries or 2^12 segments of a line.
-    assert_eq!(refused, ["poly1 binary32", "multipartite binary32"]);
+    assert_eq!(refused, ["multipartite binary32", "poly1 binary32"]);
 }
 
 /// Where a method does not build, one line names `--reciprocal` and what is legal.

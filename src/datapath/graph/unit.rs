@@ -76,7 +76,13 @@ pub fn build_reciprocal(
         let wide = b.shl(input, shift);
         b.push("m", Op::Slice(wide, 0), dp.m, "m at the reciprocal's bits")
     } else {
-        b.round("m", input, RoundMode::Truncate, dp.m, "m at the reciprocal's bits")
+        b.round(
+            "m",
+            input,
+            RoundMode::Truncate,
+            dp.m,
+            "m at the reciprocal's bits",
+        )
     };
     b.tag(m, Signal::M);
     let y = reciprocal(&mut b, dp, m);

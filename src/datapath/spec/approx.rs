@@ -268,7 +268,7 @@ impl PolyShape {
     fn new(degree: u32, k: u32, bits: u32, g: u32, m_bits: Option<u32>) -> Option<PolyShape> {
         let f = m_bits.unwrap_or(bits + g);
         // Degree 2 needs C2 and τ' of at least one bit: 2k ≤ the precision.
-        if f <= k || (degree == 2 && bits + g + 1 <= 2 * k) {
+        if f <= k || (degree == 2 && bits + g < 2 * k) {
             return None;
         }
         let fy = bits + g + 1;
@@ -548,9 +548,8 @@ pub fn choose_multipartite(
     m_bits: Option<u32>,
 ) -> Result<MultipartiteReciprocal, InputError> {
     // The search takes up to a few tenths of a second; a process asks for few targets.
-    static CHOSEN: std::sync::OnceLock<
-        std::sync::Mutex<std::collections::HashMap<(u64, Option<u32>), MultipartiteReciprocal>>,
-    > = std::sync::OnceLock::new();
+    type Memo = std::collections::HashMap<(u64, Option<u32>), MultipartiteReciprocal>;
+    static CHOSEN: std::sync::OnceLock<std::sync::Mutex<Memo>> = std::sync::OnceLock::new();
     let memo = CHOSEN.get_or_init(Default::default);
     let key = (target.to_bits(), m_bits);
     if let Some(found) = memo.lock().expect("memo").get(&key) {

@@ -284,17 +284,19 @@ impl Spec {
     /// multipartite or polynomial tables.
     pub fn reciprocal_summary(&self) -> String {
         match &self.approx {
-            Some(approx) => approx
-                .tables()
-                .iter()
-                .map(|(name, _, entries, bits)| format!("{name} {entries}x{bits}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-                + match approx {
-                    TableReciprocal::Poly(p) => format!(" (degree-{} polynomial)", p.degree),
-                    TableReciprocal::Multipartite(_) => " (multipartite table)".to_string(),
-                }
-                .as_str(),
+            Some(approx) => {
+                approx
+                    .tables()
+                    .iter()
+                    .map(|(name, _, entries, bits)| format!("{name} {entries}x{bits}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+                    + match approx {
+                        TableReciprocal::Poly(p) => format!(" (degree-{} polynomial)", p.degree),
+                        TableReciprocal::Multipartite(_) => " (multipartite table)".to_string(),
+                    }
+                    .as_str()
+            }
             None => format!(
                 "{}-entry table, {} Newton step(s)",
                 self.table.len(),
