@@ -149,6 +149,20 @@ impl YosysArgs {
     }
 }
 
+/// How each design is placed and routed (`synth` and `sweep`): over how many seeds.
+#[derive(Args, Debug, Clone)]
+pub struct PnrArgs {
+    /// Placement seeds: nextpnr runs with seeds 1..=N and Fmax is their median, with the
+    /// min and max beside (1..=16).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = crate::eda::synth::DEFAULT_PNR_SEEDS,
+        value_parser = int_in(1u32, crate::eda::synth::MAX_PNR_SEEDS)
+    )]
+    pub pnr_seeds: u32,
+}
+
 /// One configuration as given on the command line: `--bits W` and the shared flags.
 #[derive(Args, Debug, Clone)]
 pub struct DatapathArgs {

@@ -1,7 +1,7 @@
 //! `schlick-rtl sweep` (accuracy, area and time per width and target, beside the baselines;
 //! `--plan` and `--collect` for farms) and `schlick-rtl sweep-job` (one result of a plan).
 
-use super::common::{ConfigArgs, YosysArgs, print_json};
+use super::common::{ConfigArgs, PnrArgs, YosysArgs, print_json};
 use super::values::{Design, List, count, int_in, list_of, one_of, seconds, within};
 use super::{Failure, Output};
 use crate::datapath::{MAX_BITS, MIN_BITS};
@@ -17,6 +17,8 @@ pub struct SweepConfig {
     config: ConfigArgs,
     #[command(flatten)]
     yosys: YosysArgs,
+    #[command(flatten)]
+    pnr: PnrArgs,
     /// Yosys cell counts only, no nextpnr (much faster; no Fmax).
     #[arg(long)]
     no_pnr: bool,
@@ -90,6 +92,7 @@ impl SweepConfig {
         options.overrides = base.overrides;
         options.synth = synth;
         options.place_and_route = !self.no_pnr;
+        options.pnr_seeds = self.pnr.pnr_seeds;
         options.exhaustive_max_bits = self.exhaustive_max_bits;
         options.random_inputs = self.random;
         options.seed = self.seed;
@@ -392,7 +395,8 @@ pub struct RunReport {
 
 impl crate::formats::PublicFormat for RunReport {
     const NAME: &'static str = "sweep-run";
-    const VERSION: u32 = 1;
+    // Version 2: rows with the Fmax spread over the placement seeds.
+    const VERSION: u32 = 2;
 }
 
 /// What `sweep-job --json` prints.

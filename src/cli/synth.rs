@@ -1,7 +1,7 @@
 //! `schlick-rtl synth`: one design, one target: its cells, whether it fits, its Fmax and
 //! latency, and the tools that measured them.
 
-use super::common::{DatapathArgs, YosysArgs, print_json};
+use super::common::{DatapathArgs, PnrArgs, YosysArgs, print_json};
 use super::values::{Design, seconds};
 use super::{Failure, Output};
 use crate::eda::synth::{self, Flow, SynthOptions};
@@ -21,6 +21,8 @@ pub struct Args {
     datapath: DatapathArgs,
     #[command(flatten)]
     yosys: YosysArgs,
+    #[command(flatten)]
+    pnr: PnrArgs,
     /// Yosys cell counts only, no place and route (no Fmax).
     #[arg(long)]
     no_pnr: bool,
@@ -52,7 +54,16 @@ pub struct Report {
     brams: Option<u64>,
     ram_bits: Option<u64>,
     fits: bool,
+    /// Post-route Fmax, MHz: the median over the placement seeds.
     fmax_mhz: Option<f64>,
+    /// The smallest Fmax over the seeds, MHz.
+    fmax_min_mhz: Option<f64>,
+    /// The largest Fmax over the seeds, MHz.
+    fmax_max_mhz: Option<f64>,
+    /// The placement seeds asked for (`--pnr-seeds N`: 1..=N; empty without place and route).
+    seeds: Vec<u32>,
+    /// Each seed's place and route as it ran, in seed order.
+    seed_timings: Vec<synth::SeedTiming>,
     latency_cycles: u32,
     latency_ns: Option<f64>,
     nand2_eq: Option<f64>,
@@ -68,7 +79,8 @@ pub struct Report {
 
 impl crate::formats::PublicFormat for Report {
     const NAME: &'static str = "synth";
-    const VERSION: u32 = 1;
+    // Version 2: the seeds, each seed's Fmax, and the min and max beside the median.
+    const VERSION: u32 = 2;
 }
 
 /// Runs `synth`.
@@ -112,6 +124,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         flow,
         place_and_route,
         limit: Duration::from_secs(args.tool_limit),
+        pnr_seeds: args.pnr.pnr_seeds,
     };
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
     let latency = crate::sweep::design_latency(&dp, design_name);
@@ -149,6 +162,13 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         ram_bits: fpga.then_some(r.unit.ram_bits),
         fits: r.fits(),
         fmax_mhz: fmax,
+        fmax_min_mhz: r.timing.as_ref().and_then(|t| t.fmax_min_mhz),
+        fmax_max_mhz: r.timing.as_ref().and_then(|t| t.fmax_max_mhz),
+        seeds: match r.timing {
+            Some(_) => synth::pnr_seeds(options.pnr_seeds),
+            None => Vec::new(),
+        },
+        seed_timings: r.timing.as_ref().map_or(Vec::new(), |t| t.seeds.clone()),
         latency_cycles: latency,
         latency_ns: fmax.map(|f| f64::from(latency) * 1000.0 / f),
         nand2_eq: r.unit.nand2_eq,
@@ -204,7 +224,11 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     }
     match fmax {
         Some(f) => outln!(
-            "  Fmax {f:.1} MHz, latency {latency} cycles = {:.1} ns",
+            "  Fmax {f:.1} MHz (median of {} seeds, {:.1}–{:.1}: {}), latency {latency} cycles = {:.1} ns",
+            report.seeds.len(),
+            report.fmax_min_mhz.unwrap_or(f),
+            report.fmax_max_mhz.unwrap_or(f),
+            synth::seed_fmax_list(&report.seed_timings),
             f64::from(latency) * 1000.0 / f
         )?,
         None => outln!("  latency {latency} cycles (no Fmax)")?,

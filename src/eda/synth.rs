@@ -24,10 +24,52 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-/// Placement seed, fixed so that a configuration gives the same Fmax every time.
-pub const PNR_SEED: u32 = 1;
+/// Placement seeds per place and route by default: nextpnr runs with `--seed 1`, `2`, `3`
+/// and the Fmax reported is their median (one placement is one sample of a spread of
+/// several percent).
+pub const DEFAULT_PNR_SEEDS: u32 = 3;
+/// The most placement seeds one place and route may run (`--pnr-seeds`).
+pub const MAX_PNR_SEEDS: u32 = 16;
 /// Version of this flow; part of every cache key, so changing the flow recomputes.
-pub const FLOW_VERSION: &str = "synth-flow v2: per-target yosys script with keep_hierarchy unit (gates: design alone, ltp -noff); nextpnr --freq per target (ice40 100, ecp5 200) --seed 1; 5-pin shift wrapper";
+pub const FLOW_VERSION: &str = "synth-flow v3: per-target yosys script with keep_hierarchy unit (gates: design alone, ltp -noff); nextpnr --freq per target (ice40 100, ecp5 200) once per seed 1..=N, Fmax the median; 5-pin shift wrapper";
+
+/// The placement seeds of a place and route with `count` seeds: 1, 2, …, `count`.
+pub fn pnr_seeds(count: u32) -> Vec<u32> {
+    (1..=count).collect()
+}
+
+/// The least, median and largest of several Fmax figures (one per placement seed).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema, Deserialize)]
+pub struct Spread {
+    /// The smallest.
+    pub min: f64,
+    /// The median: the middle value, or the mean of the two middle values of an even count.
+    pub median: f64,
+    /// The largest.
+    pub max: f64,
+}
+
+impl Spread {
+    /// The spread of `values`; `None` when there are none (or one is not a number).
+    pub fn of(values: &[f64]) -> Option<Spread> {
+        if values.is_empty() || values.iter().any(|v| v.is_nan()) {
+            return None;
+        }
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let median = if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            (v[n / 2 - 1] + v[n / 2]) / 2.0
+        };
+        Some(Spread {
+            min: v[0],
+            median,
+            max: v[n - 1],
+        })
+    }
+}
 
 /// A Verilog design: its top module and its files (name, text). Non-Verilog files (for
 /// example `$readmemh` tables) are written beside the sources.
@@ -532,23 +574,134 @@ pub fn parse_critical_path(log: &str) -> Option<String> {
     ))
 }
 
-/// The outcome of place and route.
+/// The outcome of one placement seed's place and route.
 #[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema, Deserialize)]
-pub struct Timing {
-    /// Whether the design (in its wrapper) was placed and routed on the device within the
-    /// time limit.
+pub struct SeedTiming {
+    /// The nextpnr `--seed`.
+    pub seed: u32,
+    /// Whether this placement was routed within the time limit.
     pub fits: bool,
-    /// Post-route Fmax in MHz (when it fits).
+    /// Post-route Fmax in MHz of this placement.
     pub fmax_mhz: Option<f64>,
     /// Logic cells nextpnr used (wrapper included).
     pub logic_cells: Option<u64>,
     /// The critical path nextpnr names (see [`parse_critical_path`]).
-    #[serde(default)]
     pub critical_path: Option<String>,
-    /// Seconds nextpnr took (0 when skipped).
+    /// Seconds nextpnr took.
     pub seconds: f64,
-    /// Why it does not fit, or what went wrong; empty when all went well.
+    /// What went wrong; empty when all went well.
     pub note: String,
+}
+
+/// Each seed's Fmax as `seed:MHz` words (`1:66.41 2:70.12 3:62.50`; `–` for a seed without
+/// one): the per-seed column of the sweep's rows.
+pub fn seed_fmax_list(seeds: &[SeedTiming]) -> String {
+    seeds
+        .iter()
+        .map(|s| {
+            let f = s.fmax_mhz.map_or("–".into(), |f| format!("{f:.2}"));
+            format!("{}:{f}", s.seed)
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The outcome of place and route over every placement seed.
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema, Deserialize)]
+pub struct Timing {
+    /// Whether the design (in its wrapper) was placed and routed on the device within the
+    /// time limit, with every seed.
+    pub fits: bool,
+    /// Post-route Fmax in MHz: the median over the seeds (when every seed gave one).
+    pub fmax_mhz: Option<f64>,
+    #[serde(default)]
+    /// The smallest Fmax over the seeds, MHz.
+    pub fmax_min_mhz: Option<f64>,
+    #[serde(default)]
+    /// The largest Fmax over the seeds, MHz.
+    pub fmax_max_mhz: Option<f64>,
+    /// Logic cells nextpnr used (wrapper included), with the first seed.
+    pub logic_cells: Option<u64>,
+    /// The critical path nextpnr names (see [`parse_critical_path`]) in the median placement
+    /// (of an even count, the slower of the two middle ones).
+    pub critical_path: Option<String>,
+    /// Seconds nextpnr took, every seed (0 when skipped).
+    pub seconds: f64,
+    /// Why it does not fit, or what went wrong (each seed named); empty when all went well.
+    pub note: String,
+    #[serde(default)]
+    /// Each seed's place and route, in seed order (empty when skipped).
+    pub seeds: Vec<SeedTiming>,
+}
+
+impl Timing {
+    /// Place and route not run, for the reason `note`.
+    fn skipped(note: String) -> Timing {
+        Timing {
+            fits: false,
+            fmax_mhz: None,
+            fmax_min_mhz: None,
+            fmax_max_mhz: None,
+            logic_cells: None,
+            critical_path: None,
+            seconds: 0.0,
+            note,
+            seeds: Vec::new(),
+        }
+    }
+
+    /// The distribution over the seeds `wanted` from each seed's outcome. A seed missing
+    /// from `runs`, one that did not fit or one without an Fmax is named in the note, and
+    /// then no Fmax is given at all: a median of the others would hide it.
+    pub fn over_seeds(wanted: &[u32], runs: Vec<SeedTiming>) -> Timing {
+        let mut problems = Vec::new();
+        for &seed in wanted {
+            match runs.iter().find(|r| r.seed == seed) {
+                None => problems.push(format!("seed {seed}: not run")),
+                Some(r) if !r.note.is_empty() => problems.push(format!("seed {seed}: {}", r.note)),
+                Some(r) if r.fmax_mhz.is_none() => problems.push(format!("seed {seed}: no Fmax")),
+                Some(_) => {}
+            }
+        }
+        for r in runs.iter().filter(|r| !wanted.contains(&r.seed)) {
+            problems.push(format!("seed {}: not asked for", r.seed));
+        }
+        let fits = wanted
+            .iter()
+            .all(|&seed| runs.iter().any(|r| r.seed == seed && r.fits));
+        let fmax: Vec<f64> = runs.iter().filter_map(|r| r.fmax_mhz).collect();
+        let spread = if problems.is_empty() {
+            Spread::of(&fmax)
+        } else {
+            None
+        };
+        // The median placement: the one whose Fmax is the lower middle.
+        let mut order: Vec<&SeedTiming> = runs.iter().filter(|r| r.fmax_mhz.is_some()).collect();
+        order.sort_by(|a, b| a.fmax_mhz.unwrap_or(0.0).total_cmp(&b.fmax_mhz.unwrap_or(0.0)));
+        let middle = order.get(order.len().saturating_sub(1) / 2).copied();
+        Timing {
+            fits,
+            fmax_mhz: spread.map(|s| s.median),
+            fmax_min_mhz: spread.map(|s| s.min),
+            fmax_max_mhz: spread.map(|s| s.max),
+            logic_cells: runs.iter().find_map(|r| r.logic_cells),
+            critical_path: middle.and_then(|r| r.critical_path.clone()),
+            seconds: runs.iter().map(|r| r.seconds).sum(),
+            note: problems.join("; "),
+            seeds: runs,
+        }
+    }
+
+    /// This timing checked against the seeds `wanted` (a cached report read back): the
+    /// distribution is derived again from the seeds' own outcomes, so a seed missing from
+    /// the file, or one that failed, is named rather than silently left out of the median.
+    /// A place and route that was skipped (no seed ran, no Fmax) stays as it is.
+    pub fn checked(&self, wanted: &[u32]) -> Timing {
+        if self.seeds.is_empty() && self.fmax_mhz.is_none() {
+            return self.clone();
+        }
+        Timing::over_seeds(wanted, self.seeds.clone())
+    }
 }
 
 /// Everything synthesis and place-and-route measured for one design.
@@ -634,6 +787,8 @@ pub struct SynthOptions {
     pub place_and_route: bool,
     /// Time limit of each tool run.
     pub limit: Duration,
+    /// Placement seeds: nextpnr runs with seeds 1..=`pnr_seeds` ([`pnr_seeds`]).
+    pub pnr_seeds: u32,
 }
 
 impl Default for SynthOptions {
@@ -642,6 +797,7 @@ impl Default for SynthOptions {
             flow: Flow::new(Target::Hx8k),
             place_and_route: true,
             limit: Duration::from_secs(3600),
+            pnr_seeds: DEFAULT_PNR_SEEDS,
         }
     }
 }
@@ -754,6 +910,9 @@ pub fn synthesize(
     })
 }
 
+/// Places and routes `wrap.json` once per seed of `options.pnr_seeds` (one after the other:
+/// the sweep already runs its jobs side by side) and gathers the seeds' outcomes. After a
+/// seed that cannot be routed the others are not run: they would fail (or time out) alike.
 fn place_and_route(
     target: Target,
     misfit: Option<&str>,
@@ -761,15 +920,28 @@ fn place_and_route(
     options: &SynthOptions,
 ) -> Result<Timing, String> {
     if let Some(why) = misfit {
-        return Ok(Timing {
-            fits: false,
-            fmax_mhz: None,
-            logic_cells: None,
-            critical_path: None,
-            seconds: 0.0,
-            note: format!("{why}; place and route skipped"),
-        });
+        return Ok(Timing::skipped(format!("{why}; place and route skipped")));
     }
+    let seeds = pnr_seeds(options.pnr_seeds);
+    let mut runs = Vec::new();
+    for &seed in &seeds {
+        let run = place_and_route_seed(target, seed, dir, options)?;
+        let routed = run.fits;
+        runs.push(run);
+        if !routed {
+            break;
+        }
+    }
+    Ok(Timing::over_seeds(&seeds, runs))
+}
+
+/// One nextpnr run with `--seed seed`, logged to `nextpnr-seed<seed>.log`.
+fn place_and_route_seed(
+    target: Target,
+    seed: u32,
+    dir: &Path,
+    options: &SynthOptions,
+) -> Result<SeedTiming, String> {
     let placer = target.placer().expect("FPGA target");
     let mut cmd = tool_command(placer);
     cmd.args(target.placer_device_args()).args([
@@ -778,57 +950,47 @@ fn place_and_route(
         "--freq",
         &target.pnr_target_mhz().to_string(),
         "--seed",
-        &PNR_SEED.to_string(),
+        &seed.to_string(),
         "--timing-allow-fail",
     ]);
-    let run = run_logged(cmd, dir, &dir.join("nextpnr.log"), options.limit)?;
+    let log_path = dir.join(format!("nextpnr-seed{seed}.log"));
+    let run = run_logged(cmd, dir, &log_path, options.limit)?;
     let (log, seconds) = (run.log, run.seconds);
     let logic_cells = parse_logic_cells(&log, target);
+    let mut timing = SeedTiming {
+        seed,
+        fits: false,
+        fmax_mhz: None,
+        logic_cells,
+        critical_path: None,
+        seconds,
+        note: String::new(),
+    };
     if run.timed_out {
         // Placement finished (its timing estimate is in the log) but routing did not.
         let placed = parse_fmax(&log);
-        return Ok(Timing {
-            fits: false,
-            fmax_mhz: None,
-            logic_cells,
-            critical_path: None,
-            seconds,
-            note: format!(
-                "{}: not routed{}{}",
-                timed_out(placer, options.limit),
-                logic_cells.map_or(String::new(), |lc| format!(" ({lc} logic cells placed)")),
-                placed.map_or(String::new(), |f| format!(
-                    "; post-placement estimate {f:.2} MHz"
-                )),
-            ),
-        });
+        timing.note = format!(
+            "{}: not routed{}{}",
+            timed_out(placer, options.limit),
+            logic_cells.map_or(String::new(), |lc| format!(" ({lc} logic cells placed)")),
+            placed.map_or(String::new(), |f| format!(
+                "; post-placement estimate {f:.2} MHz"
+            )),
+        );
+    } else if !run.ok {
+        timing.note = format!(
+            "{placer} could not place and route it: {}",
+            error_line(&log)
+        );
+    } else {
+        timing.fits = true;
+        timing.fmax_mhz = parse_fmax(&log);
+        timing.critical_path = parse_critical_path(&log);
+        if timing.fmax_mhz.is_none() {
+            timing.note = format!("{placer} reported no Fmax");
+        }
     }
-    if !run.ok {
-        return Ok(Timing {
-            fits: false,
-            fmax_mhz: None,
-            logic_cells,
-            critical_path: None,
-            seconds,
-            note: format!(
-                "{placer} could not place and route it: {}",
-                error_line(&log)
-            ),
-        });
-    }
-    let fmax_mhz = parse_fmax(&log);
-    Ok(Timing {
-        fits: true,
-        fmax_mhz,
-        logic_cells,
-        critical_path: parse_critical_path(&log),
-        seconds,
-        note: if fmax_mhz.is_none() {
-            format!("{placer} reported no Fmax")
-        } else {
-            String::new()
-        },
-    })
+    Ok(timing)
 }
 
 /// Verilator build time and simulation speed of one design.
@@ -1016,6 +1178,89 @@ mod tests {
         assert_eq!((w.ram_blocks, w.ram_bits), (2, 8192));
         let t = parse_stat(text, "design hierarchy", Target::Hx8k).unwrap();
         assert_eq!((t.luts, t.ffs), (692, 96));
+    }
+
+    fn seed(seed: u32, fmax: Option<f64>, note: &str) -> SeedTiming {
+        SeedTiming {
+            seed,
+            fits: note.is_empty(),
+            fmax_mhz: fmax,
+            logic_cells: Some(100 + u64::from(seed)),
+            critical_path: Some(format!("path of seed {seed}")),
+            seconds: 1.5,
+            note: note.into(),
+        }
+    }
+
+    #[test]
+    fn spread_gives_min_median_max() {
+        let s = Spread::of(&[70.0, 60.0, 65.0]).unwrap();
+        assert_eq!((s.min, s.median, s.max), (60.0, 65.0, 70.0));
+        // An even count: the mean of the two middle values.
+        let s = Spread::of(&[62.0, 70.0, 60.0, 66.0]).unwrap();
+        assert_eq!((s.min, s.median, s.max), (60.0, 64.0, 70.0));
+        let s = Spread::of(&[61.25]).unwrap();
+        assert_eq!((s.min, s.median, s.max), (61.25, 61.25, 61.25));
+        assert_eq!(Spread::of(&[]), None);
+        assert_eq!(Spread::of(&[1.0, f64::NAN]), None);
+    }
+
+    #[test]
+    fn timing_over_seeds_takes_the_median_placement() {
+        let runs = vec![
+            seed(1, Some(66.0), ""),
+            seed(2, Some(71.0), ""),
+            seed(3, Some(62.5), ""),
+        ];
+        let t = Timing::over_seeds(&pnr_seeds(3), runs);
+        assert!(t.fits && t.note.is_empty(), "{t:?}");
+        assert_eq!(
+            (t.fmax_min_mhz, t.fmax_mhz, t.fmax_max_mhz),
+            (Some(62.5), Some(66.0), Some(71.0))
+        );
+        assert_eq!(t.critical_path.as_deref(), Some("path of seed 1"));
+        assert_eq!(t.seconds, 4.5);
+        assert_eq!(t.seeds.len(), 3);
+        // Read back against the same seeds, nothing changes.
+        assert_eq!(t.checked(&pnr_seeds(3)), t);
+    }
+
+    #[test]
+    fn a_failed_or_missing_seed_is_reported_not_dropped() {
+        // A tool error on seed 2: no median of the other two, the seed and its error named.
+        let runs = vec![
+            seed(1, Some(66.0), ""),
+            seed(2, None, "nextpnr-ice40 could not place and route it: ERROR: boom"),
+            seed(3, Some(62.5), ""),
+        ];
+        let t = Timing::over_seeds(&pnr_seeds(3), runs);
+        assert!(!t.fits);
+        assert_eq!((t.fmax_mhz, t.fmax_min_mhz, t.fmax_max_mhz), (None, None, None));
+        assert!(t.note.contains("seed 2: nextpnr-ice40 could not"), "{}", t.note);
+        // A routed seed whose log has no Fmax line.
+        let runs = vec![seed(1, Some(66.0), ""), seed(2, None, "")];
+        let t = Timing::over_seeds(&pnr_seeds(2), runs);
+        assert!(t.fits && t.fmax_mhz.is_none());
+        assert_eq!(t.note, "seed 2: no Fmax");
+        // A report from which seed 2 was removed: checked against seeds 1..=3, it says so.
+        let mut whole = Timing::over_seeds(
+            &pnr_seeds(3),
+            vec![
+                seed(1, Some(66.0), ""),
+                seed(2, Some(71.0), ""),
+                seed(3, Some(62.5), ""),
+            ],
+        );
+        whole.seeds.remove(1);
+        let t = whole.checked(&pnr_seeds(3));
+        assert!(!t.fits && t.fmax_mhz.is_none(), "{t:?}");
+        assert_eq!(t.note, "seed 2: not run");
+        // A report of other seeds than those asked for is not taken for them.
+        let t = whole.checked(&pnr_seeds(1));
+        assert!(t.fmax_mhz.is_none() && t.note.contains("seed 3: not asked for"));
+        // A skipped place and route stays skipped.
+        let skipped = Timing::skipped("does not fit; place and route skipped".into());
+        assert_eq!(skipped.checked(&pnr_seeds(3)), skipped);
     }
 
     #[test]

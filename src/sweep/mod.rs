@@ -98,6 +98,8 @@ pub struct SweepOptions {
     pub designs: Vec<String>,
     /// Run nextpnr after Yosys (off: cell counts only, much faster).
     pub place_and_route: bool,
+    /// Placement seeds of each place and route (seeds 1..=N; Fmax is their median).
+    pub pnr_seeds: u32,
     /// The targets synthesized for.
     pub targets: Vec<Target>,
     /// Which Yosys.
@@ -132,6 +134,7 @@ impl SweepOptions {
             progress: true,
             designs: DESIGNS.iter().map(|d| d.to_string()).collect(),
             place_and_route: true,
+            pnr_seeds: synth::DEFAULT_PNR_SEEDS,
             targets: vec![Target::Hx8k],
             yosys: Yosys::System,
             booth: false,
@@ -182,6 +185,25 @@ impl SweepOptions {
                 booth: self.booth,
             })
             .collect()
+    }
+
+    /// How each design is synthesized and placed with `flow`.
+    pub fn synth_options(&self, flow: Flow) -> SynthOptions {
+        SynthOptions {
+            flow,
+            place_and_route: self.place_and_route,
+            limit: self.tool_limit,
+            pnr_seeds: self.pnr_seeds,
+        }
+    }
+
+    /// What the cache keys of synthesis results hold of the placement: whether it runs, and
+    /// with which seeds (a result of other seeds is another result).
+    pub fn placement_key(&self) -> String {
+        match self.place_and_route {
+            false => "false".into(),
+            true => format!("true; seeds {:?}", synth::pnr_seeds(self.pnr_seeds)),
+        }
     }
 
     /// The configuration at width `bits`.
@@ -822,25 +844,14 @@ pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
     }
 }
 
-/// Synthesizes (and places) one design in `dir` with `flow`.
-pub fn measure_cost(
-    design: &Design,
-    dir: &Path,
-    flow: Flow,
-    place_and_route: bool,
-    limit: Duration,
-) -> Cost {
+/// Synthesizes (and places) one design in `dir` with `synth_options`.
+pub fn measure_cost(design: &Design, dir: &Path, synth_options: &SynthOptions) -> Cost {
     let mut cost = Cost {
         design_digest: design.digest(),
-        tool_limit_s: limit.as_secs(),
+        tool_limit_s: synth_options.limit.as_secs(),
         ..Cost::default()
     };
-    let synth_options = SynthOptions {
-        flow,
-        place_and_route,
-        limit,
-    };
-    match synth::synthesize(design, dir, &synth_options) {
+    match synth::synthesize(design, dir, synth_options) {
         Ok(r) => cost.synth = Some(r),
         Err(e) => cost.synth_error = Some(e),
     }
@@ -1332,7 +1343,7 @@ impl State {
                                 &source.digest(),
                                 &flow.name(),
                                 &versions.join(" | "),
-                                &options.place_and_route.to_string(),
+                                &options.placement_key(),
                             ]);
                             jobs.push((
                                 Job::Synth(*flow),
@@ -1713,7 +1724,9 @@ impl JobSpec {
                         if flow.booth {
                             a.push("--booth".into());
                         }
-                        if !options.place_and_route {
+                        if options.place_and_route {
+                            a.extend(["--pnr-seeds".into(), options.pnr_seeds.to_string()]);
+                        } else {
                             a.push("--no-pnr".into());
                         }
                     }
@@ -1905,13 +1918,7 @@ fn execute(task: &CostTask, options: &SweepOptions) -> Done {
     let result = match task.job {
         Job::Synth(flow) => Done::Synth(Box::new(Cost {
             host: host_name(),
-            ..measure_cost(
-                &task.source,
-                &task.dir,
-                flow,
-                options.place_and_route,
-                options.tool_limit,
-            )
+            ..measure_cost(&task.source, &task.dir, &options.synth_options(flow))
         })),
         Job::Sim => Done::Sim(SimCost {
             host: host_name(),
@@ -2160,17 +2167,26 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
                 row.depth = s.unit.depth;
                 row.yosys_s = Some(s.yosys_seconds);
                 row.tools = Some(s.tools.join(", "));
-                row.fits = Some(s.fits());
+                // Checked against the seeds asked for: a cached report missing one says so.
+                let checked = s
+                    .timing
+                    .as_ref()
+                    .map(|t| t.checked(&synth::pnr_seeds(options.pnr_seeds)));
+                row.fits = Some(checked.as_ref().map_or(s.misfit.is_none(), |t| t.fits));
                 if let Some(why) = &s.misfit
                     && s.timing.is_none()
                 {
                     notes.push(why.clone());
                 }
-                match &s.timing {
+                match &checked {
                     Some(t) => {
                         row.logic_cells = t.logic_cells;
                         row.pnr_s = Some(t.seconds);
                         row.fmax_mhz = t.fmax_mhz;
+                        row.fmax_min_mhz = t.fmax_min_mhz;
+                        row.fmax_max_mhz = t.fmax_max_mhz;
+                        row.fmax_seeds = Some(synth::seed_fmax_list(&t.seeds))
+                            .filter(|s| !s.is_empty());
                         row.critical_path = t.critical_path.clone();
                         if let Some(f) = t.fmax_mhz {
                             row.ns_per_result = Some(1000.0 / f);
@@ -2270,6 +2286,8 @@ pub struct OptionsInfo {
     pub random_inputs: u64,
     /// Their seed.
     pub seed: u64,
+    /// Placement seeds of each place and route (seeds 1..=N; Fmax is their median).
+    pub pnr_seeds: u32,
     /// Cycles of the simulation-rate run.
     pub sim_cycles: u64,
     /// The widest W whose energy is checked.
@@ -2302,7 +2320,8 @@ pub struct SweepFile {
 impl crate::formats::PublicFormat for SweepFile {
     const NAME: &'static str = "sweep";
     // Version 2 named itself with `"schema": "schlick-rtl sweep v2"`.
-    const VERSION: u32 = 3;
+    // Version 4: rows with the Fmax spread over seeds, options with `pnr_seeds`.
+    const VERSION: u32 = 4;
 }
 
 fn write_outputs(
@@ -2326,6 +2345,7 @@ fn write_outputs(
             exhaustive_max_bits: options.exhaustive_max_bits,
             random_inputs: options.random_inputs,
             seed: options.seed,
+            pnr_seeds: options.pnr_seeds,
             sim_cycles: options.sim_cycles,
             energy_max_bits: ENERGY_MAX_BITS,
             reciprocals: options.reciprocals.clone(),
@@ -2374,7 +2394,7 @@ pub fn report_markdown(
     let mut md = String::new();
     md += "# Bit-width sweep\n\n";
     md += &format!(
-        "Form `{}`, n ∈ [1, {}], widths {}, targets {}. Accuracy is exhaustive (every c code × every integer n, each n with the unit's coefficient) up to W = {}, above that {} random inputs plus the hard cases of docs/math.md. Hardware: Yosys per target, nextpnr inside a registered-I/O wrapper (so the design itself is timed), seed {}; the gate-level proxy is the design alone. {}\n\n",
+        "Form `{}`, n ∈ [1, {}], widths {}, targets {}. Accuracy is exhaustive (every c code × every integer n, each n with the unit's coefficient) up to W = {}, above that {} random inputs plus the hard cases of docs/math.md. Hardware: Yosys per target, nextpnr inside a registered-I/O wrapper (so the design itself is timed), {}; the gate-level proxy is the design alone. {}\n\n",
         options.form.name(),
         options.n_max,
         describe_bits(&options.bits),
@@ -2386,7 +2406,7 @@ pub fn report_markdown(
             .join(", "),
         options.exhaustive_max_bits,
         options.random_inputs,
-        synth::PNR_SEED,
+        seeds_phrase(options.pnr_seeds),
         if tool_versions.is_empty() {
             "No --synth: hardware columns are empty.".to_string()
         } else {
@@ -2464,7 +2484,7 @@ pub fn report_markdown(
                 fmt_opt(r.nand2_eq, 0),
                 fmt_count(r.depth.map(u64::from)),
                 fmt_fits(r.fits),
-                fmt_opt(r.fmax_mhz, 1),
+                fmt_fmax(r),
                 fmt_opt(r.latency_ns, 1),
                 r.critical_path.as_deref().unwrap_or("–").replace('|', "/"),
             );
@@ -2498,7 +2518,7 @@ pub fn report_markdown(
             fmt_opt(r.nand2_eq, 0),
             fmt_count(r.depth.map(u64::from)),
             fmt_fits(r.fits),
-            fmt_opt(r.fmax_mhz, 1),
+            fmt_fmax(r),
             fmt_opt(r.latency_ns, 1),
             fmt_opt(r.yosys_s, 1),
             fmt_opt(r.pnr_s, 1),
@@ -2555,6 +2575,24 @@ pub fn report_markdown(
     md += "* Verilator: `--cc --exe --build -O3`, a generic harness applying one pseudo-random vector per clock; vectors/s is its simulation rate. Model evals/s: one core, 4096 inputs in a loop.\n";
     md += "* The naive divide and naive square are two-stage pipelines (products, then one combinational `/` and saturation); the pipelined divide feeds the same products into a restoring divider with one quotient bit per stage (latency output bits + 2); the multiplier registers its inputs and its product (on a DSP target one DSP multiplier: the Fmax ceiling).\n";
     md
+}
+
+/// How the report names the Fmax figures of `count` placement seeds.
+fn seeds_phrase(count: u32) -> String {
+    match count {
+        1 => "placement seed 1 alone (Fmax is that one placement's)".into(),
+        n => format!(
+            "placement seeds 1..={n}: Fmax is their median, ratios are ratios of medians, and the min–max over the seeds is given beside"
+        ),
+    }
+}
+
+/// A median Fmax with its spread over the seeds: `66.4 (62.5–71.0)`.
+fn fmt_fmax(r: &Row) -> String {
+    match (r.fmax_mhz, r.fmax_min_mhz, r.fmax_max_mhz) {
+        (Some(f), Some(lo), Some(hi)) if lo < hi => format!("{f:.1} ({lo:.1}–{hi:.1})"),
+        (f, _, _) => fmt_opt(f, 1),
+    }
 }
 
 fn fmt_fits(v: Option<bool>) -> String {
@@ -2625,7 +2663,7 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
                 fmt_opt(r.nand2_eq, 0),
                 fmt_count(r.depth.map(u64::from)),
                 fmt_fits(r.fits),
-                fmt_opt(r.fmax_mhz, 1),
+                fmt_fmax(r),
                 fmt_opt(r.latency_ns, 1),
             );
         }
@@ -2658,9 +2696,9 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         }
         if let Some(x) = ratio(f(Some(u)), f(at("multiplier"))) {
             md += &format!(
-                "* Fmax: {name} {:.1} MHz vs lone {w}×{w} multiplier {:.1} MHz: ratio **{x:.2}**.\n",
-                f(Some(u)).unwrap_or(0.0),
-                f(at("multiplier")).unwrap_or(0.0),
+                "* Fmax (median over the seeds): {name} {} MHz vs lone {w}×{w} multiplier {} MHz: ratio **{x:.2}**.\n",
+                fmt_fmax(u),
+                at("multiplier").map_or("–".into(), fmt_fmax),
             );
         } else if !gates {
             let why = std::iter::once(u)

@@ -108,8 +108,14 @@ pub struct Row {
     pub fits: Option<bool>,
     /// Logic cells used on the device, wrapper included.
     pub logic_cells: Option<u64>,
-    /// Post-route Fmax from nextpnr, MHz.
+    /// Post-route Fmax from nextpnr, MHz: the median over the placement seeds.
     pub fmax_mhz: Option<f64>,
+    /// The smallest post-route Fmax over the placement seeds, MHz.
+    pub fmax_min_mhz: Option<f64>,
+    /// The largest post-route Fmax over the placement seeds, MHz.
+    pub fmax_max_mhz: Option<f64>,
+    /// Each placement seed's Fmax, `seed:MHz` separated by spaces.
+    pub fmax_seeds: Option<String>,
     /// 1000 / fmax_mhz (one result per clock).
     pub ns_per_result: Option<f64>,
     /// Latency_cycles x ns_per_result.
@@ -159,4 +165,4 @@ pub const CSV_VERSION_COLUMN: &str = "format_version";
 
 /// The version of `sweep.csv`: bumped whenever [`Row`] changes (the schema test holds it to
 /// `schemas/sweep-csv.v<N>.schema.json`).
-pub const CSV_VERSION: u32 = 1;
+pub const CSV_VERSION: u32 = 2;
