@@ -21,6 +21,7 @@ mod layering;
 mod model_paths;
 mod newton_offsets;
 mod plots;
+mod pnr_seeds;
 mod properties;
 mod readme_tour;
 mod reference_math;

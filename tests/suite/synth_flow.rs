@@ -26,8 +26,12 @@ fn lone_multiplier_is_synthesized_placed_and_simulated() {
     let dp = Datapath::new(&Config::new(6, Form::Integral).unwrap()).unwrap();
     let design = baselines::design(&dp, Baseline::Multiplier);
     let dir = tempfile::tempdir().unwrap();
-    let report =
-        synth::synthesize(&design, &dir.path().join("s"), &SynthOptions::default()).unwrap();
+    // One placement seed: the seeds' spread is tests/suite/pnr_seeds.rs's subject.
+    let one_seed = SynthOptions {
+        pnr_seeds: 1,
+        ..SynthOptions::default()
+    };
+    let report = synth::synthesize(&design, &dir.path().join("s"), &one_seed).unwrap();
     // A registered 6x6 multiplier: 12 input and 12 product flip-flops, some LUTs.
     assert_eq!(report.unit.ffs, 24, "{report:?}");
     assert!(report.unit.luts > 10);
@@ -39,6 +43,8 @@ fn lone_multiplier_is_synthesized_placed_and_simulated() {
         let t = report.timing.expect("nextpnr ran");
         assert!(t.fits, "{t:?}");
         assert!(t.fmax_mhz.unwrap() > 0.0);
+        assert_eq!(t.seeds.len(), 1);
+        assert_eq!(t.seeds[0].fmax_mhz, t.fmax_mhz, "one seed: its Fmax is the median");
     }
     if tools.verilator {
         let ports = synth::ports(&design, &dir.path().join("p")).unwrap();

@@ -20,8 +20,10 @@ use std::process::Command;
 fn flow_or_skip(target: Target) -> Option<SynthOptions> {
     let flow = Flow::new(target);
     match synth::check_flow_tools(&flow, true) {
+        // One placement seed: these tests need a placement, not its spread over seeds.
         Ok(()) => Some(SynthOptions {
             flow,
+            pnr_seeds: 1,
             ..SynthOptions::default()
         }),
         Err(e) => {

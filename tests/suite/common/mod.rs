@@ -37,11 +37,13 @@ pub fn skip_without(tools: &[&str], what: &str) -> bool {
     }
 }
 
-/// A sweep small enough for a test: W = 6, the unit and the multiplier, placed on the HX8K and
-/// counted in gates.
-pub const SWEEP: [&str; 10] = [
+/// A sweep small enough for a test: W = 6, the unit and the multiplier, placed on the HX8K
+/// (one placement seed) and counted in gates.
+pub const SWEEP: [&str; 12] = [
     "--bits",
     "6",
+    "--pnr-seeds",
+    "1",
     "--designs",
     "unit,multiplier",
     "--target",
