@@ -677,7 +677,11 @@ impl Timing {
         };
         // The median placement: the one whose Fmax is the lower middle.
         let mut order: Vec<&SeedTiming> = runs.iter().filter(|r| r.fmax_mhz.is_some()).collect();
-        order.sort_by(|a, b| a.fmax_mhz.unwrap_or(0.0).total_cmp(&b.fmax_mhz.unwrap_or(0.0)));
+        order.sort_by(|a, b| {
+            a.fmax_mhz
+                .unwrap_or(0.0)
+                .total_cmp(&b.fmax_mhz.unwrap_or(0.0))
+        });
         let middle = order.get(order.len().saturating_sub(1) / 2).copied();
         Timing {
             fits,
@@ -1230,13 +1234,24 @@ mod tests {
         // A tool error on seed 2: no median of the other two, the seed and its error named.
         let runs = vec![
             seed(1, Some(66.0), ""),
-            seed(2, None, "nextpnr-ice40 could not place and route it: ERROR: boom"),
+            seed(
+                2,
+                None,
+                "nextpnr-ice40 could not place and route it: ERROR: boom",
+            ),
             seed(3, Some(62.5), ""),
         ];
         let t = Timing::over_seeds(&pnr_seeds(3), runs);
         assert!(!t.fits);
-        assert_eq!((t.fmax_mhz, t.fmax_min_mhz, t.fmax_max_mhz), (None, None, None));
-        assert!(t.note.contains("seed 2: nextpnr-ice40 could not"), "{}", t.note);
+        assert_eq!(
+            (t.fmax_mhz, t.fmax_min_mhz, t.fmax_max_mhz),
+            (None, None, None)
+        );
+        assert!(
+            t.note.contains("seed 2: nextpnr-ice40 could not"),
+            "{}",
+            t.note
+        );
         // A routed seed whose log has no Fmax line.
         let runs = vec![seed(1, Some(66.0), ""), seed(2, None, "")];
         let t = Timing::over_seeds(&pnr_seeds(2), runs);

@@ -2185,8 +2185,8 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
                         row.fmax_mhz = t.fmax_mhz;
                         row.fmax_min_mhz = t.fmax_min_mhz;
                         row.fmax_max_mhz = t.fmax_max_mhz;
-                        row.fmax_seeds = Some(synth::seed_fmax_list(&t.seeds))
-                            .filter(|s| !s.is_empty());
+                        row.fmax_seeds =
+                            Some(synth::seed_fmax_list(&t.seeds)).filter(|s| !s.is_empty());
                         row.critical_path = t.critical_path.clone();
                         if let Some(f) = t.fmax_mhz {
                             row.ns_per_result = Some(1000.0 / f);

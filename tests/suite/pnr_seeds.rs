@@ -80,12 +80,18 @@ fn the_cache_serves_only_the_same_seeds_and_names_a_missing_one() {
     let one = sweep::run(&multiplier_sweep(dir.path(), 1)).unwrap();
     assert_eq!(one.rows.len(), 1);
     let r = &one.rows[0];
-    assert_eq!(r.fmax_seeds.as_deref().map(|s| s.split(' ').count()), Some(1));
+    assert_eq!(
+        r.fmax_seeds.as_deref().map(|s| s.split(' ').count()),
+        Some(1)
+    );
     assert_eq!(r.fmax_mhz, r.fmax_min_mhz, "{r:?}");
     // Two seeds: the placement is not served from the one-seed entry.
     let two = sweep::run(&multiplier_sweep(dir.path(), 2)).unwrap();
     let r = &two.rows[0];
-    assert!(!two.from_cache[0], "a run with other seeds is measured again");
+    assert!(
+        !two.from_cache[0],
+        "a run with other seeds is measured again"
+    );
     let seeds: Vec<&str> = r.fmax_seeds.as_deref().unwrap().split(' ').collect();
     assert!(seeds.len() == 2 && seeds[0].starts_with("1:") && seeds[1].starts_with("2:"));
     let (lo, mid, hi) = (

@@ -44,7 +44,10 @@ fn lone_multiplier_is_synthesized_placed_and_simulated() {
         assert!(t.fits, "{t:?}");
         assert!(t.fmax_mhz.unwrap() > 0.0);
         assert_eq!(t.seeds.len(), 1);
-        assert_eq!(t.seeds[0].fmax_mhz, t.fmax_mhz, "one seed: its Fmax is the median");
+        assert_eq!(
+            t.seeds[0].fmax_mhz, t.fmax_mhz,
+            "one seed: its Fmax is the median"
+        );
     }
     if tools.verilator {
         let ports = synth::ports(&design, &dir.path().join("p")).unwrap();
