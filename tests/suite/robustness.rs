@@ -124,6 +124,11 @@ const CASES: &[Case] = &[
         Refused(&["--tool-limit", "60..=86400"]),
     ),
     case(&["synth", "--bits", "-4"], Refused(&["--bits", "6..=32"])),
+    case(&["synth", "--pnr-seeds", "0"], Refused(&["--pnr-seeds", "1..=16"])),
+    case(
+        &["sweep", "--pnr-seeds", "17", "--synth", "--out", "{tmp}/s"],
+        Refused(&["--pnr-seeds", "1..=16"]),
+    ),
     case(
         &["sweep", "--jobs", "0", "--out", "{tmp}/s"],
         Refused(&["--jobs", "1..=64"]),
