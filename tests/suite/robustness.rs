@@ -124,7 +124,10 @@ const CASES: &[Case] = &[
         Refused(&["--tool-limit", "60..=86400"]),
     ),
     case(&["synth", "--bits", "-4"], Refused(&["--bits", "6..=32"])),
-    case(&["synth", "--pnr-seeds", "0"], Refused(&["--pnr-seeds", "1..=16"])),
+    case(
+        &["synth", "--pnr-seeds", "0"],
+        Refused(&["--pnr-seeds", "1..=16"]),
+    ),
     case(
         &["sweep", "--pnr-seeds", "17", "--synth", "--out", "{tmp}/s"],
         Refused(&["--pnr-seeds", "1..=16"]),
