@@ -219,7 +219,12 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
             )?;
             outln!(
                 "{}",
-                estimate.line(args.machines, options.tool_limit, jobs.len())
+                estimate.line(
+                    args.machines,
+                    options.tool_limit,
+                    options.tool_runs(),
+                    jobs.len()
+                )
             )?;
         }
         return Ok(0);

@@ -197,6 +197,16 @@ impl SweepOptions {
         }
     }
 
+    /// The tool runs of one synthesis job, each stopped at `tool_limit`: Yosys, and nextpnr
+    /// once per placement seed.
+    pub fn tool_runs(&self) -> u32 {
+        1 + if self.place_and_route {
+            self.pnr_seeds
+        } else {
+            0
+        }
+    }
+
     /// What the cache keys of synthesis results hold of the placement: whether it runs, and
     /// with which seeds (a result of other seeds is another result).
     pub fn placement_key(&self) -> String {
@@ -983,7 +993,7 @@ fn cached_times(cache: &Path) -> Vec<(String, u32, String, f64)> {
 /// An estimate of the tool seconds each synthesis job of `tasks` will take: from the nearest
 /// width of the same design and flow in the cache, scaled by (W / W')² (products grow with the
 /// square of the width); `None` for a job with no such reference.
-fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
+fn estimate_each(cache: &Path, tasks: &[CostTask], tool_runs: u32) -> Vec<Option<f64>> {
     let known = cached_times(cache);
     tasks
         .iter()
@@ -998,8 +1008,8 @@ fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
                 .filter(|k| k.0 == design && k.2 == name)
                 .min_by_key(|k| k.1.abs_diff(t.bits))
                 .map(|(_, w, _, s)| {
-                    // A job stops at the time limit of each of its two tools.
-                    let cap = 2.0 * t.limit.as_secs_f64();
+                    // A job stops at the time limit of each of its tool runs.
+                    let cap = f64::from(tool_runs) * t.limit.as_secs_f64();
                     (s * (f64::from(t.bits) / f64::from(*w)).powi(2)).min(cap)
                 })
         })
@@ -1007,8 +1017,11 @@ fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
 }
 
 /// The estimated tool seconds of `tasks` in all and how many jobs had a reference.
-fn estimate_seconds(cache: &Path, tasks: &[CostTask]) -> Option<(f64, usize)> {
-    let each: Vec<f64> = estimate_each(cache, tasks).into_iter().flatten().collect();
+fn estimate_seconds(cache: &Path, tasks: &[CostTask], tool_runs: u32) -> Option<(f64, usize)> {
+    let each: Vec<f64> = estimate_each(cache, tasks, tool_runs)
+        .into_iter()
+        .flatten()
+        .collect();
     (!each.is_empty()).then(|| (each.iter().sum(), each.len()))
 }
 
@@ -1031,21 +1044,28 @@ pub struct PlanEstimate {
 impl PlanEstimate {
     /// The plan's estimate line for `machines` machines (docs/farm.md): the jobs scaled from
     /// measured runs, and for the jobs with no measured reference the bound the tool limit
-    /// sets (each stops at twice `tool_limit`, Yosys and nextpnr each); never a guess.
-    pub fn line(&self, machines: usize, tool_limit: Duration, jobs: usize) -> String {
+    /// sets (each stops at `tool_runs` × `tool_limit`: Yosys, and nextpnr once per seed);
+    /// never a guess.
+    pub fn line(
+        &self,
+        machines: usize,
+        tool_limit: Duration,
+        tool_runs: u32,
+        jobs: usize,
+    ) -> String {
         if self.synth_jobs == 0 {
             return format!(
                 "estimate: no synthesis jobs; the {jobs} accuracy and Verilator jobs take seconds to minutes each (not estimated)"
             );
         }
         let hours = |s: f64| s / 3600.0;
-        let bound = 2.0 * tool_limit.as_secs_f64();
+        let bound = f64::from(tool_runs) * tool_limit.as_secs_f64();
         let unknown = self.synth_jobs - self.estimated_jobs;
         if self.estimated_jobs == 0 {
             let total = bound * unknown as f64;
             let wall = (total / machines.max(1) as f64).max(bound);
             return format!(
-                "estimate (0 of {} synthesis jobs have a measured run in the cache to scale from): at most {:.1} h of tool time (each job stops at twice --tool-limit, {:.0} min); on {machines} machines at most {:.1} h of wall time",
+                "estimate (0 of {} synthesis jobs have a measured run in the cache to scale from): at most {:.1} h of tool time (each job stops at {tool_runs} × --tool-limit, {:.0} min); on {machines} machines at most {:.1} h of wall time",
                 self.synth_jobs,
                 hours(total),
                 bound / 60.0,
@@ -1080,7 +1100,7 @@ impl PlanEstimate {
 /// The estimate of the jobs missing for `options`.
 pub fn estimate_plan(options: &SweepOptions) -> Result<PlanEstimate, String> {
     let state = State::load(options)?;
-    let each = estimate_each(&options.cache_dir(), &state.tasks);
+    let each = estimate_each(&options.cache_dir(), &state.tasks, options.tool_runs());
     let mut e = PlanEstimate {
         synth_jobs: state
             .tasks
@@ -1962,7 +1982,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
             accuracy + state.tasks.len(),
             state.tasks.len(),
             state.cached_count(),
-            match estimate_seconds(&cache, &state.tasks) {
+            match estimate_seconds(&cache, &state.tasks, options.tool_runs()) {
                 Some((s, n)) => format!(
                     "; about {:.0} min of tool time (scaled from {n} earlier runs in the cache)",
                     s / 60.0

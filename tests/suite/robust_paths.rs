@@ -336,12 +336,13 @@ fn a_plan_on_an_empty_cache_prints_an_estimate() {
         .lines()
         .find(|l| l.starts_with("estimate"))
         .unwrap_or_else(|| panic!("no estimate line: {stdout}"));
-    // One synthesis job, none measured: bounded by twice the 60 s tool limit.
+    // One synthesis job, none measured, without place and route: bounded by the 60 s tool
+    // limit of its one Yosys run.
     assert!(
         line.contains("0 of 1 synthesis jobs") && line.contains("at most 0.0 h of tool time"),
         "{line}"
     );
-    assert!(line.contains("2 min"), "{line}");
+    assert!(line.contains("1 × --tool-limit, 1 min"), "{line}");
 }
 
 #[test]
