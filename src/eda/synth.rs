@@ -39,7 +39,7 @@ pub fn pnr_seeds(count: u32) -> Vec<u32> {
 }
 
 /// The least, median and largest of several Fmax figures (one per placement seed).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spread {
     /// The smallest.
     pub min: f64,
