@@ -98,6 +98,8 @@ pub struct SweepOptions {
     pub designs: Vec<String>,
     /// Run nextpnr after Yosys (off: cell counts only, much faster).
     pub place_and_route: bool,
+    /// Placement seeds of each place and route (seeds 1..=N; Fmax is their median).
+    pub pnr_seeds: u32,
     /// The targets synthesized for.
     pub targets: Vec<Target>,
     /// Which Yosys.
@@ -132,6 +134,7 @@ impl SweepOptions {
             progress: true,
             designs: DESIGNS.iter().map(|d| d.to_string()).collect(),
             place_and_route: true,
+            pnr_seeds: synth::DEFAULT_PNR_SEEDS,
             targets: vec![Target::Hx8k],
             yosys: Yosys::System,
             booth: false,
@@ -182,6 +185,35 @@ impl SweepOptions {
                 booth: self.booth,
             })
             .collect()
+    }
+
+    /// How each design is synthesized and placed with `flow`.
+    pub fn synth_options(&self, flow: Flow) -> SynthOptions {
+        SynthOptions {
+            flow,
+            place_and_route: self.place_and_route,
+            limit: self.tool_limit,
+            pnr_seeds: self.pnr_seeds,
+        }
+    }
+
+    /// The tool runs of one synthesis job, each stopped at `tool_limit`: Yosys, and nextpnr
+    /// once per placement seed.
+    pub fn tool_runs(&self) -> u32 {
+        1 + if self.place_and_route {
+            self.pnr_seeds
+        } else {
+            0
+        }
+    }
+
+    /// What the cache keys of synthesis results hold of the placement: whether it runs, and
+    /// with which seeds (a result of other seeds is another result).
+    pub fn placement_key(&self) -> String {
+        match self.place_and_route {
+            false => "false".into(),
+            true => format!("true; seeds {:?}", synth::pnr_seeds(self.pnr_seeds)),
+        }
     }
 
     /// The configuration at width `bits`.
@@ -845,25 +877,14 @@ pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
     }
 }
 
-/// Synthesizes (and places) one design in `dir` with `flow`.
-pub fn measure_cost(
-    design: &Design,
-    dir: &Path,
-    flow: Flow,
-    place_and_route: bool,
-    limit: Duration,
-) -> Cost {
+/// Synthesizes (and places) one design in `dir` with `synth_options`.
+pub fn measure_cost(design: &Design, dir: &Path, synth_options: &SynthOptions) -> Cost {
     let mut cost = Cost {
         design_digest: design.digest(),
-        tool_limit_s: limit.as_secs(),
+        tool_limit_s: synth_options.limit.as_secs(),
         ..Cost::default()
     };
-    let synth_options = SynthOptions {
-        flow,
-        place_and_route,
-        limit,
-    };
-    match synth::synthesize(design, dir, &synth_options) {
+    match synth::synthesize(design, dir, synth_options) {
         Ok(r) => cost.synth = Some(r),
         Err(e) => cost.synth_error = Some(e),
     }
@@ -995,7 +1016,7 @@ fn cached_times(cache: &Path) -> Vec<(String, u32, String, f64)> {
 /// An estimate of the tool seconds each synthesis job of `tasks` will take: from the nearest
 /// width of the same design and flow in the cache, scaled by (W / W')² (products grow with the
 /// square of the width); `None` for a job with no such reference.
-fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
+fn estimate_each(cache: &Path, tasks: &[CostTask], tool_runs: u32) -> Vec<Option<f64>> {
     let known = cached_times(cache);
     tasks
         .iter()
@@ -1010,8 +1031,8 @@ fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
                 .filter(|k| k.0 == design && k.2 == name)
                 .min_by_key(|k| k.1.abs_diff(t.bits))
                 .map(|(_, w, _, s)| {
-                    // A job stops at the time limit of each of its two tools.
-                    let cap = 2.0 * t.limit.as_secs_f64();
+                    // A job stops at the time limit of each of its tool runs.
+                    let cap = f64::from(tool_runs) * t.limit.as_secs_f64();
                     (s * (f64::from(t.bits) / f64::from(*w)).powi(2)).min(cap)
                 })
         })
@@ -1019,8 +1040,11 @@ fn estimate_each(cache: &Path, tasks: &[CostTask]) -> Vec<Option<f64>> {
 }
 
 /// The estimated tool seconds of `tasks` in all and how many jobs had a reference.
-fn estimate_seconds(cache: &Path, tasks: &[CostTask]) -> Option<(f64, usize)> {
-    let each: Vec<f64> = estimate_each(cache, tasks).into_iter().flatten().collect();
+fn estimate_seconds(cache: &Path, tasks: &[CostTask], tool_runs: u32) -> Option<(f64, usize)> {
+    let each: Vec<f64> = estimate_each(cache, tasks, tool_runs)
+        .into_iter()
+        .flatten()
+        .collect();
     (!each.is_empty()).then(|| (each.iter().sum(), each.len()))
 }
 
@@ -1043,21 +1067,28 @@ pub struct PlanEstimate {
 impl PlanEstimate {
     /// The plan's estimate line for `machines` machines (docs/farm.md): the jobs scaled from
     /// measured runs, and for the jobs with no measured reference the bound the tool limit
-    /// sets (each stops at twice `tool_limit`, Yosys and nextpnr each); never a guess.
-    pub fn line(&self, machines: usize, tool_limit: Duration, jobs: usize) -> String {
+    /// sets (each stops at `tool_runs` × `tool_limit`: Yosys, and nextpnr once per seed);
+    /// never a guess.
+    pub fn line(
+        &self,
+        machines: usize,
+        tool_limit: Duration,
+        tool_runs: u32,
+        jobs: usize,
+    ) -> String {
         if self.synth_jobs == 0 {
             return format!(
                 "estimate: no synthesis jobs; the {jobs} accuracy and Verilator jobs take seconds to minutes each (not estimated)"
             );
         }
         let hours = |s: f64| s / 3600.0;
-        let bound = 2.0 * tool_limit.as_secs_f64();
+        let bound = f64::from(tool_runs) * tool_limit.as_secs_f64();
         let unknown = self.synth_jobs - self.estimated_jobs;
         if self.estimated_jobs == 0 {
             let total = bound * unknown as f64;
             let wall = (total / machines.max(1) as f64).max(bound);
             return format!(
-                "estimate (0 of {} synthesis jobs have a measured run in the cache to scale from): at most {:.1} h of tool time (each job stops at twice --tool-limit, {:.0} min); on {machines} machines at most {:.1} h of wall time",
+                "estimate (0 of {} synthesis jobs have a measured run in the cache to scale from): at most {:.1} h of tool time (each job stops at {tool_runs} × --tool-limit, {:.0} min); on {machines} machines at most {:.1} h of wall time",
                 self.synth_jobs,
                 hours(total),
                 bound / 60.0,
@@ -1092,7 +1123,7 @@ impl PlanEstimate {
 /// The estimate of the jobs missing for `options`.
 pub fn estimate_plan(options: &SweepOptions) -> Result<PlanEstimate, String> {
     let state = State::load(options)?;
-    let each = estimate_each(&options.cache_dir(), &state.tasks);
+    let each = estimate_each(&options.cache_dir(), &state.tasks, options.tool_runs());
     let mut e = PlanEstimate {
         synth_jobs: state
             .tasks
@@ -1355,7 +1386,7 @@ impl State {
                                 &source.digest(),
                                 &flow.name(),
                                 &versions.join(" | "),
-                                &options.place_and_route.to_string(),
+                                &options.placement_key(),
                             ]);
                             jobs.push((
                                 Job::Synth(*flow),
@@ -1736,7 +1767,9 @@ impl JobSpec {
                         if flow.booth {
                             a.push("--booth".into());
                         }
-                        if !options.place_and_route {
+                        if options.place_and_route {
+                            a.extend(["--pnr-seeds".into(), options.pnr_seeds.to_string()]);
+                        } else {
                             a.push("--no-pnr".into());
                         }
                     }
@@ -1928,13 +1961,7 @@ fn execute(task: &CostTask, options: &SweepOptions) -> Done {
     let result = match task.job {
         Job::Synth(flow) => Done::Synth(Box::new(Cost {
             host: host_name(),
-            ..measure_cost(
-                &task.source,
-                &task.dir,
-                flow,
-                options.place_and_route,
-                options.tool_limit,
-            )
+            ..measure_cost(&task.source, &task.dir, &options.synth_options(flow))
         })),
         Job::Sim => Done::Sim(SimCost {
             host: host_name(),
@@ -1978,7 +2005,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
             accuracy + state.tasks.len(),
             state.tasks.len(),
             state.cached_count(),
-            match estimate_seconds(&cache, &state.tasks) {
+            match estimate_seconds(&cache, &state.tasks, options.tool_runs()) {
                 Some((s, n)) => format!(
                     "; about {:.0} min of tool time (scaled from {n} earlier runs in the cache)",
                     s / 60.0
@@ -2183,17 +2210,26 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
                 row.depth = s.unit.depth;
                 row.yosys_s = Some(s.yosys_seconds);
                 row.tools = Some(s.tools.join(", "));
-                row.fits = Some(s.fits());
+                // Checked against the seeds asked for: a cached report missing one says so.
+                let checked = s
+                    .timing
+                    .as_ref()
+                    .map(|t| t.checked(&synth::pnr_seeds(options.pnr_seeds)));
+                row.fits = Some(checked.as_ref().map_or(s.misfit.is_none(), |t| t.fits));
                 if let Some(why) = &s.misfit
                     && s.timing.is_none()
                 {
                     notes.push(why.clone());
                 }
-                match &s.timing {
+                match &checked {
                     Some(t) => {
                         row.logic_cells = t.logic_cells;
                         row.pnr_s = Some(t.seconds);
                         row.fmax_mhz = t.fmax_mhz;
+                        row.fmax_min_mhz = t.fmax_min_mhz;
+                        row.fmax_max_mhz = t.fmax_max_mhz;
+                        row.fmax_seeds =
+                            Some(synth::seed_fmax_list(&t.seeds)).filter(|s| !s.is_empty());
                         row.critical_path = t.critical_path.clone();
                         if let Some(f) = t.fmax_mhz {
                             row.ns_per_result = Some(1000.0 / f);
@@ -2293,6 +2329,8 @@ pub struct OptionsInfo {
     pub random_inputs: u64,
     /// Their seed.
     pub seed: u64,
+    /// Placement seeds of each place and route (seeds 1..=N; Fmax is their median).
+    pub pnr_seeds: u32,
     /// Cycles of the simulation-rate run.
     pub sim_cycles: u64,
     /// The widest W whose energy is checked.
@@ -2325,6 +2363,8 @@ pub struct SweepFile {
 impl crate::formats::PublicFormat for SweepFile {
     const NAME: &'static str = "sweep";
     // Version 2 named itself with `"schema": "schlick-rtl sweep v2"`.
+    // Version 4: rows with the Fmax spread over seeds, options with `pnr_seeds`; the
+    // configurations' `reciprocal` takes multipartite and poly.
     const VERSION: u32 = 4;
 }
 
@@ -2349,6 +2389,7 @@ fn write_outputs(
             exhaustive_max_bits: options.exhaustive_max_bits,
             random_inputs: options.random_inputs,
             seed: options.seed,
+            pnr_seeds: options.pnr_seeds,
             sim_cycles: options.sim_cycles,
             energy_max_bits: ENERGY_MAX_BITS,
             reciprocals: options.reciprocals.clone(),
@@ -2397,7 +2438,7 @@ pub fn report_markdown(
     let mut md = String::new();
     md += "# Bit-width sweep\n\n";
     md += &format!(
-        "Form `{}`, n ∈ [1, {}], widths {}, targets {}. Accuracy is exhaustive (every c code × every integer n, each n with the unit's coefficient) up to W = {}, above that {} random inputs plus the hard cases of docs/math.md. Hardware: Yosys per target, nextpnr inside a registered-I/O wrapper (so the design itself is timed), seed {}; the gate-level proxy is the design alone. {}\n\n",
+        "Form `{}`, n ∈ [1, {}], widths {}, targets {}. Accuracy is exhaustive (every c code × every integer n, each n with the unit's coefficient) up to W = {}, above that {} random inputs plus the hard cases of docs/math.md. Hardware: Yosys per target, nextpnr inside a registered-I/O wrapper (so the design itself is timed), {}; the gate-level proxy is the design alone. {}\n\n",
         options.form.name(),
         options.n_max,
         describe_bits(&options.bits),
@@ -2409,7 +2450,7 @@ pub fn report_markdown(
             .join(", "),
         options.exhaustive_max_bits,
         options.random_inputs,
-        synth::PNR_SEED,
+        seeds_phrase(options.pnr_seeds),
         if tool_versions.is_empty() {
             "No --synth: hardware columns are empty.".to_string()
         } else {
@@ -2487,7 +2528,7 @@ pub fn report_markdown(
                 fmt_opt(r.nand2_eq, 0),
                 fmt_count(r.depth.map(u64::from)),
                 fmt_fits(r.fits),
-                fmt_opt(r.fmax_mhz, 1),
+                fmt_fmax(r),
                 fmt_opt(r.latency_ns, 1),
                 r.critical_path.as_deref().unwrap_or("–").replace('|', "/"),
             );
@@ -2521,7 +2562,7 @@ pub fn report_markdown(
             fmt_opt(r.nand2_eq, 0),
             fmt_count(r.depth.map(u64::from)),
             fmt_fits(r.fits),
-            fmt_opt(r.fmax_mhz, 1),
+            fmt_fmax(r),
             fmt_opt(r.latency_ns, 1),
             fmt_opt(r.yosys_s, 1),
             fmt_opt(r.pnr_s, 1),
@@ -2578,6 +2619,24 @@ pub fn report_markdown(
     md += "* Verilator: `--cc --exe --build -O3`, a generic harness applying one pseudo-random vector per clock; vectors/s is its simulation rate. Model evals/s: one core, 4096 inputs in a loop.\n";
     md += "* The naive divide and naive square are two-stage pipelines (products, then one combinational `/` and saturation); the pipelined divide feeds the same products into a restoring divider with one quotient bit per stage (latency output bits + 2); the multiplier registers its inputs and its product (on a DSP target one DSP multiplier: the Fmax ceiling).\n";
     md
+}
+
+/// How the report names the Fmax figures of `count` placement seeds.
+fn seeds_phrase(count: u32) -> String {
+    match count {
+        1 => "placement seed 1 alone (Fmax is that one placement's)".into(),
+        n => format!(
+            "placement seeds 1..={n}: Fmax is their median, ratios are ratios of medians, and the min–max over the seeds is given beside"
+        ),
+    }
+}
+
+/// A median Fmax with its spread over the seeds: `66.4 (62.5–71.0)`.
+fn fmt_fmax(r: &Row) -> String {
+    match (r.fmax_mhz, r.fmax_min_mhz, r.fmax_max_mhz) {
+        (Some(f), Some(lo), Some(hi)) if lo < hi => format!("{f:.1} ({lo:.1}–{hi:.1})"),
+        (f, _, _) => fmt_opt(f, 1),
+    }
 }
 
 fn fmt_fits(v: Option<bool>) -> String {
@@ -2648,7 +2707,7 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
                 fmt_opt(r.nand2_eq, 0),
                 fmt_count(r.depth.map(u64::from)),
                 fmt_fits(r.fits),
-                fmt_opt(r.fmax_mhz, 1),
+                fmt_fmax(r),
                 fmt_opt(r.latency_ns, 1),
             );
         }
@@ -2681,9 +2740,9 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         }
         if let Some(x) = ratio(f(Some(u)), f(at("multiplier"))) {
             md += &format!(
-                "* Fmax: {name} {:.1} MHz vs lone {w}×{w} multiplier {:.1} MHz: ratio **{x:.2}**.\n",
-                f(Some(u)).unwrap_or(0.0),
-                f(at("multiplier")).unwrap_or(0.0),
+                "* Fmax (median over the seeds): {name} {} MHz vs lone {w}×{w} multiplier {} MHz: ratio **{x:.2}**.\n",
+                fmt_fmax(u),
+                at("multiplier").map_or("–".into(), fmt_fmax),
             );
         } else if !gates {
             let why = std::iter::once(u)

@@ -291,7 +291,8 @@ fn sweep_csv_validates(path: &Path) {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "format_version");
-    let schema = schema("sweep-csv", u64::from(schlick_rtl::sweep::row::CSV_VERSION));
+    let version = schlick_rtl::sweep::row::CSV_VERSION;
+    let schema = schema("sweep-csv", u64::from(version));
     let props = schema["properties"].as_object().unwrap();
     let mut names: Vec<&str> = header[1..].to_vec();
     names.sort_unstable();
@@ -304,7 +305,7 @@ fn sweep_csv_validates(path: &Path) {
         assert_eq!(cells.len(), header.len(), "{line}");
         assert_eq!(
             cells[0],
-            schlick_rtl::sweep::row::CSV_VERSION.to_string(),
+            version.to_string(),
             "every line carries the CSV's version"
         );
         let mut row = serde_json::Map::new();
@@ -314,16 +315,16 @@ fn sweep_csv_validates(path: &Path) {
         let errs = errors(&schema, &Value::Object(row));
         assert!(
             errs.is_empty(),
-            "sweep.csv line fails sweep-csv v1:\n{}",
+            "sweep.csv line fails sweep-csv v{version}:\n{}",
             errs.join("\n")
         );
         count += 1;
     }
     assert!(count > 0);
-    VALIDATED.lock().unwrap().push(format!(
-        "sweep.csv ({count} lines) (sweep-csv v{})",
-        schlick_rtl::sweep::row::CSV_VERSION
-    ));
+    VALIDATED
+        .lock()
+        .unwrap()
+        .push(format!("sweep.csv ({count} lines) (sweep-csv v{version})"));
 }
 
 fn split_csv(line: &str) -> Vec<String> {
