@@ -1,4 +1,13 @@
-{% if pipelined -%}
+{% if float -%}
+// Baseline (d), "pipelined divide", in the unit's float output format ({{ layout }}):
+//   out = coef * c^2 / d rounded once to the nearest float (ties to even),  d = {{ denominator }}
+// The numerator N = coef*s and the denominator D exact as in the naive divide (a); each is
+// normalized by its leading zeros in {{ lw }} bits (Nn, Dn); the first quotient bit is 1 once
+// X = Nn or 2*Nn (when Nn < Dn) lies in [Dn, 2*Dn); {{ p + 1 }} restoring stages give the other
+// quotient bits (one per stage, one result per clock); the last stage shifts a subnormal,
+// rounds to nearest with a sticky bit (the carry moves into the exponent), clamps at the
+// largest finite code and gives an exact zero for N = 0. Latency {{ p + 7 }} cycles.
+{% elif pipelined -%}
 // Baseline (d), "pipelined divide": what an engineer writes when a combinational `/` is too
 // slow. The same exact numerator and denominator as the naive divide (a):
 //   out = sat(round(coef * c^2 / d)),  d = {{ denominator }}
@@ -53,12 +62,12 @@ module {{ top }} (
     wire [{{ sw - 1 }}:0] s = c * c;{% endif %}
     wire [{{ sw - 1 }}:0] u = {{ sw }}'d{{ one_s }} - s;
     wire [{{ aw - 1 }}:0] a = {{ n_src }} * u;
-    wire [{{ dw - 1 }}:0] ct = {{ c_src }};
+    wire [{{ dw - 1 }}:0] ct = { {{- dw - cw }}'d0, {{ c_src }}};
     wire [{{ dw - 1 }}:0] cterm = ct << {{ c_shift }};
-    wire [{{ dw - 1 }}:0] nt = {{ n_src }};
 {%- if integral %}
     wire [{{ dw - 1 }}:0] d = {{ dw }}'d20 * a + {{ dw }}'d25 * cterm;
 {%- else %}
+    wire [{{ dw - 1 }}:0] nt = { {{- dw - nw }}'d0, {{ n_src }}};
     wire [{{ dw - 1 }}:0] d = {{ dw }}'d4 * a + (nt << {{ n_shift }}) + {{ dw }}'d5 * cterm;
 {%- endif %}
     wire [{{ numw - 1 }}:0] prod = {{ coef_src }} * s;
@@ -68,7 +77,143 @@ module {{ top }} (
     reg [{{ numw - 1 }}:0] num_q;
     reg [{{ denw - 1 }}:0] den_q;
     reg valid_q;
-{%- if pipelined %}
+{%- if float %}
+
+    function [{{ lzw - 1 }}:0] lzc;
+        input [{{ lw - 1 }}:0] v;
+        begin
+            casez (v)
+{%- for row in lz_rows %}
+                {{ row }}
+{%- endfor %}
+                default: lzc = {{ lzw }}'d{{ lw }};
+            endcase
+        end
+    endfunction
+
+    // Stage l: the leading zeros of N and D in {{ lw }} bits.
+    wire [{{ lw - 1 }}:0] num_x = {{ num_ext }};
+    wire [{{ lw - 1 }}:0] den_x = {{ den_ext }};
+    reg [{{ lw - 1 }}:0] num_l;
+    reg [{{ lw - 1 }}:0] den_l;
+    reg [{{ lzw - 1 }}:0] lzn_l;
+    reg [{{ lzw - 1 }}:0] lzd_l;
+    reg vld_l;
+
+    // Stage m: both normalized; the exponent before the compare.
+    wire [{{ ew - 1 }}:0] lzn_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzn_l}{% else %}lzn_l{% endif %};
+    wire [{{ ew - 1 }}:0] lzd_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzd_l}{% else %}lzd_l{% endif %};
+    reg [{{ lw - 1 }}:0] nn_m;
+    reg [{{ lw - 1 }}:0] dn_m;
+    reg [{{ ew - 1 }}:0] eb_m;
+    reg nz_m;
+    reg vld_m;
+
+    // Stage 0: the leading quotient bit.
+    wire lt = nn_m < dn_m;
+    wire [{{ lw }}:0] x = lt ? {nn_m, 1'b0} : {1'b0, nn_m};
+    wire [{{ lw - 1 }}:0] x_diff;
+    wire x_diff_unused_top;
+    assign {x_diff_unused_top, x_diff} = x - {1'b0, dn_m};
+    reg [{{ lw - 1 }}:0] rem_0;
+    reg [{{ lw - 1 }}:0] dvs_0;
+    reg [{{ ew - 1 }}:0] eo_0;
+    reg nz_0;
+    reg vld_0;
+{%- for st in stages %}
+
+    // Stage {{ st.k }}: quotient bit {{ p + 1 - st.k }}.
+    wire [{{ lw }}:0] trial_{{ st.k }} = {rem_{{ st.k - 1 }}, 1'b0};
+    wire take_{{ st.k }} = trial_{{ st.k }} >= {1'b0, dvs_{{ st.k - 1 }}};
+    wire [{{ lw }}:0] diff_{{ st.k }} = trial_{{ st.k }} - {1'b0, dvs_{{ st.k - 1 }}};
+    wire [{{ lw - 1 }}:0] next_{{ st.k }};
+    wire next_unused_{{ st.k }};
+    assign {next_unused_{{ st.k }}, next_{{ st.k }}} = take_{{ st.k }} ? diff_{{ st.k }} : trial_{{ st.k }};
+    reg [{{ lw - 1 }}:0] rem_{{ st.k }};
+{%- if !st.last %}
+    reg [{{ lw - 1 }}:0] dvs_{{ st.k }};
+{%- endif %}
+    reg [{{ st.k - 1 }}:0] quo_{{ st.k }};
+    reg [{{ ew - 1 }}:0] eo_{{ st.k }};
+    reg nz_{{ st.k }};
+    reg vld_{{ st.k }};
+{%- endfor %}
+
+    // The rounding stage: significand 1.{{ p }} bits + a round bit, and the sticky remainder.
+    wire [{{ p + 1 }}:0] sig = {1'b1, quo_{{ p + 1 }}};
+    wire sub = eo_{{ p + 1 }} <= {{ ew }}'d{{ offset }};
+{%- if subnormals %}
+    // Below the smallest normal: field 0 and the significand shifted right.
+    wire [{{ ew - 1 }}:0] sh_raw = {{ ew }}'d{{ offset + 1 }} - eo_{{ p + 1 }};
+    wire [{{ shw - 1 }}:0] sh = !sub ? {{ shw }}'d0 : (sh_raw >= {{ ew }}'d{{ p + 2 }}) ? {{ shw }}'d{{ p + 2 }} : sh_raw[{{ shw - 1 }}:0];
+    wire [{{ p + 1 }}:0] sig_sh = sig >> sh;
+    wire lost = (sig_sh << sh) != sig;
+    wire [{{ ew - 1 }}:0] field = sub ? {{ ew }}'d0 : eo_{{ p + 1 }} - {{ ew }}'d{{ offset + 1 }};
+{%- else %}
+    // No legal input falls below the smallest normal: flushed to zero if one did.
+    wire [{{ p + 1 }}:0] sig_sh = sig;
+    wire lost = 1'b0;
+    wire [{{ ew - 1 }}:0] field = eo_{{ p + 1 }} - {{ ew }}'d{{ offset + 1 }};
+{%- endif %}
+    wire sticky = (rem_{{ p + 1 }} != {{ lw }}'d0) | lost;
+    wire [{{ pw - 1 }}:0] pre = {1'b0, field, {{ p }}'d0} + { {{- pw - p - 1 }}'d0, sig_sh[{{ p + 1 }}:1]};
+    wire inc = sig_sh[0] & (pre[0] | sticky);
+    wire [{{ pw - 1 }}:0] word = pre + { {{- pw - 1 }}'d0, inc};
+    wire ovf = word > {{ pw }}'d{{ max_code }};
+
+    always @(posedge clk) begin
+        if (rst) begin
+            valid_q <= 1'b0;
+            vld_l <= 1'b0;
+            vld_m <= 1'b0;
+            vld_0 <= 1'b0;
+{%- for st in stages %}
+            vld_{{ st.k }} <= 1'b0;
+{%- endfor %}
+            valid_out <= 1'b0;
+        end else if (en) begin
+            valid_q <= valid_s;
+            vld_l <= valid_q;
+            vld_m <= vld_l;
+            vld_0 <= vld_m;
+{%- for st in stages %}
+            vld_{{ st.k }} <= vld_{{ st.k - 1 }};
+{%- endfor %}
+            valid_out <= vld_{{ p + 1 }};
+        end
+        if (en) begin
+            num_q <= num;
+            den_q <= den;
+            num_l <= num_x;
+            den_l <= den_x;
+            lzn_l <= lzc(num_x);
+            lzd_l <= lzc(den_x);
+            nn_m <= num_l << lzn_l;
+            dn_m <= den_l << lzd_l;
+            eb_m <= {{ ew }}'d{{ exp_base }} + lzd_e - lzn_e;
+            nz_m <= num_l != {{ lw }}'d0;
+            rem_0 <= x_diff;
+            dvs_0 <= dn_m;
+            eo_0 <= eb_m - { {{- ew - 1 }}'d0, lt};
+            nz_0 <= nz_m;
+{%- for st in stages %}
+            rem_{{ st.k }} <= next_{{ st.k }};
+{%- if !st.last %}
+            dvs_{{ st.k }} <= dvs_{{ st.k - 1 }};
+{%- endif %}
+{%- if st.k == 1 %}
+            quo_1 <= take_1;
+{%- else %}
+            quo_{{ st.k }} <= {quo_{{ st.k - 1 }}, take_{{ st.k }}};
+{%- endif %}
+            eo_{{ st.k }} <= eo_{{ st.k - 1 }};
+            nz_{{ st.k }} <= nz_{{ st.k - 1 }};
+{%- endfor %}
+            out <= (!nz_{{ p + 1 }}{% if !subnormals %} || sub{% endif %}) ? {{ ow }}'d0 : ovf ? {{ ow }}'d{{ max_code }} : word[{{ ow - 1 }}:0];
+        end
+    end
+endmodule
+{%- elif pipelined %}
     wire [{{ xw - 1 }}:0] x = 2 * num_q + den_q;
     wire [{{ yw - 1 }}:0] y = 2 * den_q;
     wire [{{ xw - ow - 1 }}:0] x_high = x[{{ xw - 1 }}:{{ ow }}];
@@ -160,3 +305,4 @@ endmodule
     end
 endmodule
 {%- endif %}
+

@@ -42,7 +42,8 @@ pub struct Report {
     form: String,
     /// The unit's reciprocal method (the baselines have none: null).
     reciprocal: Option<&'static str>,
-    /// The output format (the baselines are fixed point).
+    /// The output format (the baselines are fixed point, but pipelined_divide divides in the
+    /// `--output` format).
     output: &'static str,
     luts: Option<u64>,
     lut4: Option<u64>,

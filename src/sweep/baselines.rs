@@ -14,11 +14,20 @@
 //!   when a combinational `/` is too slow, and the fair area-at-equal-throughput comparison.
 //!   Bit-identical to (a) ([`long_division`] is its model, stage by stage).
 //!
+//! Where the unit's output is a float (`float`, `binary16`, `binary32`), (d) divides in that
+//! format ([`float_shape`], [`float_division`]): the same exact numerator and denominator,
+//! each normalized by its leading zeros, a restoring divide of p + 2 quotient bits, then one
+//! rounding to nearest (ties to even) with a sticky bit, the exponent, bias, subnormals and
+//! zero of the unit's own [`FloatLayout`]: the word is correctly rounded, so it decodes with
+//! the unit's decoder and meets its faithful contract with ½ ulp. [`float_reference`] is the
+//! exact answer it is checked against. The naive designs (a), (b) stay fixed point.
+//!
 //! All widths are read from the [`Datapath`] of the same configuration (input, coefficient and
 //! output formats); the baselines' internal widths are the exact widths of their integer
 //! expressions, derived here once and shared by the model and the template.
 
 use crate::datapath::model::Trace;
+use crate::datapath::output::{Encoding, FloatLayout, OutputFormat};
 use crate::datapath::{Datapath, Signal, int_bits_for};
 use crate::eda::synth::Design;
 use crate::math::reference::{self, Form};
@@ -71,7 +80,12 @@ impl Baseline {
     /// one stage per quotient bit.
     pub fn latency(self, dp: &Datapath) -> u32 {
         match self {
-            Baseline::PipelinedDivide => dp.out.width() + 3,
+            Baseline::PipelinedDivide => match float_shape(dp) {
+                // The square, the products, the two normalization stages, the first quotient
+                // bit, p + 1 more and the rounding.
+                Some(f) => f.layout.frac_bits + 7,
+                None => dp.out.width() + 3,
+            },
             _ => 2,
         }
     }
@@ -83,7 +97,16 @@ impl Baseline {
 
     /// Version of the baseline's model and template; part of its cache keys.
     pub fn version(self) -> &'static str {
-        "baseline v2"
+        "baseline v3"
+    }
+
+    /// The output format this baseline computes in for a unit of output format `unit`: the
+    /// pipelined divide divides in the unit's own format, the other designs are fixed point.
+    pub fn output_format(self, unit: OutputFormat) -> OutputFormat {
+        match self {
+            Baseline::PipelinedDivide => unit,
+            _ => OutputFormat::Fixed,
+        }
     }
 }
 
@@ -225,11 +248,213 @@ pub fn long_division(dp: &Datapath, shape: &DivideShape, input: Input) -> (u128,
     (q, false)
 }
 
+/// Widths and constants of the pipelined divide (d) in a float output format (see the
+/// template): the numerator N = coef·s and the denominator D of (a), unshifted, so that the
+/// output's value is N/D · 2^(df − kf − sf); each is normalized by its leading zeros in `lw`
+/// bits, and the biased exponent is formed plus `offset` so that it never wraps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+pub struct FloatShape {
+    /// The unit's output layout (read from the datapath, never re-derived).
+    pub layout: FloatLayout,
+    /// The operand widths of (a) (its shifts are not used here).
+    pub base: DivideShape,
+    /// Width of N = coef·s.
+    pub numw: u32,
+    /// Width of the normalized operands: max(N's width, D's width).
+    pub lw: u32,
+    /// Width of a leading-zero count of an `lw`-bit value.
+    pub lzw: u32,
+    /// Added to the biased exponent E: eo = E + offset ≥ 0 for every input.
+    pub offset: u32,
+    /// eo when both operands have the same leading zeros and N ≥ D after normalization.
+    pub exp_base: u32,
+    /// Width of eo.
+    pub ew: u32,
+    /// Width of the packed word before its rounding's carry is clamped.
+    pub pw: u32,
+    /// Width of the subnormal shift (0 when the layout has no subnormals).
+    pub shw: u32,
+    /// The largest finite code of the layout (what an overflow saturates to).
+    pub max_code: u128,
+}
+
+/// The shape of the float pipelined divide, `None` when the unit's output is fixed point.
+pub fn float_shape(dp: &Datapath) -> Option<FloatShape> {
+    let Encoding::Float(layout) = dp.encoding else {
+        return None;
+    };
+    let base = divide_shape(dp, false);
+    let numw = dp.coef.width() + base.sw;
+    let lw = numw.max(base.dw);
+    let lzw = int_bits_for(lw as f64);
+    // V = N/D · 2^g; with both normalized in lw bits, E = g + bias + lzd − lzn − [Nn < Dn].
+    let g = base.df as i64 - dp.coef.frac_bits as i64 - base.sf as i64;
+    let plain = g + i64::from(layout.bias);
+    // lzn ≤ lw and the compare takes one more: the offset keeps eo ≥ 0 even then.
+    let offset = (lw as i64 + 1 - plain).max(0) as u32;
+    let exp_base = (plain + i64::from(offset)) as u32;
+    let ew = int_bits_for(f64::from(exp_base + lw));
+    let p = layout.frac_bits;
+    let top = (1u128 << layout.exp_bits) - 1 - u128::from(layout.sign_bit && layout.subnormals);
+    Some(FloatShape {
+        layout,
+        base,
+        numw,
+        lw,
+        lzw,
+        offset,
+        exp_base,
+        ew,
+        pw: ew + p + 1,
+        shw: if layout.subnormals {
+            int_bits_for(f64::from(p + 2))
+        } else {
+            0
+        },
+        max_code: (top << p) | ((1u128 << p) - 1),
+    })
+}
+
+/// N = coef·s and D of the divide baselines, unshifted (the exact square).
+fn float_operands(dp: &Datapath, base: &DivideShape, input: Input) -> (u128, u128) {
+    let c = input.c as u128;
+    let s = c * c;
+    let u = (1u128 << base.sf) - s;
+    let n = input.n as u128;
+    let a = n * u;
+    let cterm = c << base.c_shift;
+    let d = match dp.config.form {
+        Form::Integral => 20 * a + 25 * cterm,
+        Form::Printed => 4 * a + (n << base.n_shift) + 5 * cterm,
+    };
+    (input.coef as u128 * s, d)
+}
+
+/// Leading zeros of `x` in a `w`-bit field.
+fn leading_zeros_in(x: u128, w: u32) -> u32 {
+    x.leading_zeros() - (128 - w)
+}
+
+/// The model of the float pipelined divide, stage by stage as the template computes it:
+/// leading zeros, normalization, the compare that fixes the leading quotient bit, p + 1
+/// restoring steps, then the subnormal shift, the rounding to nearest even with sticky, the
+/// clamp at the largest finite code and the exact zero. Returns (word, clamped).
+pub fn float_division(dp: &Datapath, shape: &FloatShape, input: Input) -> (u128, bool) {
+    let (num, den) = float_operands(dp, &shape.base, input);
+    let lw = shape.lw;
+    let mask = |x: u128, w: u32| x & ((1u128 << w) - 1);
+    // Stages 1-2: the counts, then the shifts.
+    let lzn = leading_zeros_in(num, lw);
+    let lzd = leading_zeros_in(den, lw);
+    let nn = mask(num << lzn, lw);
+    let dn = mask(den << lzd, lw);
+    // Stage 3: the leading quotient bit is 1 once x = nn or 2·nn is in [dn, 2·dn).
+    let lt = nn < dn;
+    let x = if lt { nn << 1 } else { nn };
+    let mut rem = mask(x.wrapping_sub(dn), lw);
+    let eo = mask(
+        (u128::from(shape.exp_base) + u128::from(lzd))
+            .wrapping_sub(u128::from(lzn) + u128::from(lt)),
+        shape.ew,
+    );
+    // Stages 4..: p + 1 restoring steps.
+    let p = shape.layout.frac_bits;
+    let mut sig = 1u128;
+    for _ in 0..=p {
+        let trial = rem << 1;
+        let take = trial >= dn;
+        rem = mask(if take { trial - dn } else { trial }, lw);
+        sig = (sig << 1) | u128::from(take);
+    }
+    // The rounding stage.
+    let off = u128::from(shape.offset);
+    let sub = eo <= off;
+    if sub && !shape.layout.subnormals {
+        // Below the smallest normal (no legal input of such a layout comes here): zero.
+        return (0, false);
+    }
+    let sh = if sub {
+        (off + 1 - eo).min(u128::from(p + 2)) as u32
+    } else {
+        0
+    };
+    let sig_sh = sig >> sh;
+    let lost = (sig_sh << sh) != sig;
+    let sticky = rem != 0 || lost;
+    let field = if sub { 0 } else { eo - off - 1 };
+    let pre = mask((field << p) + (sig_sh >> 1), shape.pw);
+    let inc = (sig_sh & 1 == 1) && (pre & 1 == 1 || sticky);
+    let word = pre + u128::from(inc);
+    if num == 0 {
+        (0, false)
+    } else if word > shape.max_code {
+        (shape.max_code, true)
+    } else {
+        (word, false)
+    }
+}
+
+/// The exact answer the float divide is checked against, by plain integer division: the
+/// value N/D · 2^g rounded once to the nearest code (ties to even) of the layout, with its
+/// subnormals, clamped at the largest finite code; zero for N = 0. Panics where the scaled
+/// operands do not fit 128 bits (W up to about 16 at p = 23).
+pub fn float_reference(dp: &Datapath, shape: &FloatShape, input: Input) -> u128 {
+    let (num, den) = float_operands(dp, &shape.base, input);
+    if num == 0 {
+        return 0;
+    }
+    let l = shape.layout;
+    let p = l.frac_bits as i64;
+    let g = i64::from(shape.exp_base) - i64::from(shape.offset) - i64::from(l.bias);
+    // e = floor(log2(N/D)) + g.
+    let bits = |x: u128| 128 - i64::from(x.leading_zeros());
+    let mut e = bits(num) - bits(den);
+    let ge = |k: i64| {
+        // N ≥ D·2^k
+        if k >= 0 {
+            num >= den << k
+        } else {
+            num << -k >= den
+        }
+    };
+    if !ge(e) {
+        e -= 1;
+    }
+    let e = e + g;
+    let min_e = i64::from(l.min_exponent());
+    if e < min_e && !l.subnormals {
+        return 0;
+    }
+    let et = e.max(min_e);
+    // q = N·2^(g + p − et) / D, rounded to nearest even.
+    let k = g + p - et;
+    let shl = |x: u128, k: i64| {
+        assert!(k < 126, "fits 128 bits");
+        let y = x << k;
+        assert!(y >> k == x && y.leading_zeros() > 1, "fits 128 bits");
+        y
+    };
+    let (a, b) = if k >= 0 {
+        (shl(num, k), den)
+    } else {
+        (num, shl(den, -k))
+    };
+    let (mut q, r) = (a / b, a % b);
+    if 2 * r > b || (2 * r == b && q & 1 == 1) {
+        q += 1;
+    }
+    let code = (((et + i64::from(l.bias) - 1) as u128) << p) + q;
+    code.min(shape.max_code)
+}
+
 /// A baseline as an evaluator for the contract checks (only `out` and `saturated` are set).
 pub fn evaluator(dp: &Datapath, baseline: Baseline) -> impl Fn(&Datapath, Input) -> Trace + Sync {
     let shape = divide_shape(dp, baseline == Baseline::NaiveSquare);
+    let float = float_shape(dp).filter(|_| baseline == Baseline::PipelinedDivide);
     move |dp: &Datapath, input: Input| {
-        let (out, saturated) = if baseline == Baseline::PipelinedDivide {
+        let (out, saturated) = if let Some(f) = &float {
+            float_division(dp, f, input)
+        } else if baseline == Baseline::PipelinedDivide {
             long_division(dp, &shape, input)
         } else {
             divide_output(dp, &shape, input)
@@ -279,6 +504,22 @@ struct BitStage {
 #[derive(Template)]
 #[template(path = "baseline_naive.v", escape = "none")]
 struct NaiveTemplate {
+    /// The float divide: the fields below up to `max_code` are read only then.
+    float: bool,
+    layout: String,
+    p: u32,
+    lw: u32,
+    lzw: u32,
+    ew: u32,
+    pw: u32,
+    shw: u32,
+    offset: u32,
+    exp_base: u32,
+    max_code: String,
+    subnormals: bool,
+    lz_rows: Vec<String>,
+    num_ext: String,
+    den_ext: String,
     rounded_square: bool,
     pipelined: bool,
     stages: Vec<BitStage>,
@@ -340,7 +581,12 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
         Baseline::NaiveDivide | Baseline::NaiveSquare | Baseline::PipelinedDivide => {
             let rounded_square = baseline == Baseline::NaiveSquare;
             let pipelined = baseline == Baseline::PipelinedDivide;
-            let sh = divide_shape(dp, rounded_square);
+            let float = float_shape(dp).filter(|_| pipelined);
+            assert!(
+                float.is_some() || dp.encoding.is_fixed(),
+                "the naive designs are fixed point: build them from a fixed-point datapath"
+            );
+            let mut sh = divide_shape(dp, rounded_square);
             let ow = dp.out.width();
             // The template saturates by the overflow flag alone: q < 2^ow is the whole range.
             assert_eq!(
@@ -348,10 +594,71 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
                 (1u128 << ow) - 1,
                 "output format is UQk.W"
             );
+            let f = float.unwrap_or(FloatShape {
+                layout: FloatLayout {
+                    frac_bits: 0,
+                    exp_bits: 0,
+                    bias: 0,
+                    sign_bit: false,
+                    subnormals: false,
+                },
+                base: sh,
+                numw: 0,
+                lw: 1,
+                lzw: 1,
+                offset: 0,
+                exp_base: 0,
+                ew: 1,
+                pw: 1,
+                shw: 0,
+                max_code: 0,
+            });
+            if float.is_some() {
+                // N and D unshifted: the exponent takes the scale.
+                (sh.num_shift, sh.den_shift, sh.numw, sh.denw) = (0, 0, f.numw, sh.dw);
+            }
+            let p = f.layout.frac_bits;
+            let extend = |name: &str, w: u32| {
+                if f.lw > w {
+                    format!("{{{}'d0, {name}}}", f.lw - w)
+                } else {
+                    name.to_string()
+                }
+            };
+            let stages = match float {
+                Some(_) => (1..=p + 1)
+                    .map(|k| BitStage { k, last: k == p + 1 })
+                    .collect(),
+                None => (1..=ow).map(|k| BitStage { k, last: k == ow }).collect(),
+            };
             NaiveTemplate {
+                float: float.is_some(),
+                layout: dp.encoding.describe(),
+                p,
+                lw: f.lw,
+                lzw: f.lzw,
+                ew: f.ew,
+                pw: f.pw,
+                shw: f.shw,
+                offset: f.offset,
+                exp_base: f.exp_base,
+                max_code: f.max_code.to_string(),
+                subnormals: f.layout.subnormals,
+                lz_rows: (0..f.lw)
+                    .map(|k| {
+                        let pattern = format!(
+                            "{}1{}",
+                            "0".repeat(k as usize),
+                            "?".repeat((f.lw - 1 - k) as usize)
+                        );
+                        format!("{}'b{pattern}: lzc = {}'d{k};", f.lw, f.lzw)
+                    })
+                    .collect(),
+                num_ext: extend("num_q", sh.numw),
+                den_ext: extend("den_q", sh.denw),
                 rounded_square,
                 pipelined,
-                stages: (1..=ow).map(|k| BitStage { k, last: k == ow }).collect(),
+                stages,
                 xw: sh.xw,
                 yw: sh.yw,
                 c_src: if pipelined { "c_s" } else { "c" },
@@ -434,6 +741,90 @@ mod tests {
         }
     }
 
+    fn float_dp(w: u32, form: Form, output: OutputFormat) -> Datapath {
+        let config = Config::new(w, form)
+            .unwrap()
+            .with_unit(Default::default(), output);
+        Datapath::new(&config).unwrap()
+    }
+
+    const FLOATS: [OutputFormat; 3] = [
+        OutputFormat::Float,
+        OutputFormat::Binary16,
+        OutputFormat::Binary32,
+    ];
+
+    #[test]
+    fn float_divide_is_the_exact_rounding_and_within_half_an_ulp() {
+        // Exhaustive at W = 6 (every c code × every n, the unit's coefficient), both forms.
+        for form in [Form::Integral, Form::Printed] {
+            for output in FLOATS {
+                let d = float_dp(6, form, output);
+                let shape = float_shape(&d).unwrap();
+                assert_eq!(Encoding::Float(shape.layout), d.encoding);
+                let eval = evaluator(&d, Baseline::PipelinedDivide);
+                for n in 1..=1023u64 {
+                    let coef = energy::coef_code(&d, reference::coef_exact(form, n as f64));
+                    for c in 0..=(1u64 << 6) {
+                        let i = Input { c, n, coef };
+                        assert_eq!(
+                            float_division(&d, &shape, i).0,
+                            float_reference(&d, &shape, i),
+                            "{form:?} {output:?} {i:?}"
+                        );
+                    }
+                    let stats = check_codes(&d, n, coef, &eval);
+                    assert_eq!(stats.failures, 0, "{output:?} n={n}");
+                    assert!(stats.max_ulps <= 0.5 + 1e-9, "{output:?} n={n}: {stats:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn float_divide_equals_the_reference_on_the_hard_cases() {
+        use crate::verify::contract::{hard_cases, random_inputs};
+        for output in FLOATS {
+            for w in [10, 12, 16] {
+                let d = float_dp(w, Form::Integral, output);
+                let shape = float_shape(&d).unwrap();
+                let mut inputs = hard_cases(&d);
+                inputs.extend(random_inputs(&d, 20_000, u64::from(w)));
+                // The smallest coefficient code: binary16's subnormals.
+                inputs.extend((0..=64).map(|c| Input { c, n: 1023, coef: 1 }));
+                for i in inputs {
+                    assert_eq!(
+                        float_division(&d, &shape, i).0,
+                        float_reference(&d, &shape, i),
+                        "W={w} {output:?} {i:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn float_divide_rounds_ties_to_even_and_reaches_subnormals() {
+        let d = float_dp(12, Form::Integral, OutputFormat::Binary16);
+        let shape = float_shape(&d).unwrap();
+        let subnormal = (1..=64)
+            .map(|c| Input { c, n: 1023, coef: 1 })
+            .map(|i| float_division(&d, &shape, i).0)
+            .filter(|&w| w != 0 && w < 1 << 10)
+            .count();
+        assert!(subnormal > 0, "some binary16 outputs are subnormal");
+        // The contract catches a model one code off.
+        let n = 7;
+        let coef = energy::coef_code(&d, reference::coef_exact(Form::Integral, 7.0));
+        let eval = evaluator(&d, Baseline::PipelinedDivide);
+        let off = |d: &Datapath, i: Input| {
+            let mut t = eval(d, i);
+            t[Signal::Out] += 1;
+            t
+        };
+        assert!(check_codes(&d, n, coef, &off).failures > 0);
+    }
+
     #[test]
     fn shapes_bound_every_width() {
         for form in [Form::Integral, Form::Printed] {
@@ -457,6 +848,12 @@ mod tests {
                     .contains(&format!("module {}", design.top))
             );
             assert!(!design.files[0].1.contains("{{"));
+        }
+        for output in FLOATS {
+            let d = float_dp(8, Form::Integral, output);
+            let text = &design(&d, Baseline::PipelinedDivide).files[0].1;
+            assert!(text.contains("in the unit's float output format"), "{text}");
+            assert!(!text.contains("{{"));
         }
     }
 }

@@ -46,7 +46,7 @@ pub struct Best<'a> {
     pub best: Option<&'a Row>,
     /// The naive divide at the same width and flow.
     pub naive_divide: Option<&'a Row>,
-    /// The pipelined divide at the same width and flow.
+    /// The pipelined divide at the same width and flow, in the best unit's output format.
     pub pipelined_divide: Option<&'a Row>,
     /// Unit configurations swept here.
     pub swept: usize,
@@ -88,9 +88,21 @@ pub fn best_per_target(rows: &[Row]) -> Vec<Best<'_>> {
                         .then(a.0.2.cmp(&b.0.2))
                 })
                 .map(|(_, r)| r);
+            // The pipelined divide in the chosen unit's own output format (fixed point when
+            // none is chosen); the naive divide is fixed point.
+            let output = best.and_then(|r| r.output.as_deref()).unwrap_or("fixed");
             let baseline = |design: &str| {
-                rows.iter()
-                    .find(|r| r.bits == bits && r.flow == flow && r.design == design)
+                let want = if design == "pipelined_divide" {
+                    output
+                } else {
+                    "fixed"
+                };
+                rows.iter().find(|r| {
+                    r.bits == bits
+                        && r.flow == flow
+                        && r.design == design
+                        && r.output.as_deref().unwrap_or("fixed") == want
+                })
             };
             Best {
                 bits,
@@ -198,7 +210,7 @@ pub fn config_name(r: &Row) -> String {
 /// the configurations not built.
 pub fn markdown(rows: &[Row]) -> String {
     let mut md = String::from("## Best per target\n\n");
-    md += "For each width and target, the cheapest faithful unit configuration among the (reciprocal, output) pairs swept. Area is in LUT equivalents: LUT4 sites (on ECP5 LUT4 + 2 × CCU2C), on iCE40 logic cells = max(LUT4, FF) of the design alone (a logic cell holds one LUT4 and one flip-flop), on `gates` NAND2 equivalents; ties go to fewer DSPs, then fewer block RAMs. Faithful: the configuration's accuracy check found no output outside its format's faithful bound. A configuration not built, not faithful or without synthesis results is never chosen. Beside it, the fixed-point naive and pipelined divides at the same width and target in the same area measure, and the unit's area over the pipelined divide's.\n\n";
+    md += "For each width and target, the cheapest faithful unit configuration among the (reciprocal, output) pairs swept. Area is in LUT equivalents: LUT4 sites (on ECP5 LUT4 + 2 × CCU2C), on iCE40 logic cells = max(LUT4, FF) of the design alone (a logic cell holds one LUT4 and one flip-flop), on `gates` NAND2 equivalents; ties go to fewer DSPs, then fewer block RAMs. Faithful: the configuration's accuracy check found no output outside its format's faithful bound. A configuration not built, not faithful or without synthesis results is never chosen. Beside it, at the same width and target in the same area measure, the fixed-point naive divide and the pipelined divide in the chosen unit's own output format (fixed, float, binary16 or binary32: the same exact quotient, correctly rounded in that format), and the unit's area over that pipelined divide's.\n\n";
     md += "| W | target | reciprocal | output | area | DSPs | BRAMs | fits | Fmax MHz | latency | latency ns | naive divide area | naive divide Fmax | pipelined divide area | pipelined divide Fmax | unit / pipelined divide | faithful / built / swept |\n";
     md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for b in best_per_target(rows) {
@@ -359,6 +371,26 @@ mod tests {
             note: "not built: the table would need 40 block RAMs".into(),
             ..Row::default()
         }
+    }
+
+    #[test]
+    fn a_float_unit_is_compared_with_the_divide_of_its_own_format() {
+        let mut float_divide = baseline("pipelined_divide", 1500, 700);
+        float_divide.output = Some("binary16".into());
+        let rows = vec![
+            unit("newton", "fixed", 4000, 60.0, 11),
+            unit("table", "binary16", 3000, 70.0, 6),
+            baseline("naive_divide", 3100, 60),
+            baseline("pipelined_divide", 3200, 900),
+            float_divide,
+        ];
+        let b = &best_per_target(&rows)[0];
+        assert_eq!(b.best.unwrap().output.as_deref(), Some("binary16"));
+        let d = b.pipelined_divide.unwrap();
+        assert_eq!((d.output.as_deref(), area(d)), (Some("binary16"), Some(1500.0)));
+        assert_eq!(b.naive_divide.unwrap().output.as_deref(), Some("fixed"));
+        // The ratio in the report is over the binary16 divide: 3000 / 1500.
+        assert!(markdown(&rows).contains("| 2.00 |"), "{}", markdown(&rows));
     }
 
     #[test]

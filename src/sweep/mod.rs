@@ -792,7 +792,38 @@ pub fn design_source(dp: &Datapath, design: &str) -> Option<Design> {
     if design == "unit" {
         return Some(unit_design(dp));
     }
-    Baseline::parse(design).map(|b| baselines::design(dp, b))
+    Baseline::parse(design).map(|b| baselines::design(&baseline_datapath(dp, b), b))
+}
+
+/// The datapath a baseline is built from for a unit datapath `dp`: `dp` itself where the
+/// baseline computes in the unit's output format ([`Baseline::output_format`]), else the same
+/// configuration with a fixed-point output.
+pub fn baseline_datapath(dp: &Datapath, baseline: Baseline) -> Datapath {
+    let output = baseline.output_format(dp.config.output);
+    if output == dp.config.output {
+        return dp.clone();
+    }
+    let config = dp.config.clone().with_unit(dp.config.reciprocal, output);
+    Datapath::new(&config).expect("the fixed-point output builds wherever a float one does")
+}
+
+/// The configurations a baseline design is swept in: the default's (fixed point), and for
+/// the pipelined divide also each float output format swept, with the default reciprocal
+/// (a baseline has none). Only the output format of the choice matters to a baseline.
+pub fn baseline_choices(options: &SweepOptions, design: &str) -> Vec<UnitChoice> {
+    let mut out = vec![UnitChoice::default()];
+    if Baseline::parse(design) == Some(Baseline::PipelinedDivide) {
+        for &output in &options.outputs {
+            let c = UnitChoice {
+                output,
+                ..UnitChoice::default()
+            };
+            if !out.contains(&c) {
+                out.push(c);
+            }
+        }
+    }
+    out
 }
 
 /// The datapath with its pipeline scheduled for `target` (the unit's stages follow the
@@ -806,10 +837,11 @@ pub fn for_target(dp: &Datapath, target: crate::eda::target::Target) -> Datapath
 }
 
 /// The reciprocal method and output format of a design of [`DESIGNS`] built with the unit's
-/// `choice`: the unit's own; a baseline has no reciprocal and a fixed-point output.
+/// `choice`: the unit's own; a baseline has no reciprocal, and its output is fixed point
+/// except for the pipelined divide, which divides in the unit's output format.
 pub fn design_choice(choice: UnitChoice, design: &str) -> (Option<Reciprocal>, OutputFormat) {
     match Baseline::parse(design) {
-        Some(_) => (None, OutputFormat::Fixed),
+        Some(b) => (None, b.output_format(choice.output)),
         None => (Some(choice.reciprocal), choice.output),
     }
 }
@@ -817,7 +849,7 @@ pub fn design_choice(choice: UnitChoice, design: &str) -> (Option<Reciprocal>, O
 /// Pipeline latency in cycles of a design of [`DESIGNS`].
 pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
     match Baseline::parse(design) {
-        Some(b) => b.latency(dp),
+        Some(b) => b.latency(&baseline_datapath(dp, b)),
         None => dp.latency(),
     }
 }
@@ -1106,6 +1138,9 @@ pub fn estimate_plan(options: &SweepOptions) -> Result<PlanEstimate, String> {
 fn design_stem(design: &str, unit: UnitChoice) -> String {
     if design == "unit" && !unit.is_default() {
         format!("unit-{}-{}", unit.reciprocal.name(), unit.output.name())
+    } else if design != "unit" && !unit.is_default() {
+        // A baseline in a float output format: only the format names it.
+        format!("{design}-{}", unit.output.name())
     } else {
         design.to_string()
     }
@@ -1191,6 +1226,9 @@ struct State {
     /// Per width (the order of `datapaths`): every unit configuration swept (none without the
     /// unit design).
     units: Vec<Vec<UnitBuild>>,
+    /// Per width: the datapath of each output format the pipelined divide is swept in
+    /// ([`baseline_choices`]; the width's own for the default), or why it does not build.
+    baseline_dps: Vec<Vec<(UnitChoice, Result<Datapath, String>)>>,
     flows: Vec<Flow>,
     flow_versions: Vec<Vec<String>>,
     verilator_version: String,
@@ -1240,6 +1278,23 @@ impl State {
                     .units()
                     .into_iter()
                     .map(|c| UnitBuild::new(options, dp, c, &flows))
+                    .collect()
+            })
+            .collect();
+        let baseline_dps: Vec<Vec<(UnitChoice, Result<Datapath, String>)>> = datapaths
+            .iter()
+            .map(|dp| {
+                baseline_choices(options, "pipelined_divide")
+                    .into_iter()
+                    .map(|c| {
+                        let built = if c.is_default() {
+                            Ok(dp.clone())
+                        } else {
+                            Datapath::new(&dp.config.clone().with_unit(c.reciprocal, c.output))
+                                .map_err(|e| e.to_string())
+                        };
+                        (c, built)
+                    })
                     .collect()
             })
             .collect();
@@ -1295,7 +1350,7 @@ impl State {
         let mut tasks = Vec::new();
         let mut done = HashMap::new();
         if options.synth {
-            for (dp, builds) in datapaths.iter().zip(&units) {
+            for ((dp, builds), bdps) in datapaths.iter().zip(&units).zip(&baseline_dps) {
                 let w = dp.config.bits;
                 for design in options.selected_designs() {
                     // (configuration, datapath of the Verilator run, datapath per flow).
@@ -1311,12 +1366,19 @@ impl State {
                                 .collect()
                         } else {
                             // The baselines are not scheduled, but their sources are taken as
-                            // before so that their cache keys stay.
-                            let per = flows
-                                .iter()
-                                .map(|f| Some(for_target(dp, f.target)))
-                                .collect();
-                            vec![(UnitChoice::default(), dp.clone(), per)]
+                            // before so that their cache keys stay; the pipelined divide once
+                            // per output format swept.
+                            baseline_choices(options, design)
+                                .into_iter()
+                                .filter_map(|c| {
+                                    let bdp = bdps.iter().find(|b| b.0 == c)?.1.as_ref().ok()?;
+                                    let per = flows
+                                        .iter()
+                                        .map(|f| Some(for_target(bdp, f.target)))
+                                        .collect();
+                                    Some((c, bdp.clone(), per))
+                                })
+                                .collect()
                         };
                     for (unit, sim_dp, per_flow) in variants {
                         let stem = design_stem(design, unit);
@@ -1400,6 +1462,7 @@ impl State {
         Ok(State {
             datapaths,
             units,
+            baseline_dps,
             flows,
             flow_versions,
             verilator_version,
@@ -1519,11 +1582,22 @@ impl State {
                             })
                             .collect()
                     } else {
-                        vec![(UnitChoice::default(), Ok((dp, dp)))]
+                        baseline_choices(options, design)
+                            .into_iter()
+                            .filter_map(|c| {
+                                let b = self.baseline_dps[i].iter().find(|b| b.0 == c)?;
+                                let built = match &b.1 {
+                                    Ok(bdp) => Ok((bdp, bdp)),
+                                    Err(e) => Err(e),
+                                };
+                                Some((c, built))
+                            })
+                            .collect()
                     };
                     for (unit, built) in variants {
                         let (measured, scheduled) = match built {
                             Ok(pair) => pair,
+                            Err(_) if design != "unit" => continue,
                             Err(reason) => {
                                 rows.push(not_built_row(dp, unit, *flow, reason));
                                 from_cache.push(false);
@@ -1537,6 +1611,9 @@ impl State {
                                 }
                                 None => (None, false),
                             },
+                            // A float pipelined divide is correctly rounded (its model is
+                            // checked against the exact rounding in the tests): no accuracy job.
+                            (_, false) => (None, false),
                             _ => match width {
                                 Some((a, f)) => (width_part(a, design), f),
                                 None => (None, false),
@@ -2083,7 +2160,12 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
     let accuracy = src.accuracy.map(|a| a.0);
     let evals = src.accuracy.map(|a| a.2);
     let lobe = Baseline::parse(design).is_none_or(Baseline::computes_lobe);
-    if lobe && accuracy.is_none() {
+    if design != "unit" && !src.unit.is_default() {
+        notes.push(format!(
+            "{} output: correctly rounded (≤ ½ ulp), checked against the exact rounding by the tests, not measured here",
+            src.unit.output.name()
+        ));
+    } else if lobe && accuracy.is_none() {
         notes.push("accuracy missing: its job has not run (see --plan)".into());
     }
     let latency = design_latency(src.scheduled, design);
@@ -2301,8 +2383,9 @@ pub struct SweepFile {
 
 impl crate::formats::PublicFormat for SweepFile {
     const NAME: &'static str = "sweep";
-    // Version 2 named itself with `"schema": "schlick-rtl sweep v2"`.
-    const VERSION: u32 = 3;
+    // Version 2 named itself with `"schema": "schlick-rtl sweep v2"`; version 4 adds the
+    // pipelined divide's rows in each float output format.
+    const VERSION: u32 = 4;
 }
 
 fn write_outputs(
@@ -2394,7 +2477,7 @@ pub fn report_markdown(
         }
     );
     md += &format!(
-        "Unit configurations (reciprocal/output): {}. Errors are in units of each output format's faithful bound (fixed point: 2^−W; a float: one ulp of the exact value's binade). The baselines (naive and pipelined divide, naive square, multiplier) are fixed point and divide or multiply without a reciprocal unit: they are the same in every configuration.\n\n",
+        "Unit configurations (reciprocal/output): {}. Errors are in units of each output format's faithful bound (fixed point: 2^−W; a float: one ulp of the exact value's binade). The baselines (naive and pipelined divide, naive square, multiplier) divide or multiply without a reciprocal unit and are fixed point, except the pipelined divide, which is also built in each float output format swept (the same exact quotient, correctly rounded in that format) and is what a unit of that format is compared with.\n\n",
         options
             .units()
             .iter()
@@ -2587,7 +2670,13 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         .iter()
         .filter(|r| r.bits == w && r.flow == flow)
         .collect();
-    let at = |design: &str| here.iter().copied().find(|r| r.design == design);
+    // A baseline in one output format (the pipelined divide is also swept in each float one).
+    let at_in = |design: &str, output: &str| {
+        here.iter()
+            .copied()
+            .find(|r| r.design == design && r.output.as_deref().unwrap_or("fixed") == output)
+    };
+    let at = |design: &str| at_in(design, "fixed");
     let units: Vec<&Row> = here
         .iter()
         .copied()
@@ -2595,8 +2684,11 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         .collect();
     let several = units.len() > 1;
     let label = |r: &Row| {
+        let output = r.output.as_deref().unwrap_or("fixed");
         if r.design == "unit" && several {
             format!("unit {}", best::config_name(r))
+        } else if r.design != "unit" && output != "fixed" {
+            format!("{} ({output})", r.design)
         } else {
             r.design.clone()
         }
@@ -2645,8 +2737,15 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
     let f = |r: Option<&Row>| r.and_then(|r| r.fmax_mhz);
     for &u in units.iter().filter(|r| r.not_built.is_none()) {
         let name = label(u);
+        // The pipelined divide of the unit's own output format; the naive divide is fixed.
+        let own = u.output.as_deref().unwrap_or("fixed");
         for (base, goal) in [("pipelined_divide", Some(0.25)), ("naive_divide", None)] {
-            if let Some(x) = ratio(area(Some(u)), area(at(base))) {
+            let output = if base == "pipelined_divide" { own } else { "fixed" };
+            let Some(b) = at_in(base, output) else {
+                continue;
+            };
+            if let Some(x) = ratio(area(Some(u)), area(Some(b))) {
+                let base = label(b);
                 md += &format!(
                     "* {what}: {name} / {base} = **{x:.2}**{}.\n",
                     goal.map_or(String::new(), |g| format!(

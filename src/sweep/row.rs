@@ -32,9 +32,12 @@ pub struct Row {
     /// The unit's reciprocal method: newton, table or digit (empty for the baselines, which
     /// divide).
     pub reciprocal: Option<String>,
-    /// The output format (`fixed` for every baseline).
+    /// The output format (`fixed` for every baseline but the pipelined divide, which is also
+    /// built in each float format swept).
     #[serde(default)]
-    /// Output format: fixed, float, binary16 or binary32 (the baselines are all fixed).
+    /// Output format: fixed, float, binary16 or binary32 (the baselines are fixed, but
+    /// pipelined_divide is also swept in each float format, the divide a float unit is
+    /// compared with).
     pub output: Option<String>,
     /// Datapath configuration hash (Datapath::hash).
     pub config_hash: String,

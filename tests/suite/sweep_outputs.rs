@@ -214,15 +214,33 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
     );
     assert_eq!(
         summary.rows.len(),
-        4 + 4,
-        "the baselines once, not per configuration"
+        4 + 4 + 1,
+        "the baselines once, not per configuration, and the pipelined divide once per float format"
     );
-    for r in summary.rows.iter().filter(|r| r.design != "unit") {
-        assert_eq!(
-            (r.reciprocal.as_deref(), r.output.as_deref()),
-            (None, Some("fixed"))
-        );
-    }
+    let mut baselines: Vec<(String, Option<&str>, Option<&str>)> = summary
+        .rows
+        .iter()
+        .filter(|r| r.design != "unit")
+        .map(|r| (r.design.clone(), r.reciprocal.as_deref(), r.output.as_deref()))
+        .collect();
+    baselines.sort();
+    let fixed = |d: &str| (d.to_string(), None, Some("fixed"));
+    assert_eq!(
+        baselines,
+        [
+            fixed("multiplier"),
+            fixed("naive_divide"),
+            fixed("naive_square"),
+            fixed("pipelined_divide"),
+            ("pipelined_divide".to_string(), None, Some("float")),
+        ]
+    );
+    let float_divide = summary
+        .rows
+        .iter()
+        .find(|r| r.design == "pipelined_divide" && r.output.as_deref() == Some("float"))
+        .unwrap();
+    assert!(float_divide.note.contains("correctly rounded"), "{float_divide:?}");
     for r in &units {
         match &r.not_built {
             Some(why) => {
@@ -279,7 +297,7 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
         "## Best per target",
         "## Pareto front of the unit configurations",
         "## Unit configurations not built",
-        "baselines (naive and pipelined divide, naive square, multiplier) are fixed point",
+        "is also built in each float output format swept",
     ] {
         assert!(report.contains(section), "{section}");
     }
