@@ -62,12 +62,21 @@ module {{ top }} (
     wire [{{ sw - 1 }}:0] s = c * c;{% endif %}
     wire [{{ sw - 1 }}:0] u = {{ sw }}'d{{ one_s }} - s;
     wire [{{ aw - 1 }}:0] a = {{ n_src }} * u;
+{#- The fixed-point designs keep their text (and so the long sweeps' synthesis cache keys);
+    the float divide's operands are sized for `verilator -Wall`. #}
+{%- if float %}
     wire [{{ dw - 1 }}:0] ct = { {{- dw - cw }}'d0, {{ c_src }}};
+{%- else %}
+    wire [{{ dw - 1 }}:0] ct = {{ c_src }};
+{%- endif %}
     wire [{{ dw - 1 }}:0] cterm = ct << {{ c_shift }};
+{%- if integral && !float %}
+    wire [{{ dw - 1 }}:0] nt = {{ n_src }};
+{%- endif %}
 {%- if integral %}
     wire [{{ dw - 1 }}:0] d = {{ dw }}'d20 * a + {{ dw }}'d25 * cterm;
 {%- else %}
-    wire [{{ dw - 1 }}:0] nt = { {{- dw - nw }}'d0, {{ n_src }}};
+    wire [{{ dw - 1 }}:0] nt = {% if float %}{ {{- dw - nw }}'d0, {{ n_src }}}{% else %}{{ n_src }}{% endif %};
     wire [{{ dw - 1 }}:0] d = {{ dw }}'d4 * a + (nt << {{ n_shift }}) + {{ dw }}'d5 * cterm;
 {%- endif %}
     wire [{{ numw - 1 }}:0] prod = {{ coef_src }} * s;
@@ -304,5 +313,5 @@ endmodule
         end
     end
 endmodule
-{%- endif %}
-
+{%- endif %}{% if float %}
+{% endif %}

@@ -95,9 +95,11 @@ impl Baseline {
         !matches!(self, Baseline::Multiplier)
     }
 
-    /// Version of the baseline's model and template; part of its cache keys.
+    /// Version of the baselines' models; part of the width's accuracy cache key (a synthesis
+    /// key holds the source's digest itself). The float divide added in v2's time has no
+    /// accuracy job, and the fixed-point models are unchanged, so the long sweeps' caches stand.
     pub fn version(self) -> &'static str {
-        "baseline v3"
+        "baseline v2"
     }
 
     /// The output format this baseline computes in for a unit of output format `unit`: the
@@ -807,7 +809,7 @@ mod tests {
     fn float_divide_rounds_ties_to_even_and_reaches_subnormals() {
         let d = float_dp(12, Form::Integral, OutputFormat::Binary16);
         let shape = float_shape(&d).unwrap();
-        let subnormal = (1..=64)
+        let subnormal = (1..=1 << 12)
             .map(|c| Input { c, n: 1023, coef: 1 })
             .map(|i| float_division(&d, &shape, i).0)
             .filter(|&w| w != 0 && w < 1 << 10)

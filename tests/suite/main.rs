@@ -12,6 +12,7 @@ mod cosim_icarus;
 mod cosim_verilator;
 mod energy_check;
 mod farm;
+mod float_baselines;
 mod formats;
 mod hard_cases;
 mod interrupt;

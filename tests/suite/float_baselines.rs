@@ -1,0 +1,170 @@
+//! The pipelined divide in each float output format (issue 24): its Verilog co-simulated bit
+//! for bit against its model in both simulators, the co-simulation failing on a corrupted
+//! output, lint clean under `verilator -Wall`, and the sweep's choice of the divide a unit is
+//! compared with.
+
+use crate::common;
+
+use schlick_rtl::datapath::output::{OutputFormat, Reciprocal};
+use schlick_rtl::datapath::{Config, Datapath, Signal};
+use schlick_rtl::math::reference::Form;
+use schlick_rtl::sweep::baseline_sim::{self, Simulator};
+use schlick_rtl::sweep::baselines::{self, Baseline};
+use schlick_rtl::sweep::{self, UnitChoice};
+use schlick_rtl::verify::contract::{self, Input};
+
+const FLOATS: [OutputFormat; 3] = [
+    OutputFormat::Float,
+    OutputFormat::Binary16,
+    OutputFormat::Binary32,
+];
+
+fn float_dp(bits: u32, form: Form, output: OutputFormat) -> Datapath {
+    let config = Config::new(bits, form)
+        .unwrap()
+        .with_unit(Reciprocal::Newton, output);
+    Datapath::new(&config).unwrap()
+}
+
+/// Hard cases, random inputs and the smallest outputs (binary16's subnormals).
+fn inputs(d: &Datapath, seed: u64) -> Vec<Input> {
+    let w = d.config.bits;
+    let mut inputs = contract::hard_cases(d);
+    inputs.extend(contract::random_inputs(d, 2000, seed));
+    inputs.extend((0..=8).map(|c| Input {
+        c,
+        n: d.config.n_max,
+        coef: 1,
+    }));
+    inputs.push(Input {
+        c: 1 << w,
+        n: 1,
+        coef: (1u64 << d.coef.width()) - 1,
+    });
+    inputs
+}
+
+#[test]
+fn float_pipelined_divide_cosimulates_bit_exactly() {
+    for (sim, tool) in [
+        (Simulator::Verilator, "verilator"),
+        (Simulator::Icarus, "iverilog"),
+    ] {
+        if common::skip_without(&[tool], "float pipelined-divide co-simulation") {
+            continue;
+        }
+        let widths: &[u32] = if sim == Simulator::Verilator {
+            &[6, 10]
+        } else {
+            &[8]
+        };
+        for &w in widths {
+            for output in FLOATS {
+                let d = float_dp(w, Form::Integral, output);
+                let inputs = inputs(&d, u64::from(w));
+                let dir = tempfile::tempdir().unwrap();
+                let r = baseline_sim::run(&d, Baseline::PipelinedDivide, &inputs, sim, dir.path())
+                    .unwrap();
+                assert_eq!(
+                    (r.passed, r.failed),
+                    (inputs.len() as u64, 0),
+                    "{sim:?} W={w} {output:?}: {}",
+                    r.log
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn float_baseline_cosimulation_catches_a_wrong_output() {
+    if common::skip_without(&["verilator"], "float baseline co-simulation") {
+        return;
+    }
+    let d = float_dp(8, Form::Printed, OutputFormat::Binary16);
+    let inputs = contract::random_inputs(&d, 400, 9);
+    let eval = baselines::evaluator(&d, Baseline::PipelinedDivide);
+    let mut expected: Vec<u128> = inputs.iter().map(|&i| eval(&d, i)[Signal::Out]).collect();
+    // One rounding the other way: the last fraction bit.
+    expected[211] ^= 1;
+    let dir = tempfile::tempdir().unwrap();
+    let r = baseline_sim::run_with_outputs(
+        &d,
+        Baseline::PipelinedDivide,
+        &inputs,
+        &expected,
+        Simulator::Verilator,
+        dir.path(),
+    )
+    .unwrap();
+    assert_eq!((r.passed, r.failed), (399, 1), "{}", r.log);
+    assert!(r.log.contains("MISMATCH at vector 211"), "{}", r.log);
+}
+
+#[test]
+fn float_pipelined_divide_lints_clean_under_verilator_wall() {
+    if common::skip_without(&["verilator"], "Verilator lint") {
+        return;
+    }
+    for form in [Form::Integral, Form::Printed] {
+        for w in [6, 8, 12, 16] {
+            for output in FLOATS {
+                let d = float_dp(w, form, output);
+                let design = baselines::design(&d, Baseline::PipelinedDivide);
+                let dir = tempfile::tempdir().unwrap();
+                let files = design.write_to(dir.path()).unwrap();
+                let out = schlick_rtl::eda::tools::tool_command("verilator")
+                    .args(["--lint-only", "-Wall", "--top-module", &design.top])
+                    .args(&files)
+                    .output()
+                    .unwrap();
+                let text = String::from_utf8_lossy(&out.stderr);
+                assert!(
+                    out.status.success() && !text.contains("%Warning"),
+                    "W={w} {form:?} {output:?}: {text}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn each_output_format_gets_its_own_pipelined_divide() {
+    let fixed = common::dp(10, Form::Integral);
+    for output in OutputFormat::ALL {
+        let choice = UnitChoice {
+            output,
+            ..UnitChoice::default()
+        };
+        assert_eq!(
+            sweep::design_choice(choice, "pipelined_divide"),
+            (None, output)
+        );
+        assert_eq!(
+            sweep::design_choice(choice, "naive_divide"),
+            (None, OutputFormat::Fixed)
+        );
+    }
+    for output in FLOATS {
+        let d = float_dp(10, Form::Integral, output);
+        let p = match d.encoding {
+            schlick_rtl::datapath::output::Encoding::Float(l) => l.frac_bits,
+            _ => unreachable!(),
+        };
+        // The square, products, two normalization stages, p + 2 quotient bits, the rounding.
+        assert_eq!(sweep::design_latency(&d, "pipelined_divide"), p + 7);
+        // The naive divide of a float unit is the fixed-point one.
+        let naive = sweep::design_source(&d, "naive_divide").unwrap();
+        assert_eq!(
+            naive.digest(),
+            sweep::design_source(&fixed, "naive_divide").unwrap().digest()
+        );
+        let float = sweep::design_source(&d, "pipelined_divide").unwrap();
+        assert_ne!(
+            float.digest(),
+            sweep::design_source(&fixed, "pipelined_divide")
+                .unwrap()
+                .digest()
+        );
+    }
+}
