@@ -33,7 +33,7 @@ fn inputs(d: &Datapath, seed: u64) -> Vec<Input> {
     inputs.extend(contract::random_inputs(d, 2000, seed));
     inputs.extend((0..=8).map(|c| Input {
         c,
-        n: d.config.n_max,
+        n: u64::from(d.config.n_max),
         coef: 1,
     }));
     inputs.push(Input {
