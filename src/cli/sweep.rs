@@ -392,7 +392,8 @@ pub struct RunReport {
 
 impl crate::formats::PublicFormat for RunReport {
     const NAME: &'static str = "sweep-run";
-    const VERSION: u32 = 1;
+    // Version 2: its rows hold the pipelined divide in each float output format swept.
+    const VERSION: u32 = 2;
 }
 
 /// What `sweep-job --json` prints.

@@ -69,7 +69,8 @@ pub struct Report {
 
 impl crate::formats::PublicFormat for Report {
     const NAME: &'static str = "synth";
-    const VERSION: u32 = 1;
+    // Version 2: the pipelined divide's `output` is the `--output` format it divides in.
+    const VERSION: u32 = 2;
 }
 
 /// Runs `synth`.

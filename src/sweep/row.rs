@@ -162,4 +162,4 @@ pub const CSV_VERSION_COLUMN: &str = "format_version";
 
 /// The version of `sweep.csv`: bumped whenever [`Row`] changes (the schema test holds it to
 /// `schemas/sweep-csv.v<N>.schema.json`).
-pub const CSV_VERSION: u32 = 1;
+pub const CSV_VERSION: u32 = 2;
