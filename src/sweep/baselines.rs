@@ -629,7 +629,10 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
             };
             let stages = match float {
                 Some(_) => (1..=p + 1)
-                    .map(|k| BitStage { k, last: k == p + 1 })
+                    .map(|k| BitStage {
+                        k,
+                        last: k == p + 1,
+                    })
                     .collect(),
                 None => (1..=ow).map(|k| BitStage { k, last: k == ow }).collect(),
             };
@@ -793,7 +796,11 @@ mod tests {
                 let mut inputs = hard_cases(&d);
                 inputs.extend(random_inputs(&d, 20_000, u64::from(w)));
                 // The smallest coefficient code: binary16's subnormals.
-                inputs.extend((0..=64).map(|c| Input { c, n: 1023, coef: 1 }));
+                inputs.extend((0..=64).map(|c| Input {
+                    c,
+                    n: 1023,
+                    coef: 1,
+                }));
                 for i in inputs {
                     assert_eq!(
                         float_division(&d, &shape, i).0,
@@ -810,7 +817,11 @@ mod tests {
         let d = float_dp(12, Form::Integral, OutputFormat::Binary16);
         let shape = float_shape(&d).unwrap();
         let subnormal = (1..=1 << 12)
-            .map(|c| Input { c, n: 1023, coef: 1 })
+            .map(|c| Input {
+                c,
+                n: 1023,
+                coef: 1,
+            })
             .map(|i| float_division(&d, &shape, i).0)
             .filter(|&w| w != 0 && w < 1 << 10)
             .count();

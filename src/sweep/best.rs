@@ -387,7 +387,10 @@ mod tests {
         let b = &best_per_target(&rows)[0];
         assert_eq!(b.best.unwrap().output.as_deref(), Some("binary16"));
         let d = b.pipelined_divide.unwrap();
-        assert_eq!((d.output.as_deref(), area(d)), (Some("binary16"), Some(1500.0)));
+        assert_eq!(
+            (d.output.as_deref(), area(d)),
+            (Some("binary16"), Some(1500.0))
+        );
         assert_eq!(b.naive_divide.unwrap().output.as_deref(), Some("fixed"));
         // The ratio in the report is over the binary16 divide: 3000 / 1500.
         assert!(markdown(&rows).contains("| 2.00 |"), "{}", markdown(&rows));

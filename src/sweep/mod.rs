@@ -2740,7 +2740,11 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         // The pipelined divide of the unit's own output format; the naive divide is fixed.
         let own = u.output.as_deref().unwrap_or("fixed");
         for (base, goal) in [("pipelined_divide", Some(0.25)), ("naive_divide", None)] {
-            let output = if base == "pipelined_divide" { own } else { "fixed" };
+            let output = if base == "pipelined_divide" {
+                own
+            } else {
+                "fixed"
+            };
             let Some(b) = at_in(base, output) else {
                 continue;
             };

@@ -157,7 +157,9 @@ fn each_output_format_gets_its_own_pipelined_divide() {
         let naive = sweep::design_source(&d, "naive_divide").unwrap();
         assert_eq!(
             naive.digest(),
-            sweep::design_source(&fixed, "naive_divide").unwrap().digest()
+            sweep::design_source(&fixed, "naive_divide")
+                .unwrap()
+                .digest()
         );
         let float = sweep::design_source(&d, "pipelined_divide").unwrap();
         assert_ne!(

@@ -291,7 +291,7 @@ fn sweep_csv_validates(path: &Path) {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "format_version");
-    let schema = schema("sweep-csv", 1);
+    let schema = schema("sweep-csv", u64::from(schlick_rtl::sweep::row::CSV_VERSION));
     let props = schema["properties"].as_object().unwrap();
     let mut names: Vec<&str> = header[1..].to_vec();
     names.sort_unstable();
@@ -310,7 +310,7 @@ fn sweep_csv_validates(path: &Path) {
         let errs = errors(&schema, &Value::Object(row));
         assert!(
             errs.is_empty(),
-            "sweep.csv line fails sweep-csv v1:\n{}",
+            "sweep.csv line fails sweep-csv v2:\n{}",
             errs.join("\n")
         );
         count += 1;
@@ -319,7 +319,7 @@ fn sweep_csv_validates(path: &Path) {
     VALIDATED
         .lock()
         .unwrap()
-        .push(format!("sweep.csv ({count} lines) (sweep-csv v1)"));
+        .push(format!("sweep.csv ({count} lines) (sweep-csv v2)"));
 }
 
 fn split_csv(line: &str) -> Vec<String> {

@@ -221,7 +221,13 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
         .rows
         .iter()
         .filter(|r| r.design != "unit")
-        .map(|r| (r.design.clone(), r.reciprocal.as_deref(), r.output.as_deref()))
+        .map(|r| {
+            (
+                r.design.clone(),
+                r.reciprocal.as_deref(),
+                r.output.as_deref(),
+            )
+        })
         .collect();
     baselines.sort();
     let fixed = |d: &str| (d.to_string(), None, Some("fixed"));
@@ -240,7 +246,10 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
         .iter()
         .find(|r| r.design == "pipelined_divide" && r.output.as_deref() == Some("float"))
         .unwrap();
-    assert!(float_divide.note.contains("correctly rounded"), "{float_divide:?}");
+    assert!(
+        float_divide.note.contains("correctly rounded"),
+        "{float_divide:?}"
+    );
     for r in &units {
         match &r.not_built {
             Some(why) => {
