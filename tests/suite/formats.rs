@@ -291,7 +291,8 @@ fn sweep_csv_validates(path: &Path) {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "format_version");
-    let schema = schema("sweep-csv", u64::from(schlick_rtl::sweep::row::CSV_VERSION));
+    let version = schlick_rtl::sweep::row::CSV_VERSION;
+    let schema = schema("sweep-csv", u64::from(version));
     let props = schema["properties"].as_object().unwrap();
     let mut names: Vec<&str> = header[1..].to_vec();
     names.sort_unstable();
@@ -302,7 +303,11 @@ fn sweep_csv_validates(path: &Path) {
     for line in lines {
         let cells = split_csv(line);
         assert_eq!(cells.len(), header.len(), "{line}");
-        assert_eq!(cells[0], "1", "every line carries the CSV's version");
+        assert_eq!(
+            cells[0],
+            version.to_string(),
+            "every line carries the CSV's version"
+        );
         let mut row = serde_json::Map::new();
         for (name, cell) in header[1..].iter().zip(&cells[1..]) {
             row.insert(name.to_string(), typed(&props[*name], cell, &schema));
@@ -310,7 +315,7 @@ fn sweep_csv_validates(path: &Path) {
         let errs = errors(&schema, &Value::Object(row));
         assert!(
             errs.is_empty(),
-            "sweep.csv line fails sweep-csv v2:\n{}",
+            "sweep.csv line fails sweep-csv v{version}:\n{}",
             errs.join("\n")
         );
         count += 1;
@@ -319,7 +324,7 @@ fn sweep_csv_validates(path: &Path) {
     VALIDATED
         .lock()
         .unwrap()
-        .push(format!("sweep.csv ({count} lines) (sweep-csv v2)"));
+        .push(format!("sweep.csv ({count} lines) (sweep-csv v{version})"));
 }
 
 fn split_csv(line: &str) -> Vec<String> {
