@@ -400,8 +400,9 @@ pub struct RunReport {
 
 impl crate::formats::PublicFormat for RunReport {
     const NAME: &'static str = "sweep-run";
-    // Version 2: rows with the Fmax spread over the placement seeds; the configurations'
-    // `reciprocal` takes multipartite and poly.
+    // Version 2: rows with the Fmax spread over the placement seeds and the pipelined divide in
+    // each float output format swept; the configurations' `reciprocal` takes multipartite and
+    // poly.
     const VERSION: u32 = 2;
 }
 

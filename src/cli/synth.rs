@@ -44,7 +44,8 @@ pub struct Report {
     form: String,
     /// The unit's reciprocal method (the baselines have none: null).
     reciprocal: Option<&'static str>,
-    /// The output format (the baselines are fixed point).
+    /// The output format (the baselines are fixed point, but pipelined_divide divides in the
+    /// `--output` format).
     output: &'static str,
     luts: Option<u64>,
     lut4: Option<u64>,
@@ -79,7 +80,8 @@ pub struct Report {
 
 impl crate::formats::PublicFormat for Report {
     const NAME: &'static str = "synth";
-    // Version 2: the seeds, each seed's Fmax, and the min and max beside the median.
+    // Version 2: the seeds, each seed's Fmax, and the min and max beside the median; the
+    // pipelined divide's `output` is the `--output` format it divides in.
     const VERSION: u32 = 2;
 }
 
