@@ -1,5 +1,5 @@
 //! Fmax as a distribution over placement seeds: `synth --json` lists each seed's Fmax beside
-//! the median, min and max (a real place and route, W = 8 on the HX8K); the sweep's cache
+//! the median, min and max (a real place and route of the lone multiplier, W = 6 on the HX8K); the sweep's cache
 //! serves a result only to a run with the same seeds; and a cached report from which a seed
 //! was removed is reported in its row, not averaged over the seeds that remain. Skipped,
 //! with a message, without Yosys and nextpnr-ice40.
@@ -18,8 +18,10 @@ fn synth_json_lists_each_seed_and_their_median() {
     let out = bin()
         .args([
             "synth",
+            "--design",
+            "multiplier",
             "--bits",
-            "8",
+            "6",
             "--target",
             "hx8k",
             "--pnr-seeds",
