@@ -640,8 +640,7 @@ fn run_case(c: &Case) -> Result<(), String> {
             }
         }
         ClosedPipe => {
-            let mut child = spawn(&args, Stdio::piped());
-            drop(child.stdout.take()); // the reader is gone before the first write
+            let mut child = spawn(&args, closed_pipe());
             let err = stderr_of(&mut child);
             let status = child.wait().unwrap();
             if status.code() != Some(141) || !err.is_empty() {
@@ -764,4 +763,17 @@ fn fuzz_targets_on_seeds() {
     fuzz_bodies::check_vectors_file(b"# schlick-rtl-vectors v9 garbage\n");
     fuzz_bodies::check_vectors_file(b"\x00\xff");
     fuzz_bodies::check_vectors_file(b"");
+}
+
+/// The write end of a pipe whose read end is already closed: the child's first write fails
+/// with EPIPE whatever the timing (a reader dropped after the spawn could lose the race to a
+/// fast child, whose small output then fits the pipe's buffer).
+fn closed_pipe() -> Stdio {
+    use std::os::fd::{FromRawFd, OwnedFd};
+    let mut fds = [0; 2];
+    // SAFETY: pipe writes two new descriptors into `fds`; each is owned once below.
+    assert_eq!(unsafe { libc::pipe(fds.as_mut_ptr()) }, 0, "pipe");
+    let (read, write) = unsafe { (OwnedFd::from_raw_fd(fds[0]), OwnedFd::from_raw_fd(fds[1])) };
+    drop(read);
+    Stdio::from(write)
 }
