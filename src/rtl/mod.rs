@@ -362,6 +362,9 @@ impl Parts {
     }
 }
 
+/// What a ROM entry (index, code) stands for, as its Verilog comment.
+type EntryComment<'a> = Box<dyn Fn(usize, u64) -> String + 'a>;
+
 /// The ROM of table node `id`: its name, entries and the comments that say what each holds.
 fn rom_unit(dp: &Datapath, id: NodeId, top: &str) -> RomUnit {
     let graph = &dp.graph;
@@ -374,25 +377,24 @@ fn rom_unit(dp: &Datapath, id: NodeId, top: &str) -> RomUnit {
     let entry_bits = node.format.width();
     let count = entries.len() as f64;
     let span = |i: usize, of: f64| (1.0 + i as f64 / of, 1.0 + (i + 1) as f64 / of);
-    let mut rows: Vec<(u128, u128, String)> = Vec::with_capacity(entries.len());
-    let (title, description) = match (&dp.approx, node.name.as_str()) {
+    // What each entry stands for, its title and the lines saying what the table holds.
+    let (comment, title, description): (EntryComment<'_>, &str, Vec<String>) = match (
+        &dp.approx,
+        node.name.as_str(),
+    ) {
         (Some(TableReciprocal::Poly(poly)), _) => {
             let (w0, w1) = (poly.c0.width(), poly.c1.width());
-            for (i, &e) in entries.iter().enumerate() {
-                let field = |lo: u32, w: u32| ((e >> lo) & ((1u64 << w) - 1)) as u128;
-                let (lo, hi) = span(i, count);
-                rows.push((
-                    i as u128,
-                    e as u128,
+            (
+                Box::new(move |i, e| {
+                    let field = |lo: u32, w: u32| ((e >> lo) & ((1u64 << w) - 1)) as u128;
+                    let (lo, hi) = span(i, count);
                     format!(
                         "m in [{lo:.6}, {hi:.6}): c0 = {}, C1 = {}, C2 = {}",
                         poly.c0.value(field(0, w0)),
                         poly.c1.value(field(w0, w1)),
                         poly.c2.value(field(w0 + w1, poly.c2.width()))
-                    ),
-                ));
-            }
-            (
+                    )
+                }),
                 "piecewise-polynomial coefficients, from datapath::spec::choose_poly",
                 vec![
                     format!(
@@ -409,46 +411,35 @@ fn rom_unit(dp: &Datapath, id: NodeId, top: &str) -> RomUnit {
                 ],
             )
         }
-        (Some(TableReciprocal::Multipartite(table)), "tiv") => {
-            for (i, &e) in entries.iter().enumerate() {
+        (Some(TableReciprocal::Multipartite(table)), "tiv") => (
+            Box::new(move |i, e| {
                 let (lo, hi) = span(i, count);
-                rows.push((
-                    i as u128,
-                    e as u128,
-                    format!("m in [{lo:.6}, {hi:.6}): {}", table.y.value(e as u128)),
-                ));
-            }
-            (
-                "multipartite table of initial values, from datapath::spec::choose_multipartite",
-                vec![
-                    format!(
-                        "Table of initial values ({}) of the multipartite reciprocal, indexed by the top {}",
-                        table.y.notation(),
-                        table.tiv_bits
-                    ),
-                    "fraction bits of m; the offset tables' sum is subtracted from it.".to_string(),
-                ],
-            )
-        }
+                format!("m in [{lo:.6}, {hi:.6}): {}", table.y.value(e as u128))
+            }),
+            "multipartite table of initial values, from datapath::spec::choose_multipartite",
+            vec![
+                format!(
+                    "Table of initial values ({}) of the multipartite reciprocal, indexed by the top {}",
+                    table.y.notation(),
+                    table.tiv_bits
+                ),
+                "fraction bits of m; the offset tables' sum is subtracted from it.".to_string(),
+            ],
+        ),
         (Some(TableReciprocal::Multipartite(table)), name) => {
             let offset = table
                 .offsets
                 .iter()
                 .find(|o| o.entries == *entries)
                 .expect("an offset table of the spec");
-            for (i, &e) in entries.iter().enumerate() {
-                rows.push((
-                    i as u128,
-                    e as u128,
-                    format!(
-                        "C = {}, B = {}: {} ulp of y",
-                        i >> offset.b_bits,
-                        i & ((1 << offset.b_bits) - 1),
-                        e
-                    ),
-                ));
-            }
             (
+                Box::new(move |i, e| {
+                    format!(
+                        "C = {}, B = {}: {e} ulp of y",
+                        i >> offset.b_bits,
+                        i & ((1 << offset.b_bits) - 1)
+                    )
+                }),
                 "multipartite offset table, from datapath::spec::choose_multipartite",
                 vec![
                     format!(
@@ -464,28 +455,27 @@ fn rom_unit(dp: &Datapath, id: NodeId, top: &str) -> RomUnit {
                 ],
             )
         }
-        (None, _) => {
-            for (i, &y) in entries.iter().enumerate() {
+        (None, _) => (
+            Box::new(move |i, y| {
                 let (lo, hi) = span(i, count);
-                rows.push((
-                    i as u128,
-                    y as u128,
-                    format!("m in [{lo:.6}, {hi:.6}): y0 = {}", dp.y0.value(y as u128)),
-                ));
-            }
-            (
-                "reciprocal seed table, contents from datapath::reciprocal_table",
-                vec![
-                    format!(
-                        "Reciprocal seed ROM: y0 ({}) indexed by the top fraction bits of m. Each entry is",
-                        dp.y0.notation()
-                    ),
-                    "the code nearest 2/(lo + hi) of its interval of m (datapath::reciprocal_table)."
-                        .to_string(),
-                ],
-            )
-        }
+                format!("m in [{lo:.6}, {hi:.6}): y0 = {}", dp.y0.value(y as u128))
+            }),
+            "reciprocal seed table, contents from datapath::reciprocal_table",
+            vec![
+                format!(
+                    "Reciprocal seed ROM: y0 ({}) indexed by the top fraction bits of m. Each entry is",
+                    dp.y0.notation()
+                ),
+                "the code nearest 2/(lo + hi) of its interval of m (datapath::reciprocal_table)."
+                    .to_string(),
+            ],
+        ),
     };
+    let rows = entries
+        .iter()
+        .enumerate()
+        .map(|(i, &e)| (i as u128, e as u128, comment(i, e)))
+        .collect();
     RomUnit {
         title: format!("{module}: {title}"),
         module,
