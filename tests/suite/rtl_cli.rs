@@ -142,6 +142,13 @@ fn one_line_exit_2(args: &[&str], path: Option<&str>, needle: &str) {
 
 #[test]
 fn bad_input_gets_one_line_and_exit_2() {
+    // Outputs go to a fresh folder: a fixed path under the system's temporary folder may
+    // already be a folder on the machine, and the output check would then speak first.
+    let dir = tempfile::tempdir().unwrap();
+    let vec_out = dir.path().join("v.csv");
+    let vec_out = vec_out.to_str().unwrap();
+    let gen_out = dir.path().join("rtl");
+    let gen_out = gen_out.to_str().unwrap();
     one_line_exit_2(
         &["cosim", "--bits", "12", "--hard"],
         Some("/nonexistent"),
@@ -154,7 +161,7 @@ fn bad_input_gets_one_line_and_exit_2() {
     );
     one_line_exit_2(&["cosim", "--bits", "40"], None, "--bits");
     one_line_exit_2(
-        &["vectors", "--bits", "24", "--exhaustive", "--out", "/tmp/x"],
+        &["vectors", "--bits", "24", "--exhaustive", "--out", vec_out],
         None,
         "--exhaustive",
     );
@@ -169,7 +176,7 @@ fn bad_input_gets_one_line_and_exit_2() {
             "--coef-value",
             "1e9",
             "--out",
-            "/tmp/x",
+            gen_out,
         ],
         None,
         "--coef-value",
@@ -183,7 +190,7 @@ fn bad_input_gets_one_line_and_exit_2() {
             "--n",
             "0",
             "--out",
-            "/tmp/x",
+            vec_out,
         ],
         None,
         "--n",
