@@ -5,7 +5,6 @@ use super::common::{DatapathArgs, PnrArgs, YosysArgs, print_json};
 use super::values::{SynthDesign, seconds};
 use super::{Failure, Output};
 use crate::eda::synth::{self, Flow, SynthOptions};
-use crate::eda::target::Target;
 use crate::error::InputError;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -105,11 +104,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         })?;
         (dp, design)
     };
-    let flow = Flow {
-        target,
-        yosys,
-        booth,
-    };
+    let flow = Flow::with(target, yosys, booth);
     let place_and_route = !args.no_pnr;
     synth::check_flow_tools(&flow, place_and_route).map_err(|e| {
         InputError::new(
@@ -154,7 +149,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     } else {
         crate::sweep::design_choice(unit, design_name)
     };
-    let fpga = target != Target::Gates;
+    let fpga = !target.is_gates();
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);
     let mut note = Vec::new();
     if let Some(why) = &r.misfit {

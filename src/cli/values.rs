@@ -33,9 +33,18 @@ use crate::math::reference::Form;
 use crate::scene::specular::Evaluation;
 use crate::verify::cosim::Simulator;
 
+/// The targets' names, each with its device from its record (`--help` lists them).
+impl clap::ValueEnum for Target {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Target::ALL
+    }
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(PossibleValue::new(self.name()).help(self.device()))
+    }
+}
+
 named_choices! {
     Form => [Form::Integral, Form::Printed],
-    Target => Target::ALL,
     Reciprocal => Reciprocal::ALL,
     OutputFormat => OutputFormat::ALL,
     Evaluation => [Evaluation::Exact, Evaluation::Model, Evaluation::Rtl],

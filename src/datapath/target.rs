@@ -29,13 +29,27 @@ pub enum Target {
     Up5k,
     /// Lattice ECP5-85F, package CABGA381.
     Ecp5,
+    /// Gowin GW1NR-9 (GW1NR-LV9QN88PC6/I5, the Tang Nano 9K's part).
+    Gw1n9,
+    /// Gowin GW2A-18 (GW2A-LV18PG256C8/I7, the Tang Primer 20K's part).
+    Gw2a18,
+    /// Lattice Nexus LIFCL-40 (CrossLink-NX, LIFCL-40-9BG400C).
+    Nexus40,
     /// Generic gates (ASIC proxy).
     Gates,
 }
 
 impl Target {
     /// Every target, in report order.
-    pub const ALL: [Target; 4] = [Target::Hx8k, Target::Up5k, Target::Ecp5, Target::Gates];
+    pub const ALL: [Target; 7] = [
+        Target::Hx8k,
+        Target::Up5k,
+        Target::Ecp5,
+        Target::Gw1n9,
+        Target::Gw2a18,
+        Target::Nexus40,
+        Target::Gates,
+    ];
 
     /// The name used on the command line, in files and in tables.
     pub fn name(self) -> &'static str {
@@ -43,8 +57,18 @@ impl Target {
             Target::Hx8k => "hx8k",
             Target::Up5k => "up5k",
             Target::Ecp5 => "ecp5",
+            Target::Gw1n9 => "gw1n9",
+            Target::Gw2a18 => "gw2a18",
+            Target::Nexus40 => "nexus40",
             Target::Gates => "gates",
         }
+    }
+
+    /// Every target's name, as a list for messages: `hx8k, up5k, … or gates`.
+    pub fn names_list() -> String {
+        let names: Vec<&str> = Target::ALL.iter().map(|t| t.name()).collect();
+        let (last, rest) = names.split_last().expect("targets");
+        format!("{} or {last}", rest.join(", "))
     }
 
     /// Parses one target name.
@@ -52,7 +76,7 @@ impl Target {
         Target::ALL
             .into_iter()
             .find(|t| t.name() == text.trim())
-            .ok_or_else(|| InputError::new("--target", text, "hx8k, up5k, ecp5 or gates"))
+            .ok_or_else(|| InputError::new("--target", text, Target::names_list()))
     }
 }
 

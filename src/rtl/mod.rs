@@ -621,9 +621,10 @@ fn header_lines(dp: &Datapath, graph: &Graph, options: &RtlOptions, what: &str) 
 
 /// The unit of the schedule's delays: gate levels on the gate-level proxy, ns elsewhere.
 pub fn delay_unit(target: crate::eda::target::Target) -> &'static str {
-    match target {
-        crate::eda::target::Target::Gates => "gate levels",
-        _ => "ns",
+    if target.is_gates() {
+        "gate levels"
+    } else {
+        "ns"
     }
 }
 

@@ -4,7 +4,7 @@
 //! ones that were not built ([`not_built`]).
 
 use super::{fmt_count, fmt_fits, fmt_opt, ratio};
-use crate::eda::target::Target;
+use crate::eda::target::{AreaRule, Target};
 use crate::sweep::row::Row;
 
 /// The row's area in LUT equivalents on its target: LUT4 sites (on ECP5 `luts` already counts
@@ -13,20 +13,15 @@ use crate::sweep::row::Row;
 /// includes the wrapper and exists only where the design was placed); on `gates` the NAND2
 /// equivalents. `None` without synthesis results.
 pub fn area(row: &Row) -> Option<f64> {
-    match Target::parse(&row.target).ok()? {
-        Target::Gates => row.nand2_eq,
-        Target::Hx8k | Target::Up5k => Some(row.luts?.max(row.ffs?) as f64),
-        Target::Ecp5 => row.luts.map(|v| v as f64),
-    }
+    let rule = Target::parse(&row.target).ok()?.record().area;
+    rule.of(row.luts, row.ffs, row.nand2_eq)
 }
 
 /// What [`area`] counts on `target`, for table headers.
 pub fn area_measure(target: &str) -> &'static str {
-    match Target::parse(target) {
-        Ok(Target::Gates) => "NAND2 eq.",
-        Ok(Target::Hx8k | Target::Up5k) => "logic cells",
-        _ => "LUT4 sites",
-    }
+    Target::parse(target)
+        .map_or(AreaRule::LutSites, |t| t.record().area)
+        .unit()
 }
 
 /// Whether a row is a unit configuration that was built and whose accuracy check passed
@@ -138,7 +133,7 @@ pub struct Front<'a> {
 /// (not placed) counts as the worst; a device without DSPs or BRAMs counts zero of them.
 fn objectives(r: &Row, timed: bool) -> Option<[f64; 5]> {
     let worst = f64::INFINITY;
-    let gates = r.target == Target::Gates.name();
+    let gates = Target::parse(&r.target).is_ok_and(|t| t.is_gates());
     let speed = if gates {
         r.depth.map_or(worst, f64::from)
     } else {
@@ -271,7 +266,7 @@ pub fn markdown(rows: &[Row]) -> String {
             .members
             .iter()
             .map(|r| {
-                let speed = if r.target == Target::Gates.name() {
+                let speed = if Target::parse(&r.target).is_ok_and(|t| t.is_gates()) {
                     format!("depth {}", fmt_count(r.depth.map(u64::from)))
                 } else {
                     format!("{} MHz", fmt_opt(r.fmax_mhz, 1))

@@ -179,11 +179,7 @@ impl SweepOptions {
     pub fn flows(&self) -> Vec<Flow> {
         self.targets
             .iter()
-            .map(|&target| Flow {
-                target,
-                yosys: self.yosys,
-                booth: self.booth,
-            })
+            .map(|&target| Flow::with(target, self.yosys, self.booth))
             .collect()
     }
 
@@ -1445,6 +1441,7 @@ impl State {
                             let key = hash_key(&[
                                 SCHEMA,
                                 synth::FLOW_VERSION,
+                                &flow.recipe(),
                                 &source.digest(),
                                 &flow.name(),
                                 &versions.join(" | "),
@@ -2277,7 +2274,7 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
     match cost {
         Some(c) => {
             if let Some(s) = &c.synth {
-                let gates = flow.target == Target::Gates;
+                let gates = flow.target.is_gates();
                 if !gates {
                     row.luts = Some(s.unit.luts);
                     row.lut4 = Some(s.unit.lut4);

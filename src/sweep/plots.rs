@@ -580,7 +580,7 @@ pub fn write_all(rows: &[Row], out: &Path) -> Result<PlotFiles, String> {
 
     for (flow, target_name) in flows {
         let target = crate::eda::target::Target::parse(target_name).ok();
-        let gates = target == Some(crate::eda::target::Target::Gates);
+        let gates = target.is_some_and(|t| t.is_gates());
         let frows: Vec<Row> = rows.iter().filter(|r| r.flow == flow).cloned().collect();
         let area = |r: &Row| -> Option<f64> {
             if gates {

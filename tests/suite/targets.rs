@@ -49,33 +49,41 @@ fn every_target_measures_the_unit_at_w6() {
         let r = synth::synthesize(&unit_w6(target), dir.path(), &options).unwrap();
         assert_eq!(r.target, target);
         assert!(r.unit.ffs > 50, "{target}: {r:?}");
-        assert!(r.fits(), "{target}: {r:?}");
+        assert!(r.misfit.is_none(), "{target}: {r:?}");
         assert!(!r.tools.is_empty() && r.tools.iter().all(|t| t != "missing"));
-        match target {
-            Target::Gates => {
-                assert!(r.unit.gates.unwrap() > 500, "{r:?}");
-                let area = r.unit.nand2_eq.unwrap();
-                // Every gate weighs at least ⅔ NAND2 and every flip-flop 4.5.
-                assert!(area >= r.unit.gates.unwrap() as f64 * 2.0 / 3.0 + 4.5 * r.unit.ffs as f64);
-                assert!(r.unit.depth.unwrap() > 5, "{r:?}");
-                assert!(r.timing.is_none());
-            }
-            _ => {
-                assert!(r.unit.luts > 50, "{target}: {r:?}");
-                if target.has_dsp() {
-                    assert!(r.unit.dsps > 0, "{target} maps products to DSPs: {r:?}");
-                } else {
-                    assert_eq!(r.unit.dsps, 0);
-                }
-                if target == Target::Ecp5 {
-                    assert_eq!(r.unit.luts, r.unit.lut4 + 2 * r.unit.carries);
-                }
-                let t = r.timing.as_ref().unwrap();
-                assert!(t.fits, "{target}: {t:?}");
-                assert!(t.fmax_mhz.unwrap() > 5.0, "{target}: {t:?}");
-                assert!(t.critical_path.as_deref().unwrap().contains(" -> "));
-                assert!(t.logic_cells.unwrap() > 0);
-            }
+        if target.is_gates() {
+            assert!(r.unit.gates.unwrap() > 500, "{r:?}");
+            let area = r.unit.nand2_eq.unwrap();
+            // Every gate weighs at least ⅔ NAND2 and every flip-flop 4.5.
+            assert!(area >= r.unit.gates.unwrap() as f64 * 2.0 / 3.0 + 4.5 * r.unit.ffs as f64);
+            assert!(r.unit.depth.unwrap() > 5, "{r:?}");
+            assert!(r.timing.is_none());
+            continue;
+        }
+        let record = target.record();
+        assert!(r.unit.luts > 50, "{target}: {r:?}");
+        if target.has_dsp() {
+            assert!(r.unit.dsps > 0, "{target} maps products to DSPs: {r:?}");
+        } else {
+            assert_eq!(r.unit.dsps, 0);
+        }
+        assert_eq!(
+            r.unit.luts,
+            r.unit.lut4 + record.lut_sites_per_carry * r.unit.carries
+        );
+        let t = r.timing.as_ref().unwrap();
+        if !t.fits && !record.limits.is_empty() {
+            // A flow the record says may fail: the placer's own error is reported.
+            assert!(t.note.contains("ERROR"), "{target}: {t:?}");
+            assert!(t.fmax_mhz.is_none(), "{target}: {t:?}");
+            continue;
+        }
+        assert!(t.fits, "{target}: {t:?}");
+        assert!(t.fmax_mhz.unwrap() > 5.0, "{target}: {t:?}");
+        assert!(t.critical_path.as_deref().unwrap().contains(" -> "));
+        assert!(t.logic_cells.unwrap() > 0);
+        if r.unit.dsps > 0 && !record.limits.is_empty() {
+            assert!(t.note.contains(record.limits), "{target}: {t:?}");
         }
     }
 }
