@@ -336,3 +336,26 @@ fn two_designs_of_one_configuration_have_two_design_hashes() {
     assert!(text(&port).contains(&format!("configuration hash: {}", d.hash)));
     assert!(text(&constant).contains(&format!("configuration hash: {}", d.hash)));
 }
+
+#[test]
+fn the_docs_table_of_targets_is_generated_from_the_records() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/usage.md");
+    let text = std::fs::read_to_string(path).unwrap();
+    let (open, close) = (
+        "<!-- targets: generated from the device records -->\n",
+        "<!-- end targets -->",
+    );
+    let start = text.find(open).expect("the table's opening marker") + open.len();
+    let end = start + text[start..].find(close).expect("the closing marker");
+    let table = schlick_rtl::eda::target::markdown_table();
+    if std::env::var_os("BLESS").is_some() {
+        let new = format!("{}{table}{}", &text[..start], &text[end..]);
+        std::fs::write(path, new).unwrap();
+    } else {
+        assert_eq!(
+            &text[start..end],
+            table,
+            "docs/usage.md's targets table differs from the records: rerun this test with BLESS=1"
+        );
+    }
+}
