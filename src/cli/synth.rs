@@ -28,6 +28,11 @@ pub struct Args {
     /// Time limit of each tool run in seconds (60..=86400).
     #[arg(long, value_name = "SECONDS", default_value_t = 3600, value_parser = seconds())]
     tool_limit: u64,
+    /// Also place and time the design's lone primitives (its largest product tile, widest
+    /// adder and largest block-RAM table, each registered) and report the slowest as the
+    /// device's ceiling for it, with the design's Fmax over it.
+    #[arg(long)]
+    ceiling: bool,
     /// Keep the tools' files and logs in DIR (default: a temporary folder, removed).
     #[arg(long, value_name = "DIR")]
     keep: Option<PathBuf>,
@@ -75,13 +80,19 @@ pub struct Report {
     pnr_s: Option<f64>,
     note: String,
     tools: Vec<String>,
+    /// The device's ceiling for the design (`--ceiling`): its slowest lone primitive, each
+    /// primitive measured with the same flow and seeds; null without `--ceiling`.
+    ceiling: Option<crate::eda::ceiling::Ceiling>,
+    /// The design's median Fmax over the ceiling's.
+    fmax_to_ceiling: Option<f64>,
 }
 
 impl crate::formats::PublicFormat for Report {
     const NAME: &'static str = "synth";
     // Version 2: the seeds, each seed's Fmax, and the min and max beside the median; the
-    // pipelined divide's `output` is the `--output` format it divides in.
-    const VERSION: u32 = 2;
+    // pipelined divide's `output` is the `--output` format it divides in. Version 3: the
+    // ceiling and the Fmax over it.
+    const VERSION: u32 = 3;
 }
 
 /// Runs `synth`.
@@ -131,6 +142,11 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         pnr_seeds: args.pnr.pnr_seeds,
     };
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
+    let ceiling = if args.ceiling && place_and_route && !target.is_gates() {
+        Some(crate::eda::ceiling::measure(&dp, &dir, &options).map_err(Failure::Other)?)
+    } else {
+        None
+    };
     let latency = if alone {
         dp.latency()
     } else {
@@ -196,6 +212,10 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         pnr_s: r.timing.as_ref().map(|t| t.seconds),
         note: note.join("; "),
         tools: r.tools.clone(),
+        fmax_to_ceiling: fmax
+            .zip(ceiling.as_ref().and_then(|c| c.fmax_mhz))
+            .map(|(f, c)| f / c),
+        ceiling,
     };
     if print.json {
         print_json(&report)?;
@@ -251,6 +271,26 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     }
     if let Some(cp) = &report.critical_path {
         outln!("  critical path: {cp}")?;
+    }
+    if let Some(c) = &report.ceiling {
+        match (&c.primitive, c.fmax_mhz) {
+            (Some(p), Some(f)) => outln!(
+                "  ceiling {f:.1} MHz ({p}, the slowest of {}){}",
+                c.measured
+                    .iter()
+                    .map(|m| format!(
+                        "{} {}",
+                        m.primitive,
+                        m.fmax_mhz.map_or("untimed".into(), |f| format!("{f:.1}"))
+                    ))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                report
+                    .fmax_to_ceiling
+                    .map_or(String::new(), |r| format!("; the design at {r:.2}×"))
+            )?,
+            _ => outln!("  ceiling: no primitive could be timed")?,
+        }
     }
     if !report.note.is_empty() {
         outln!("  note: {}", report.note)?;

@@ -1,8 +1,10 @@
 //! The EDA side: the implementation targets and their delay models ([`target`]), the
-//! synthesis and place-and-route flows ([`synth`]), the tool lookup and versions
+//! synthesis and place-and-route flows ([`synth`]), the ceiling a design is measured against
+//! ([`ceiling`]), the tool lookup and versions
 //! ([`tools`]), and the process groups that let an interrupt stop the tools they run
 //! ([`interrupt`]).
 
+pub mod ceiling;
 pub mod interrupt;
 pub mod synth;
 pub mod target;

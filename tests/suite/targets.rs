@@ -359,3 +359,55 @@ fn the_docs_table_of_targets_is_generated_from_the_records() {
         );
     }
 }
+
+#[test]
+fn synth_measures_the_ceiling_from_the_units_own_primitives() {
+    if flow_or_skip(Target::Hx8k).is_none() {
+        return;
+    }
+    let out = bin()
+        .args([
+            "synth",
+            "--bits",
+            "6",
+            "--target",
+            "hx8k",
+            "--pnr-seeds",
+            "2",
+            "--ceiling",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["seeds"], serde_json::json!([1, 2]));
+    let c = &v["ceiling"];
+    let measured = c["measured"].as_array().unwrap();
+    // The W = 6 unit has a product, adders and (on iCE40) its seed table in block RAM.
+    let names: Vec<&str> = measured
+        .iter()
+        .map(|m| m["primitive"].as_str().unwrap())
+        .collect();
+    assert!(names.iter().any(|n| n.ends_with("product")), "{names:?}");
+    assert!(names.iter().any(|n| n.ends_with("adder")), "{names:?}");
+    // Each primitive is placed with every seed, and the ceiling is the slowest of them.
+    let fmax: Vec<f64> = measured
+        .iter()
+        .map(|m| {
+            assert_eq!(m["seed_timings"].as_array().unwrap().len(), 2, "{m}");
+            m["fmax_mhz"].as_f64().unwrap()
+        })
+        .collect();
+    let slowest = fmax.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert_eq!(c["fmax_mhz"].as_f64().unwrap(), slowest);
+    let ratio = v["fmax_to_ceiling"].as_f64().unwrap();
+    assert!(
+        (ratio - v["fmax_mhz"].as_f64().unwrap() / slowest).abs() < 1e-9,
+        "{v}"
+    );
+}
