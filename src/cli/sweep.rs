@@ -175,7 +175,7 @@ fn check_tools(options: &SweepOptions) -> Result<(), InputError> {
 pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let bits = sweep::parse_bits(&args.bits)?;
     let mut options = args.config.options(bits, args.out.clone(), args.synth)?;
-    options.designs = args.designs.0.iter().map(|d| d.0.to_string()).collect();
+    options.designs = args.designs.0.iter().map(|d| d.0).collect();
     sweep::check_output_paths(&options, args.plan.as_deref())?;
     options.jobs = args.jobs;
     options.progress = !print.json;
@@ -317,7 +317,7 @@ pub fn run_job(args: JobArgs, print: Output) -> Result<i32, Failure> {
     options.cache = Some(cache);
     options.progress = false;
     if let Some(d) = args.design {
-        options.designs = vec![d.0.to_string()];
+        options.designs = vec![d.0];
     }
     if synth && options.targets.len() != 1 {
         return Err(InputError::new(

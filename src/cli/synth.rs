@@ -91,19 +91,26 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     let target = config.target;
     let (yosys, booth) = args.yosys.choice()?;
     let design_name = args.design.0;
-    let alone = design_name == crate::sweep::RECIPROCAL_DESIGN;
-    let (dp, design) = if alone {
-        crate::sweep::reciprocal_design(&config)?
-    } else {
-        let dp = crate::datapath::Datapath::new(&config)?;
-        let design = crate::sweep::design_source(&dp, design_name).ok_or_else(|| {
-            InputError::new(
+    // A sweep design, or none for the reciprocal alone.
+    let kind = match crate::sweep::DesignKind::parse(design_name) {
+        Some(kind) => Some(kind),
+        None if design_name == crate::sweep::RECIPROCAL_DESIGN => None,
+        None => {
+            return Err(InputError::new(
                 "--design",
                 design_name,
                 "unit, naive_divide, naive_square, multiplier, pipelined_divide or reciprocal",
             )
-        })?;
-        (dp, design)
+            .into());
+        }
+    };
+    let (dp, design) = match kind {
+        None => crate::sweep::reciprocal_design(&config)?,
+        Some(kind) => {
+            let dp = crate::datapath::Datapath::new(&config)?;
+            let design = crate::sweep::design_source(&dp, kind);
+            (dp, design)
+        }
     };
     let flow = Flow {
         target,
@@ -136,23 +143,21 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
         pnr_seeds: args.pnr.pnr_seeds,
     };
     let r = synth::synthesize(&design, &dir, &options).map_err(Failure::Other)?;
-    let latency = if alone {
-        dp.latency()
-    } else {
-        crate::sweep::design_latency(&dp, design_name)
+    let latency = match kind {
+        None => dp.latency(),
+        Some(kind) => crate::sweep::design_latency(&dp, kind),
     };
     let unit = crate::sweep::UnitChoice {
         reciprocal: dp.config.reciprocal,
         output: dp.config.output,
     };
-    let (reciprocal, output) = if alone {
+    let (reciprocal, output) = match kind {
         // y is UQ1.W whatever the unit's output format.
-        (
+        None => (
             Some(dp.config.reciprocal),
             crate::datapath::output::OutputFormat::Fixed,
-        )
-    } else {
-        crate::sweep::design_choice(unit, design_name)
+        ),
+        Some(kind) => crate::sweep::design_choice(unit, kind),
     };
     let fpga = target != Target::Gates;
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);

@@ -310,15 +310,15 @@ impl clap::ValueEnum for Yosys {
     }
 }
 
-/// One design of `synth` and the sweep: a name of [`crate::sweep::row::DESIGNS`].
+/// One design of the sweep ([`crate::sweep::DesignKind`]), by its name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Design(pub &'static str);
+pub struct Design(pub crate::sweep::DesignKind);
 
 /// Every design, as [`Design`] values (for `--help` and the parser).
 static DESIGNS: std::sync::LazyLock<Vec<Design>> = std::sync::LazyLock::new(|| {
-    crate::sweep::row::DESIGNS
-        .iter()
-        .map(|d| Design(d))
+    crate::sweep::DesignKind::ALL
+        .into_iter()
+        .map(Design)
         .collect()
 });
 
@@ -327,7 +327,7 @@ impl clap::ValueEnum for Design {
         &DESIGNS
     }
     fn to_possible_value(&self) -> Option<PossibleValue> {
-        Some(PossibleValue::new(self.0))
+        Some(PossibleValue::new(self.0.name()))
     }
 }
 

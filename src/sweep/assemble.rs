@@ -12,7 +12,7 @@ use crate::sweep::designs::{baseline_choices, design_choice, design_latency};
 use crate::sweep::jobs::{Done, Job};
 use crate::sweep::options::{SweepOptions, UnitChoice};
 use crate::sweep::reports::{SweepSummary, write_outputs};
-use crate::sweep::row::Row;
+use crate::sweep::row::{DesignKind, Row};
 use crate::sweep::state::{Measured, State};
 
 /// A row's datapaths, measured and scheduled for its target, or why they were not built.
@@ -35,7 +35,7 @@ impl State {
             for (fi, flow) in self.flows.iter().enumerate() {
                 for design in options.selected_designs() {
                     // (configuration, measured and scheduled datapaths, or why not built).
-                    let variants: Vec<(UnitChoice, Built)> = if design == "unit" {
+                    let variants: Vec<(UnitChoice, Built)> = if design == DesignKind::Unit {
                         self.units[i]
                             .iter()
                             .map(|b| {
@@ -62,7 +62,7 @@ impl State {
                     for (unit, built) in variants {
                         let (measured, scheduled) = match built {
                             Ok(pair) => pair,
-                            Err(_) if design != "unit" => continue,
+                            Err(_) if design != DesignKind::Unit => continue,
                             Err(reason) => {
                                 rows.push(not_built_row(dp, unit, *flow, reason));
                                 from_cache.push(false);
@@ -70,7 +70,7 @@ impl State {
                             }
                         };
                         let (acc, fresh) = match (design, unit.is_default()) {
-                            ("unit", false) => match self.unit_accuracy(w, unit) {
+                            (DesignKind::Unit, false) => match self.unit_accuracy(w, unit) {
                                 Some((a, f)) => {
                                     (Some((&a.unit, a.energy.as_ref(), a.evals_per_second)), f)
                                 }
@@ -84,9 +84,9 @@ impl State {
                                 None => (None, false),
                             },
                         };
-                        let key = (w, design.to_string(), unit, Job::Synth(*flow));
+                        let key = (w, design, unit, Job::Synth(*flow));
                         let cost = self.done.get(&key);
-                        let sim = self.done.get(&(w, design.to_string(), unit, Job::Sim));
+                        let sim = self.done.get(&(w, design, unit, Job::Sim));
                         let cost_ref = cost.and_then(|(d, _)| match d {
                             Done::Synth(c) => Some(&**c),
                             Done::Sim(_) => None,
@@ -108,10 +108,10 @@ impl State {
                             },
                             options,
                         );
-                        let what = if design == "unit" && options.several_units() {
+                        let what = if design == DesignKind::Unit && options.several_units() {
                             format!("unit {}", unit.name())
                         } else {
-                            design.to_string()
+                            design.name().to_string()
                         };
                         for (s, tool) in [(row.yosys_s, "yosys"), (row.pnr_s, "nextpnr")] {
                             if let Some(s) = s {
@@ -163,16 +163,18 @@ impl State {
 
 /// A design's part of a width's accuracy: (accuracy, energy, model evaluations per second);
 /// `None` for the multiplier, which computes no lobe.
-fn width_part<'a>(
-    a: &'a WidthAccuracy,
-    design: &str,
-) -> Option<(&'a Accuracy, Option<&'a EnergyRecord>, f64)> {
+fn width_part(
+    a: &WidthAccuracy,
+    design: DesignKind,
+) -> Option<(&Accuracy, Option<&EnergyRecord>, f64)> {
     match design {
-        "unit" => Some((&a.unit, a.energy.as_ref(), a.evals_per_second[0])),
-        "naive_divide" => Some((&a.naive_divide, None, a.evals_per_second[1])),
-        "naive_square" => Some((&a.naive_square, None, a.evals_per_second[2])),
-        "pipelined_divide" => Some((&a.pipelined_divide, None, a.evals_per_second[3])),
-        _ => None,
+        DesignKind::Unit => Some((&a.unit, a.energy.as_ref(), a.evals_per_second[0])),
+        DesignKind::Baseline(b) => match b {
+            Baseline::NaiveDivide => Some((&a.naive_divide, None, a.evals_per_second[1])),
+            Baseline::NaiveSquare => Some((&a.naive_square, None, a.evals_per_second[2])),
+            Baseline::PipelinedDivide => Some((&a.pipelined_divide, None, a.evals_per_second[3])),
+            Baseline::Multiplier => None,
+        },
     }
 }
 
@@ -182,7 +184,7 @@ struct RowSource<'a> {
     measured: &'a Datapath,
     /// The same scheduled for the row's target (the unit's latency and table).
     scheduled: &'a Datapath,
-    design: &'a str,
+    design: DesignKind,
     unit: UnitChoice,
     flow: Flow,
     /// (accuracy, ρ_q, model evaluations per second), when measured.
@@ -212,8 +214,8 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
     let mut notes: Vec<String> = Vec::new();
     let accuracy = src.accuracy.map(|a| a.0);
     let evals = src.accuracy.map(|a| a.2);
-    let lobe = Baseline::parse(design).is_none_or(Baseline::computes_lobe);
-    if design != "unit" && !src.unit.is_default() {
+    let lobe = design.computes_lobe();
+    if design != DesignKind::Unit && !src.unit.is_default() {
         notes.push(format!(
             "{} output: correctly rounded (≤ ½ ulp), checked against the exact rounding by the tests, not measured here",
             src.unit.output.name()
@@ -226,7 +228,7 @@ fn make_row(src: &RowSource, options: &SweepOptions) -> Row {
     let unit = reciprocal.is_some();
     let mut row = Row {
         bits: dp.config.bits,
-        design: design.into(),
+        design: design.name().into(),
         target: flow.target.name().into(),
         flow: flow.name(),
         form: dp.config.form.name().into(),

@@ -6,6 +6,7 @@ use crate::datapath::output::{OutputFormat, Reciprocal};
 use crate::eda::synth::Design;
 use crate::sweep::baselines::{self, Baseline};
 use crate::sweep::options::{SweepOptions, UnitChoice};
+use crate::sweep::row::DesignKind;
 
 /// The generated unit's Verilog ([`crate::rtl::generate`] with its default options: the
 /// coefficient and n as input ports, normalized).
@@ -40,12 +41,12 @@ pub fn reciprocal_design(
     ))
 }
 
-/// The Verilog of a design of [`DESIGNS`] at the datapath's width and formats.
-pub fn design_source(dp: &Datapath, design: &str) -> Option<Design> {
-    if design == "unit" {
-        return Some(unit_design(dp));
+/// The Verilog of a design at the datapath's width and formats.
+pub fn design_source(dp: &Datapath, design: DesignKind) -> Design {
+    match design {
+        DesignKind::Unit => unit_design(dp),
+        DesignKind::Baseline(b) => baselines::design(&baseline_datapath(dp, b), b),
     }
-    Baseline::parse(design).map(|b| baselines::design(&baseline_datapath(dp, b), b))
 }
 
 /// The datapath a baseline is built from for a unit datapath `dp`: `dp` itself where the
@@ -63,9 +64,9 @@ pub fn baseline_datapath(dp: &Datapath, baseline: Baseline) -> Datapath {
 /// The configurations a baseline design is swept in: the default's (fixed point), and for
 /// the pipelined divide also each float output format swept, with the default reciprocal
 /// (a baseline has none). Only the output format of the choice matters to a baseline.
-pub fn baseline_choices(options: &SweepOptions, design: &str) -> Vec<UnitChoice> {
+pub fn baseline_choices(options: &SweepOptions, design: DesignKind) -> Vec<UnitChoice> {
     let mut out = vec![UnitChoice::default()];
-    if Baseline::parse(design) == Some(Baseline::PipelinedDivide) {
+    if design == DesignKind::Baseline(Baseline::PipelinedDivide) {
         for &output in &options.outputs {
             let c = UnitChoice {
                 output,
@@ -89,19 +90,19 @@ pub fn for_target(dp: &Datapath, target: crate::eda::target::Target) -> Datapath
         .expect("a valid configuration stays valid on another target")
 }
 
-/// The reciprocal method and output format of a design of [`DESIGNS`] built with the unit's
+/// The reciprocal method and output format of a design built with the unit's
 /// `choice`: the unit's own; a baseline has no reciprocal, and its output is fixed point
 /// except for the pipelined divide, which divides in the unit's output format.
-pub fn design_choice(choice: UnitChoice, design: &str) -> (Option<Reciprocal>, OutputFormat) {
-    match Baseline::parse(design) {
+pub fn design_choice(choice: UnitChoice, design: DesignKind) -> (Option<Reciprocal>, OutputFormat) {
+    match design.baseline() {
         Some(b) => (None, b.output_format(choice.output)),
         None => (Some(choice.reciprocal), choice.output),
     }
 }
 
-/// Pipeline latency in cycles of a design of [`DESIGNS`].
-pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
-    match Baseline::parse(design) {
+/// Pipeline latency in cycles of a design.
+pub fn design_latency(dp: &Datapath, design: DesignKind) -> u32 {
+    match design.baseline() {
         Some(b) => b.latency(&baseline_datapath(dp, b)),
         None => dp.latency(),
     }
@@ -110,13 +111,13 @@ pub fn design_latency(dp: &Datapath, design: &str) -> u32 {
 /// The file-name stem of a design in one unit configuration: the design's name, and
 /// `unit-{reciprocal}-{output}` for a unit configuration other than the default (which keeps
 /// the names, and so the cache entries, of sweeps from before the choice existed).
-pub(super) fn design_stem(design: &str, unit: UnitChoice) -> String {
-    if design == "unit" && !unit.is_default() {
+pub(super) fn design_stem(design: DesignKind, unit: UnitChoice) -> String {
+    if design == DesignKind::Unit && !unit.is_default() {
         format!("unit-{}-{}", unit.reciprocal.name(), unit.output.name())
-    } else if design != "unit" && !unit.is_default() {
+    } else if design != DesignKind::Unit && !unit.is_default() {
         // A baseline in a float output format: only the format names it.
         format!("{design}-{}", unit.output.name())
     } else {
-        design.to_string()
+        design.name().to_string()
     }
 }

@@ -56,7 +56,7 @@ fn estimate_each(cache: &Path, tasks: &[CostTask], tool_runs: u32) -> Vec<Option
                 return None;
             };
             let name = flow.name();
-            let design = design_stem(&t.design, t.unit);
+            let design = design_stem(t.design, t.unit);
             known
                 .iter()
                 .filter(|k| k.0 == design && k.2 == name)
@@ -179,7 +179,7 @@ pub fn estimate_plan(options: &SweepOptions) -> Result<PlanEstimate, String> {
             if let Job::Synth(f) = t.job {
                 e.longest_job = format!(
                     "{} W={} {}",
-                    design_stem(&t.design, t.unit),
+                    design_stem(t.design, t.unit),
                     t.bits,
                     f.name()
                 );

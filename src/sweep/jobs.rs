@@ -5,6 +5,7 @@ use crate::eda::synth::{Design, Flow, Yosys};
 use crate::fsutil::write_atomic;
 use crate::sweep::cost::{Cost, SimCost, measure_cost, measure_sim};
 use crate::sweep::options::{SweepOptions, UnitChoice};
+use crate::sweep::row::DesignKind;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -17,12 +18,12 @@ pub(super) enum Job {
 
 /// What a tool job's result is filed under: width, design, the unit's configuration (the
 /// default for the baselines) and the job.
-pub(super) type DoneKey = (u32, String, UnitChoice, Job);
+pub(super) type DoneKey = (u32, DesignKind, UnitChoice, Job);
 
 pub(super) struct CostTask {
     pub(super) limit: Duration,
     pub(super) bits: u32,
-    pub(super) design: String,
+    pub(super) design: DesignKind,
     /// The unit's configuration (the default for a baseline).
     pub(super) unit: UnitChoice,
     pub(super) job: Job,
@@ -46,7 +47,7 @@ pub struct JobSpec {
     /// W.
     pub bits: u32,
     /// The design (tool jobs, and the accuracy of a unit configuration alone).
-    pub design: Option<String>,
+    pub design: Option<DesignKind>,
     /// The tool job.
     pub(super) job: Option<Job>,
     /// The unit's configuration (the default for the baselines and the width's accuracy).
@@ -60,8 +61,8 @@ impl JobSpec {
     /// the unit's configuration after `unit` when it is not the default
     /// (`synth unit table/fixed W=16 ecp5`).
     pub fn describe(&self) -> String {
-        let what = match &self.design {
-            Some(d) if d == "unit" && !self.unit.is_default() => {
+        let what = match self.design {
+            Some(DesignKind::Unit) if !self.unit.is_default() => {
                 format!(" unit {}", self.unit.name())
             }
             Some(d) => format!(" {d}"),
@@ -98,9 +99,9 @@ impl JobSpec {
                 self.unit.output.name().into(),
             ]);
         }
-        match (&self.design, self.job) {
+        match (self.design, self.job) {
             (Some(d), Some(job)) => {
-                a.extend(["--design".into(), d.clone()]);
+                a.extend(["--design".into(), d.name().into()]);
                 match job {
                     Job::Synth(flow) => {
                         a.extend([
@@ -135,7 +136,7 @@ impl JobSpec {
             }
             (design, _) => {
                 if let Some(d) = design {
-                    a.extend(["--design".into(), d.clone()]);
+                    a.extend(["--design".into(), d.name().into()]);
                 }
                 a.extend(["--job".into(), "accuracy".into()]);
                 a.extend([
@@ -229,7 +230,7 @@ mod tests {
         o.overrides.set("table_bits=6").unwrap();
         let spec = JobSpec {
             bits: 8,
-            design: Some("unit".into()),
+            design: Some(DesignKind::Unit),
             job: Some(Job::Synth(Flow::new(Target::Ecp5))),
             unit: UnitChoice::default(),
             file: "cost-unit-w8-ecp5-0123.json".into(),
@@ -254,7 +255,7 @@ mod tests {
         };
         let spec = JobSpec {
             bits: 8,
-            design: Some("unit".into()),
+            design: Some(DesignKind::Unit),
             job: None,
             unit: table,
             file: "accuracy-unit-table-float-w8-0123.json".into(),

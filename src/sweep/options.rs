@@ -7,7 +7,7 @@ use crate::eda::synth::{self, Flow, SynthOptions, Yosys};
 use crate::eda::target::Target;
 use crate::error::InputError;
 use crate::math::reference::Form;
-use crate::sweep::row::DESIGNS;
+use crate::sweep::row::DesignKind;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::time::Duration;
@@ -43,8 +43,8 @@ pub struct SweepOptions {
     pub tool_limit: Duration,
     /// Show a progress bar (only ever on a terminal).
     pub progress: bool,
-    /// The designs to include (a subset of [`DESIGNS`]).
-    pub designs: Vec<String>,
+    /// The designs to include.
+    pub designs: Vec<DesignKind>,
     /// Run nextpnr after Yosys (off: cell counts only, much faster).
     pub place_and_route: bool,
     /// Placement seeds of each place and route (seeds 1..=N; Fmax is their median).
@@ -81,7 +81,7 @@ impl SweepOptions {
             sim_cycles: 200_000,
             tool_limit: Duration::from_secs(900),
             progress: true,
-            designs: DESIGNS.iter().map(|d| d.to_string()).collect(),
+            designs: DesignKind::ALL.to_vec(),
             place_and_route: true,
             pnr_seeds: synth::DEFAULT_PNR_SEEDS,
             targets: vec![Target::Hx8k],
@@ -112,11 +112,10 @@ impl SweepOptions {
     }
 
     /// The selected designs, in report order.
-    pub fn selected_designs(&self) -> impl Iterator<Item = &'static str> + '_ {
-        DESIGNS
-            .iter()
-            .copied()
-            .filter(|d| self.designs.iter().any(|x| x == d))
+    pub fn selected_designs(&self) -> impl Iterator<Item = DesignKind> + '_ {
+        DesignKind::ALL
+            .into_iter()
+            .filter(|d| self.designs.contains(d))
     }
 
     /// The cache directory.

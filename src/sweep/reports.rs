@@ -7,7 +7,7 @@ use crate::fsutil::write_atomic;
 use crate::sweep::accuracy::{ENERGY_MAX_BITS, UnitAccuracy, WidthAccuracy};
 use crate::sweep::best;
 use crate::sweep::options::SweepOptions;
-use crate::sweep::row::{self, DESIGNS, Row};
+use crate::sweep::row::{self, DESIGNS, DesignKind, Row};
 use crate::sweep::text::{fmt_count, fmt_fits, fmt_opt, ratio};
 use serde::Serialize;
 
@@ -236,7 +236,7 @@ pub fn report_markdown(
             md += &headline(rows, hw, &flow.name());
         }
     }
-    if options.selected_designs().any(|d| d == "unit") {
+    if options.selected_designs().any(|d| d == DesignKind::Unit) {
         md += &best::markdown(rows);
     }
     for flow in options.flows() {

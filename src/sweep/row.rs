@@ -1,9 +1,77 @@
 //! The rows of a sweep, as `sweep.csv` and `sweep.json` hold them: the [`Row`] type, its
 //! [`columns`] and the [`DESIGNS`] a row names. The sweep fills them and the plots read them.
 
+use crate::sweep::baselines::Baseline;
 use serde::{Deserialize, Serialize};
 
-/// The designs of a sweep row, in report order.
+/// One design of a sweep: the generated unit or a baseline. Its name ([`DesignKind::name`])
+/// is what rows, file names, cache keys and `--designs` say, and what it serializes as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DesignKind {
+    /// The generated unit (in every configuration swept).
+    Unit,
+    /// One of the naive designs of [`crate::sweep::baselines`].
+    Baseline(Baseline),
+}
+
+impl DesignKind {
+    /// Every design, in report order.
+    pub const ALL: [DesignKind; 5] = [
+        DesignKind::Unit,
+        DesignKind::Baseline(Baseline::NaiveDivide),
+        DesignKind::Baseline(Baseline::NaiveSquare),
+        DesignKind::Baseline(Baseline::Multiplier),
+        DesignKind::Baseline(Baseline::PipelinedDivide),
+    ];
+
+    /// The name used in rows, files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            DesignKind::Unit => "unit",
+            DesignKind::Baseline(b) => b.name(),
+        }
+    }
+
+    /// The design of a name, if it is one.
+    pub fn parse(name: &str) -> Option<DesignKind> {
+        DesignKind::ALL.into_iter().find(|d| d.name() == name)
+    }
+
+    /// The baseline, if it is one.
+    pub fn baseline(self) -> Option<Baseline> {
+        match self {
+            DesignKind::Unit => None,
+            DesignKind::Baseline(b) => Some(b),
+        }
+    }
+
+    /// Whether it computes the lobe (and so has an accuracy): all but the multiplier.
+    pub fn computes_lobe(self) -> bool {
+        self.baseline().is_none_or(Baseline::computes_lobe)
+    }
+}
+
+impl std::fmt::Display for DesignKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for DesignKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for DesignKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        DesignKind::parse(&name)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown design {name:?}")))
+    }
+}
+
+/// The names of the designs of a sweep row ([`DesignKind::ALL`]), in report order.
 pub const DESIGNS: [&str; 5] = [
     "unit",
     "naive_divide",
@@ -169,3 +237,21 @@ pub const CSV_VERSION_COLUMN: &str = "format_version";
 /// The version of `sweep.csv`: bumped whenever [`Row`] changes (the schema test holds it to
 /// `schemas/sweep-csv.v<N>.schema.json`).
 pub const CSV_VERSION: u32 = 2;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn design_names_are_those_of_the_rows_and_round_trip() {
+        let names: Vec<&str> = DesignKind::ALL.iter().map(|d| d.name()).collect();
+        assert_eq!(names, DESIGNS);
+        for d in DesignKind::ALL {
+            assert_eq!(DesignKind::parse(d.name()), Some(d));
+            let text = serde_json::to_string(&d).unwrap();
+            assert_eq!(text, format!("\"{}\"", d.name()));
+            assert_eq!(serde_json::from_str::<DesignKind>(&text).unwrap(), d);
+        }
+        assert_eq!(DesignKind::parse("reciprocal"), None);
+    }
+}

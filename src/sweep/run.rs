@@ -213,7 +213,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
                 loop {
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     let Some(task) = tasks.get(i) else { break };
-                    let design = design_stem(&task.design, task.unit);
+                    let design = design_stem(task.design, task.unit);
                     let what = match task.job {
                         Job::Synth(f) => format!("{design} W={} {}", task.bits, f.name()),
                         Job::Sim => format!("{design} W={} verilator", task.bits),
@@ -223,10 +223,7 @@ pub fn run(options: &SweepOptions) -> Result<SweepSummary, String> {
                     results
                         .lock()
                         .expect("no panic while holding the lock")
-                        .push((
-                            (task.bits, task.design.clone(), task.unit, task.job),
-                            result,
-                        ));
+                        .push(((task.bits, task.design, task.unit, task.job), result));
                     bar.inc(1);
                     let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
                     if !terminal && options.progress {

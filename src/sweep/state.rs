@@ -15,6 +15,7 @@ use crate::sweep::cost::{Cost, SimCost};
 use crate::sweep::designs::{baseline_choices, design_source, design_stem, for_target};
 use crate::sweep::jobs::{CostTask, Done, DoneKey, Job, JobSpec};
 use crate::sweep::options::{SweepOptions, UnitChoice};
+use crate::sweep::row::DesignKind;
 use std::collections::HashMap;
 use std::path::PathBuf;
 
@@ -136,7 +137,7 @@ impl State {
         } else {
             String::new()
         };
-        let with_unit = options.selected_designs().any(|d| d == "unit");
+        let with_unit = options.selected_designs().any(|d| d == DesignKind::Unit);
         let units: Vec<Vec<UnitBuild>> = datapaths
             .iter()
             .map(|dp| {
@@ -153,7 +154,7 @@ impl State {
         let baseline_dps: Vec<Vec<(UnitChoice, Result<Datapath, String>)>> = datapaths
             .iter()
             .map(|dp| {
-                baseline_choices(options, "pipelined_divide")
+                baseline_choices(options, DesignKind::Baseline(Baseline::PipelinedDivide))
                     .into_iter()
                     .map(|c| {
                         let built = if c.is_default() {
@@ -171,7 +172,7 @@ impl State {
         let width_job = (with_unit && options.units().contains(&UnitChoice::default()))
             || options
                 .selected_designs()
-                .any(|d| Baseline::parse(d).is_some_and(Baseline::computes_lobe));
+                .any(|d| d != DesignKind::Unit && d.computes_lobe());
         let accuracy_key = |dp: &Datapath, tag: &str| {
             hash_key(&[
                 SCHEMA,
@@ -204,7 +205,7 @@ impl State {
             for b in builds.iter().filter(|b| !b.choice.is_default()) {
                 let Ok(m) = &b.measured else { continue };
                 let key = accuracy_key(m, "unit alone");
-                let stem = design_stem("unit", b.choice);
+                let stem = design_stem(DesignKind::Unit, b.choice);
                 let path = cache.join(format!("accuracy-{stem}-w{w}-{key}.json"));
                 accuracy.push(AccuracyJob {
                     unit: Some(b.choice),
@@ -224,7 +225,7 @@ impl State {
                 for design in options.selected_designs() {
                     // (configuration, datapath of the Verilator run, datapath per flow).
                     let variants: Vec<(UnitChoice, Datapath, Vec<Option<Datapath>>)> =
-                        if design == "unit" {
+                        if design == DesignKind::Unit {
                             builds
                                 .iter()
                                 .filter_map(|b| {
@@ -256,7 +257,7 @@ impl State {
                             flows.iter().zip(&flow_versions).zip(&per_flow)
                         {
                             let Some(fdp) = fdp else { continue };
-                            let source = design_source(fdp, design).expect("known design");
+                            let source = design_source(fdp, design);
                             let key = hash_key(&[
                                 SCHEMA,
                                 synth::FLOW_VERSION,
@@ -274,7 +275,7 @@ impl State {
                             ));
                         }
                         if verilator {
-                            let source = design_source(&sim_dp, design).expect("known design");
+                            let source = design_source(&sim_dp, design);
                             let key = hash_key(&[
                                 SCHEMA,
                                 &source.digest(),
@@ -307,12 +308,12 @@ impl State {
                             };
                             match cached {
                                 Some(d) => {
-                                    done.insert((w, design.to_string(), unit, job), (d, true));
+                                    done.insert((w, design, unit, job), (d, true));
                                 }
                                 None => tasks.push(CostTask {
                                     limit: options.tool_limit,
                                     bits: w,
-                                    design: design.to_string(),
+                                    design,
                                     unit,
                                     job,
                                     source,
@@ -400,7 +401,7 @@ impl State {
                 let path = j.result.as_ref().err()?;
                 Some(JobSpec {
                     bits: j.dp.config.bits,
-                    design: j.unit.map(|_| "unit".to_string()),
+                    design: j.unit.map(|_| DesignKind::Unit),
                     job: None,
                     unit: j.unit.unwrap_or_default(),
                     file: path.file_name()?.to_string_lossy().into_owned(),
@@ -410,7 +411,7 @@ impl State {
         jobs.extend(self.tasks.iter().map(|t| {
             JobSpec {
                 bits: t.bits,
-                design: Some(t.design.clone()),
+                design: Some(t.design),
                 job: Some(t.job),
                 unit: t.unit,
                 file: t

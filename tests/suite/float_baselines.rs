@@ -10,7 +10,10 @@ use schlick_rtl::datapath::{Config, Datapath, Signal};
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::sweep::baseline_sim::{self, Simulator};
 use schlick_rtl::sweep::baselines::{self, Baseline};
-use schlick_rtl::sweep::{self, UnitChoice};
+use schlick_rtl::sweep::{self, DesignKind, UnitChoice};
+
+const PIPELINED: DesignKind = DesignKind::Baseline(Baseline::PipelinedDivide);
+const NAIVE: DesignKind = DesignKind::Baseline(Baseline::NaiveDivide);
 use schlick_rtl::verify::contract::{self, Input};
 
 const FLOATS: [OutputFormat; 3] = [
@@ -136,12 +139,9 @@ fn each_output_format_gets_its_own_pipelined_divide() {
             output,
             ..UnitChoice::default()
         };
+        assert_eq!(sweep::design_choice(choice, PIPELINED), (None, output));
         assert_eq!(
-            sweep::design_choice(choice, "pipelined_divide"),
-            (None, output)
-        );
-        assert_eq!(
-            sweep::design_choice(choice, "naive_divide"),
+            sweep::design_choice(choice, NAIVE),
             (None, OutputFormat::Fixed)
         );
     }
@@ -152,21 +152,14 @@ fn each_output_format_gets_its_own_pipelined_divide() {
             _ => unreachable!(),
         };
         // The square, products, two normalization stages, p + 2 quotient bits, the rounding.
-        assert_eq!(sweep::design_latency(&d, "pipelined_divide"), p + 7);
+        assert_eq!(sweep::design_latency(&d, PIPELINED), p + 7);
         // The naive divide of a float unit is the fixed-point one.
-        let naive = sweep::design_source(&d, "naive_divide").unwrap();
-        assert_eq!(
-            naive.digest(),
-            sweep::design_source(&fixed, "naive_divide")
-                .unwrap()
-                .digest()
-        );
-        let float = sweep::design_source(&d, "pipelined_divide").unwrap();
+        let naive = sweep::design_source(&d, NAIVE);
+        assert_eq!(naive.digest(), sweep::design_source(&fixed, NAIVE).digest());
+        let float = sweep::design_source(&d, PIPELINED);
         assert_ne!(
             float.digest(),
-            sweep::design_source(&fixed, "pipelined_divide")
-                .unwrap()
-                .digest()
+            sweep::design_source(&fixed, PIPELINED).digest()
         );
     }
 }

@@ -7,7 +7,8 @@
 use crate::common;
 
 use common::{bin, skip_without};
-use schlick_rtl::sweep::{self, SweepOptions};
+use schlick_rtl::sweep::baselines::Baseline;
+use schlick_rtl::sweep::{self, DesignKind, SweepOptions};
 use serde_json::Value;
 
 #[test]
@@ -66,7 +67,7 @@ fn synth_json_lists_each_seed_and_their_median() {
 fn multiplier_sweep(out: &std::path::Path, seeds: u32) -> SweepOptions {
     let mut o = SweepOptions::new(vec![6], out);
     o.synth = true;
-    o.designs = vec!["multiplier".into()];
+    o.designs = vec![DesignKind::Baseline(Baseline::Multiplier)];
     o.progress = false;
     o.sim_cycles = 1000;
     o.pnr_seeds = seeds;

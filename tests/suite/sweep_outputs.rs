@@ -2,7 +2,7 @@
 //! the plots, resuming from the cache, and recomputing a changed configuration.
 
 use schlick_rtl::math::reference::Form;
-use schlick_rtl::sweep::{self, SweepOptions};
+use schlick_rtl::sweep::{self, DesignKind, SweepOptions};
 use std::path::Path;
 
 fn options(out: &Path) -> SweepOptions {
@@ -332,10 +332,10 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
     let jobs = sweep::plan(&f).unwrap();
     let unit_job = jobs
         .iter()
-        .find(|j| j.design.as_deref() == Some("unit"))
+        .find(|j| j.design == Some(DesignKind::Unit))
         .expect("an accuracy job of a configuration alone");
     let mut one = f.clone();
-    one.designs = vec!["unit".into()];
+    one.designs = vec![DesignKind::Unit];
     one.reciprocals = vec![unit_job.unit.reciprocal];
     one.outputs = vec![unit_job.unit.output];
     let path = sweep::run_job(&one, "accuracy", Some(&unit_job.file)).unwrap();

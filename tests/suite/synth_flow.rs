@@ -10,7 +10,7 @@ use schlick_rtl::eda::synth::{self, SynthOptions};
 use schlick_rtl::eda::tools;
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::sweep::baselines::{self, Baseline};
-use schlick_rtl::sweep::{self, SweepOptions};
+use schlick_rtl::sweep::{self, DesignKind, SweepOptions};
 use std::time::Duration;
 
 fn tools_or_skip() -> Option<tools::Tools> {
@@ -96,7 +96,7 @@ fn sweep_with_synthesis_end_to_end() {
     o.jobs = 2;
     // The generated unit and the multiplier (the naive designs take minutes even at W = 6);
     // the unit is only synthesized, the multiplier placed and routed too is covered above.
-    o.designs = vec!["unit".into(), "multiplier".into()];
+    o.designs = vec![DesignKind::Unit, DesignKind::Baseline(Baseline::Multiplier)];
     o.place_and_route = false;
     o.progress = false;
     o.sim_cycles = 5000;
