@@ -61,10 +61,8 @@ pub use designs::{
 pub use estimate::{PlanEstimate, estimate_plan};
 pub use jobs::{JobSpec, shell_quote};
 pub use options::{SweepOptions, UnitChoice, parse_bits};
-pub use reports::{
-    ColumnInfo, JsonRow, OptionsInfo, SweepFile, SweepSummary, report_markdown, to_csv,
-};
-pub use row::DesignKind;
+pub use reports::{ColumnInfo, JsonRow, OptionsInfo, SweepFile, SweepSummary, report_markdown};
+pub use row::{DesignKind, to_csv};
 pub use run::{check_output_paths, collect, missing_line, plan, run, run_job};
 // `best` formats its tables like the report's.
 use text::{fmt_count, fmt_fits, fmt_opt, ratio};

@@ -30,34 +30,6 @@ pub struct SweepSummary {
     pub longest: Vec<(f64, String)>,
 }
 
-fn csv_field(v: &serde_json::Value) -> String {
-    match v {
-        serde_json::Value::Null => String::new(),
-        serde_json::Value::String(s) => {
-            if s.contains([',', '"', '\n']) {
-                format!("\"{}\"", s.replace('"', "\"\""))
-            } else {
-                s.clone()
-            }
-        }
-        other => other.to_string(),
-    }
-}
-
-/// The CSV text of rows: the format version, then [`row::columns`] — the [`Row`] type's fields.
-pub fn to_csv(rows: &[Row]) -> String {
-    let names: Vec<String> = row::columns().into_iter().map(|(n, _)| n).collect();
-    let mut text = format!("{},{}\n", row::CSV_VERSION_COLUMN, names.join(","));
-    for r in rows {
-        let fields: Vec<String> = crate::formats::ordered_fields(r)
-            .iter()
-            .map(|(_, v)| csv_field(v))
-            .collect();
-        text += &format!("{},{}\n", row::CSV_VERSION, fields.join(","));
-    }
-    text
-}
-
 /// One element of `rows` in `sweep.json`: a [`Row`] and where it came from.
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct JsonRow {
@@ -141,7 +113,11 @@ pub(super) fn write_outputs(
 ) -> Result<(), String> {
     let out = &options.out;
     let err = |e: std::io::Error| e.to_string();
-    write_atomic(&out.join("sweep.csv"), to_csv(&summary.rows).as_bytes()).map_err(err)?;
+    write_atomic(
+        &out.join("sweep.csv"),
+        row::to_csv(&summary.rows).as_bytes(),
+    )
+    .map_err(err)?;
     let file = SweepFile {
         columns: row::columns()
             .into_iter()

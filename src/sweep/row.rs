@@ -214,11 +214,63 @@ pub struct Row {
     pub note: String,
 }
 
+impl Row {
+    /// The row's columns with their values, in the order the type declares its fields: the one
+    /// list the CSV header ([`columns`]) and every CSV line ([`Row::csv_line`]) are made from.
+    fn fields(&self) -> Vec<(String, serde_json::Value)> {
+        crate::formats::ordered_fields(self)
+    }
+
+    /// The CSV header: [`CSV_VERSION_COLUMN`], then the names of [`columns`].
+    pub fn csv_header() -> String {
+        let names: Vec<String> = Row::default()
+            .fields()
+            .into_iter()
+            .map(|(n, _)| n)
+            .collect();
+        format!("{CSV_VERSION_COLUMN},{}", names.join(","))
+    }
+
+    /// The row as one CSV line (no line end): [`CSV_VERSION`], then its fields in the
+    /// header's order (a missing value is an empty field).
+    pub fn csv_line(&self) -> String {
+        let fields: Vec<String> = self.fields().iter().map(|(_, v)| csv_field(v)).collect();
+        format!("{CSV_VERSION},{}", fields.join(","))
+    }
+}
+
+/// One CSV field: empty for a missing value, quoted when it holds a comma, a quote or a line
+/// end.
+fn csv_field(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Null => String::new(),
+        serde_json::Value::String(s) => {
+            if s.contains([',', '"', '\n']) {
+                format!("\"{}\"", s.replace('"', "\"\""))
+            } else {
+                s.clone()
+            }
+        }
+        other => other.to_string(),
+    }
+}
+
+/// The text of `sweep.csv`: [`Row::csv_header`], then one [`Row::csv_line`] per row.
+pub fn to_csv(rows: &[Row]) -> String {
+    let mut text = Row::csv_header() + "\n";
+    for r in rows {
+        text += &r.csv_line();
+        text += "\n";
+    }
+    text
+}
+
 /// Column name and meaning, in CSV order, from the [`Row`] type itself (its field names and
 /// doc comments): the CSV header is these names after [`CSV_VERSION_COLUMN`].
 pub fn columns() -> Vec<(String, String)> {
     let schema = crate::formats::object_schema::<Row>();
-    crate::formats::ordered_fields(&Row::default())
+    Row::default()
+        .fields()
         .into_iter()
         .map(|(name, _)| {
             let meaning = schema["properties"][&name]["description"]
@@ -253,5 +305,32 @@ mod tests {
             assert_eq!(serde_json::from_str::<DesignKind>(&text).unwrap(), d);
         }
         assert_eq!(DesignKind::parse("reciprocal"), None);
+    }
+
+    #[test]
+    fn every_csv_line_has_the_header_s_columns() {
+        let header = Row::csv_header();
+        let names: Vec<String> = columns().into_iter().map(|(n, _)| n).collect();
+        assert_eq!(header, format!("{CSV_VERSION_COLUMN},{}", names.join(",")));
+        let row = Row {
+            bits: 8,
+            design: "unit".into(),
+            note: "a, \"quoted\" note".into(),
+            fmax_mhz: Some(12.5),
+            ..Row::default()
+        };
+        let line = row.csv_line();
+        assert!(
+            line.starts_with(&format!("{CSV_VERSION},8,unit,")),
+            "{line}"
+        );
+        assert!(line.ends_with(",\"a, \"\"quoted\"\" note\""), "{line}");
+        // Unquoted, the line splits into the header's columns but for the note's comma.
+        let unquoted = line.replace("\"a, \"\"quoted\"\" note\"", "note");
+        assert_eq!(unquoted.split(',').count(), header.split(',').count());
+        assert_eq!(
+            to_csv(std::slice::from_ref(&row)),
+            format!("{header}\n{line}\n")
+        );
     }
 }
