@@ -197,7 +197,7 @@ struct RowSource<'a> {
 fn not_built_row(dp: &Datapath, unit: UnitChoice, flow: Flow, reason: &str) -> Row {
     Row {
         bits: dp.config.bits,
-        design: "unit".into(),
+        design: DesignKind::Unit.name().into(),
         target: flow.target.name().into(),
         flow: flow.name(),
         form: dp.config.form.name().into(),

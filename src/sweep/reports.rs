@@ -5,9 +5,10 @@ use crate::datapath::output::{OutputFormat, Reciprocal};
 use crate::eda::synth;
 use crate::fsutil::write_atomic;
 use crate::sweep::accuracy::{ENERGY_MAX_BITS, UnitAccuracy, WidthAccuracy};
+use crate::sweep::baselines::Baseline;
 use crate::sweep::best;
 use crate::sweep::options::SweepOptions;
-use crate::sweep::row::{self, DESIGNS, DesignKind, Row};
+use crate::sweep::row::{self, DesignKind, Row};
 use crate::sweep::text::{fmt_count, fmt_fits, fmt_opt, ratio};
 use serde::Serialize;
 
@@ -220,7 +221,10 @@ pub fn report_markdown(
         md += &format!("## The generated unit on `{name}`, per width\n\n");
         md += "| W | reciprocal | output | latency | max err (ulp) | RMS (ulp) | correct bits | ρ_q unit [min, max] | ρ_q fit max (n) | LUTs | FFs | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns | critical path |\n";
         md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-        for r in rows.iter().filter(|r| r.design == "unit" && r.flow == name) {
+        for r in rows
+            .iter()
+            .filter(|r| r.is(DesignKind::Unit) && r.flow == name)
+        {
             let (recip, out) = (
                 r.reciprocal.as_deref().unwrap_or("–"),
                 r.output.as_deref().unwrap_or("–"),
@@ -393,23 +397,23 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         .filter(|r| r.bits == w && r.flow == flow)
         .collect();
     // A baseline in one output format (the pipelined divide is also swept in each float one).
-    let at_in = |design: &str, output: &str| {
-        here.iter()
-            .copied()
-            .find(|r| r.design == design && r.output.as_deref().unwrap_or("fixed") == output)
+    let at_in = |design: Baseline, output: &str| {
+        here.iter().copied().find(|r| {
+            r.is(DesignKind::Baseline(design)) && r.output.as_deref().unwrap_or("fixed") == output
+        })
     };
-    let at = |design: &str| at_in(design, "fixed");
+    let at = |design: Baseline| at_in(design, "fixed");
     let units: Vec<&Row> = here
         .iter()
         .copied()
-        .filter(|r| r.design == "unit")
+        .filter(|r| r.is(DesignKind::Unit))
         .collect();
     let several = units.len() > 1;
     let label = |r: &Row| {
         let output = r.output.as_deref().unwrap_or("fixed");
-        if r.design == "unit" && several {
+        if r.is(DesignKind::Unit) && several {
             format!("unit {}", best::config_name(r))
-        } else if r.design != "unit" && output != "fixed" {
+        } else if !r.is(DesignKind::Unit) && output != "fixed" {
             format!("{} ({output})", r.design)
         } else {
             r.design.clone()
@@ -417,8 +421,8 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
     };
     let mut md = format!("## At W = {w} on `{flow}`\n\n");
     md += "| design | latency | max err (ulp) | LUTs | FFs | DSPs | BRAMs | NAND2 eq. | depth | fits | Fmax MHz | latency ns |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for d in DESIGNS {
-        for r in here.iter().filter(|r| r.design == d) {
+    for d in DesignKind::ALL {
+        for r in here.iter().filter(|r| r.is(d)) {
             if let Some(why) = &r.not_built {
                 md += &format!(
                     "| {} | not built: {} |||||||||||\n",
@@ -461,8 +465,11 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         let name = label(u);
         // The pipelined divide of the unit's own output format; the naive divide is fixed.
         let own = u.output.as_deref().unwrap_or("fixed");
-        for (base, goal) in [("pipelined_divide", Some(0.25)), ("naive_divide", None)] {
-            let output = if base == "pipelined_divide" {
+        for (base, goal) in [
+            (Baseline::PipelinedDivide, Some(0.25)),
+            (Baseline::NaiveDivide, None),
+        ] {
+            let output = if base == Baseline::PipelinedDivide {
                 own
             } else {
                 "fixed"
@@ -481,15 +488,15 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
                 );
             }
         }
-        if let Some(x) = ratio(f(Some(u)), f(at("multiplier"))) {
+        if let Some(x) = ratio(f(Some(u)), f(at(Baseline::Multiplier))) {
             md += &format!(
                 "* Fmax (median over the seeds): {name} {} MHz vs lone {w}×{w} multiplier {} MHz: ratio **{x:.2}**.\n",
                 fmt_fmax(u),
-                at("multiplier").map_or("–".into(), fmt_fmax),
+                at(Baseline::Multiplier).map_or("–".into(), fmt_fmax),
             );
         } else if !gates {
             let why = std::iter::once(u)
-                .chain(at("multiplier"))
+                .chain(at(Baseline::Multiplier))
                 .filter(|r| r.fmax_mhz.is_none())
                 .map(|r| format!("{}: {}", label(r), r.note))
                 .collect::<Vec<_>>()
@@ -499,7 +506,7 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
         if let Some(cp) = u.critical_path.as_deref() {
             md += &format!("* The critical path of {name} (nextpnr): `{cp}`.\n");
         }
-        if let Some(d) = at("pipelined_divide") {
+        if let Some(d) = at(Baseline::PipelinedDivide) {
             md += &format!(
                 "* Accuracy: {name} max {} ulp ({} failures), pipelined divide max {} ulp ({} failures).\n",
                 fmt_opt(u.max_err_ulps, 3),

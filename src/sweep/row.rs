@@ -215,6 +215,11 @@ pub struct Row {
 }
 
 impl Row {
+    /// Whether the row is of design `design` (the row holds its name).
+    pub fn is(&self, design: DesignKind) -> bool {
+        self.design == design.name()
+    }
+
     /// The row's columns with their values, in the order the type declares its fields: the one
     /// list the CSV header ([`columns`]) and every CSV line ([`Row::csv_line`]) are made from.
     fn fields(&self) -> Vec<(String, serde_json::Value)> {
