@@ -1,9 +1,77 @@
 //! The rows of a sweep, as `sweep.csv` and `sweep.json` hold them: the [`Row`] type, its
 //! [`columns`] and the [`DESIGNS`] a row names. The sweep fills them and the plots read them.
 
+use crate::sweep::baselines::Baseline;
 use serde::{Deserialize, Serialize};
 
-/// The designs of a sweep row, in report order.
+/// One design of a sweep: the generated unit or a baseline. Its name ([`DesignKind::name`])
+/// is what rows, file names, cache keys and `--designs` say, and what it serializes as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DesignKind {
+    /// The generated unit (in every configuration swept).
+    Unit,
+    /// One of the naive designs of [`crate::sweep::baselines`].
+    Baseline(Baseline),
+}
+
+impl DesignKind {
+    /// Every design, in report order.
+    pub const ALL: [DesignKind; 5] = [
+        DesignKind::Unit,
+        DesignKind::Baseline(Baseline::NaiveDivide),
+        DesignKind::Baseline(Baseline::NaiveSquare),
+        DesignKind::Baseline(Baseline::Multiplier),
+        DesignKind::Baseline(Baseline::PipelinedDivide),
+    ];
+
+    /// The name used in rows, files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            DesignKind::Unit => "unit",
+            DesignKind::Baseline(b) => b.name(),
+        }
+    }
+
+    /// The design of a name, if it is one.
+    pub fn parse(name: &str) -> Option<DesignKind> {
+        DesignKind::ALL.into_iter().find(|d| d.name() == name)
+    }
+
+    /// The baseline, if it is one.
+    pub fn baseline(self) -> Option<Baseline> {
+        match self {
+            DesignKind::Unit => None,
+            DesignKind::Baseline(b) => Some(b),
+        }
+    }
+
+    /// Whether it computes the lobe (and so has an accuracy): all but the multiplier.
+    pub fn computes_lobe(self) -> bool {
+        self.baseline().is_none_or(Baseline::computes_lobe)
+    }
+}
+
+impl std::fmt::Display for DesignKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for DesignKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for DesignKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        DesignKind::parse(&name)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown design {name:?}")))
+    }
+}
+
+/// The names of the designs of a sweep row ([`DesignKind::ALL`]), in report order.
 pub const DESIGNS: [&str; 5] = [
     "unit",
     "naive_divide",
@@ -146,11 +214,68 @@ pub struct Row {
     pub note: String,
 }
 
+impl Row {
+    /// Whether the row is of design `design` (the row holds its name).
+    pub fn is(&self, design: DesignKind) -> bool {
+        self.design == design.name()
+    }
+
+    /// The row's columns with their values, in the order the type declares its fields: the one
+    /// list the CSV header ([`columns`]) and every CSV line ([`Row::csv_line`]) are made from.
+    fn fields(&self) -> Vec<(String, serde_json::Value)> {
+        crate::formats::ordered_fields(self)
+    }
+
+    /// The CSV header: [`CSV_VERSION_COLUMN`], then the names of [`columns`].
+    pub fn csv_header() -> String {
+        let names: Vec<String> = Row::default()
+            .fields()
+            .into_iter()
+            .map(|(n, _)| n)
+            .collect();
+        format!("{CSV_VERSION_COLUMN},{}", names.join(","))
+    }
+
+    /// The row as one CSV line (no line end): [`CSV_VERSION`], then its fields in the
+    /// header's order (a missing value is an empty field).
+    pub fn csv_line(&self) -> String {
+        let fields: Vec<String> = self.fields().iter().map(|(_, v)| csv_field(v)).collect();
+        format!("{CSV_VERSION},{}", fields.join(","))
+    }
+}
+
+/// One CSV field: empty for a missing value, quoted when it holds a comma, a quote or a line
+/// end.
+fn csv_field(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Null => String::new(),
+        serde_json::Value::String(s) => {
+            if s.contains([',', '"', '\n']) {
+                format!("\"{}\"", s.replace('"', "\"\""))
+            } else {
+                s.clone()
+            }
+        }
+        other => other.to_string(),
+    }
+}
+
+/// The text of `sweep.csv`: [`Row::csv_header`], then one [`Row::csv_line`] per row.
+pub fn to_csv(rows: &[Row]) -> String {
+    let mut text = Row::csv_header() + "\n";
+    for r in rows {
+        text += &r.csv_line();
+        text += "\n";
+    }
+    text
+}
+
 /// Column name and meaning, in CSV order, from the [`Row`] type itself (its field names and
 /// doc comments): the CSV header is these names after [`CSV_VERSION_COLUMN`].
 pub fn columns() -> Vec<(String, String)> {
     let schema = crate::formats::object_schema::<Row>();
-    crate::formats::ordered_fields(&Row::default())
+    Row::default()
+        .fields()
         .into_iter()
         .map(|(name, _)| {
             let meaning = schema["properties"][&name]["description"]
@@ -169,3 +294,48 @@ pub const CSV_VERSION_COLUMN: &str = "format_version";
 /// The version of `sweep.csv`: bumped whenever [`Row`] changes (the schema test holds it to
 /// `schemas/sweep-csv.v<N>.schema.json`).
 pub const CSV_VERSION: u32 = 2;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn design_names_are_those_of_the_rows_and_round_trip() {
+        let names: Vec<&str> = DesignKind::ALL.iter().map(|d| d.name()).collect();
+        assert_eq!(names, DESIGNS);
+        for d in DesignKind::ALL {
+            assert_eq!(DesignKind::parse(d.name()), Some(d));
+            let text = serde_json::to_string(&d).unwrap();
+            assert_eq!(text, format!("\"{}\"", d.name()));
+            assert_eq!(serde_json::from_str::<DesignKind>(&text).unwrap(), d);
+        }
+        assert_eq!(DesignKind::parse("reciprocal"), None);
+    }
+
+    #[test]
+    fn every_csv_line_has_the_header_s_columns() {
+        let header = Row::csv_header();
+        let names: Vec<String> = columns().into_iter().map(|(n, _)| n).collect();
+        assert_eq!(header, format!("{CSV_VERSION_COLUMN},{}", names.join(",")));
+        let row = Row {
+            bits: 8,
+            design: "unit".into(),
+            note: "a, \"quoted\" note".into(),
+            fmax_mhz: Some(12.5),
+            ..Row::default()
+        };
+        let line = row.csv_line();
+        assert!(
+            line.starts_with(&format!("{CSV_VERSION},8,unit,")),
+            "{line}"
+        );
+        assert!(line.ends_with(",\"a, \"\"quoted\"\" note\""), "{line}");
+        // Unquoted, the line splits into the header's columns but for the note's comma.
+        let unquoted = line.replace("\"a, \"\"quoted\"\" note\"", "note");
+        assert_eq!(unquoted.split(',').count(), header.split(',').count());
+        assert_eq!(
+            to_csv(std::slice::from_ref(&row)),
+            format!("{header}\n{line}\n")
+        );
+    }
+}
