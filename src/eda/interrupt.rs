@@ -5,7 +5,7 @@
 //! ([`remove_on_signal`]). On either signal the groups are killed, the registered paths
 //! removed, one line is printed, and the process exits with 128 + the signal number (130 or
 //! 143). Results already written stay valid: every output and cache entry is renamed into
-//! place whole.
+//! place whole. [`run_logged`] runs a tool so with a time limit, its output into a log file.
 
 use std::cell::Cell;
 use std::collections::HashSet;
@@ -284,4 +284,59 @@ impl InGroup for Command {
     fn spawn_in_group(&mut self) -> io::Result<GroupChild> {
         spawn(self)
     }
+}
+
+/// How a run of [`run_logged`] ended.
+#[derive(Debug)]
+pub struct Logged {
+    /// Exit status 0.
+    pub ok: bool,
+    /// Killed at the time limit.
+    pub timed_out: bool,
+    /// stdout + stderr.
+    pub log: String,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+/// Runs `cmd` in `dir` with a time limit, its output going to the file `log`: in a process
+/// group of its own, so that the limit or an interruption stops the tool and everything it
+/// started (yosys-abc, make, the compiler).
+pub fn run_logged(
+    mut cmd: Command,
+    dir: &Path,
+    log: &Path,
+    limit: Duration,
+) -> Result<Logged, String> {
+    let start = Instant::now();
+    let log_file = std::fs::File::create(log).map_err(|e| format!("{}: {e}", log.display()))?;
+    let err_file = log_file.try_clone().map_err(|e| e.to_string())?;
+    let program = format!("{:?}", cmd.get_program());
+    let mut child = cmd
+        .current_dir(dir)
+        .stdout(log_file)
+        .stderr(err_file)
+        .spawn_in_group()
+        .map_err(|e| format!("cannot run {program}: {e}"))?;
+    let pid = child.child().id();
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(status)) => break Some(status),
+            Ok(None) => {}
+            Err(e) => return Err(e.to_string()),
+        }
+        if start.elapsed() > limit {
+            kill_group(pid);
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    drop(child);
+    Ok(Logged {
+        ok: status.is_some_and(|s| s.success()),
+        timed_out: status.is_none(),
+        log: std::fs::read_to_string(log).unwrap_or_default(),
+        seconds: start.elapsed().as_secs_f64(),
+    })
 }

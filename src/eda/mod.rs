@@ -1,9 +1,10 @@
 //! The EDA side: the implementation targets and their delay models ([`target`]), the
 //! synthesis and place-and-route flows ([`synth`]), the tool lookup and versions
-//! ([`tools`]), and the process groups that let an interrupt stop the tools they run
-//! ([`interrupt`]).
+//! ([`tools`]), the Verilog simulators' builds and runs ([`simulator`]), and the process
+//! groups that let an interrupt or a time limit stop the tools they run ([`interrupt`]).
 
 pub mod interrupt;
+pub mod simulator;
 pub mod synth;
 pub mod target;
 pub mod tools;

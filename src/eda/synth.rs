@@ -16,13 +16,13 @@
 //! module counts the unit alone (its own submodules flattened into it), without the wrapper's
 //! shift registers. The netlist is flattened only afterwards, for place and route.
 
-use crate::eda::interrupt::InGroup;
+use crate::eda::interrupt::{self, InGroup};
+use crate::eda::simulator::{Verilator, VerilatorMode, Warnings};
 use crate::eda::target::{self, Target};
 use crate::eda::tools::{tool_command, tool_version, tool_works};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Placement seeds per place and route by default: nextpnr runs with `--seed 1`, `2`, `3`
 /// and the Fmax reported is their median (one placement is one sample of a spread of
@@ -197,62 +197,6 @@ pub fn role(port: &Port) -> PortRole {
 }
 
 /// How a tool run ended.
-struct Outcome {
-    /// Exit status 0.
-    ok: bool,
-    /// Killed at the time limit.
-    timed_out: bool,
-    /// stdout + stderr.
-    log: String,
-    /// Wall-clock seconds.
-    seconds: f64,
-}
-
-/// Runs a command in `dir` with a time limit, its output going to `log`.
-fn run_logged(
-    mut cmd: Command,
-    dir: &Path,
-    log: &Path,
-    limit: Duration,
-) -> Result<Outcome, String> {
-    let start = Instant::now();
-    let log_file = std::fs::File::create(log).map_err(|e| format!("{}: {e}", log.display()))?;
-    let err_file = log_file.try_clone().map_err(|e| e.to_string())?;
-    let program = format!("{:?}", cmd.get_program());
-    // A process group of its own: a time limit or an interruption stops the tool and
-    // everything it started (yosys-abc, make, the compiler).
-    let mut child = cmd
-        .current_dir(dir)
-        .stdout(log_file)
-        .stderr(err_file)
-        .spawn_in_group()
-        .map_err(|e| format!("cannot run {program}: {e}"))?;
-    let pid = child.child().id();
-    let status = loop {
-        match child.try_wait() {
-            Ok(Some(status)) => break Some(status),
-            Ok(None) => {}
-            Err(e) => return Err(e.to_string()),
-        }
-        if start.elapsed() > limit {
-            // SAFETY: killpg only sends a signal to the group made for this child.
-            unsafe {
-                libc::killpg(pid as libc::pid_t, libc::SIGKILL);
-            }
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    drop(child);
-    Ok(Outcome {
-        ok: status.is_some_and(|s| s.success()),
-        timed_out: status.is_none(),
-        log: std::fs::read_to_string(log).unwrap_or_default(),
-        seconds: start.elapsed().as_secs_f64(),
-    })
-}
-
 /// The marker of a tool run stopped at its time limit (such results are kept in the cache:
 /// rerunning with the same limit would only time out again).
 pub const TIMED_OUT: &str = "did not finish within";
@@ -282,7 +226,7 @@ pub fn ports(design: &Design, dir: &Path) -> Result<Vec<Port>, String> {
     );
     let mut cmd = tool_command("yosys");
     cmd.args(["-q", "-p", &script]);
-    let run = run_logged(cmd, dir, &dir.join("ports.log"), Duration::from_secs(600))?;
+    let run = interrupt::run_logged(cmd, dir, &dir.join("ports.log"), Duration::from_secs(600))?;
     if !run.ok {
         return Err(format!(
             "yosys could not read the design: {}",
@@ -877,7 +821,7 @@ pub fn synthesize(
     );
     let mut cmd = tool_command(flow.yosys.program());
     cmd.args(["-q", "-p", &script]);
-    let run = run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
+    let run = interrupt::run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
     if run.timed_out {
         return Err(timed_out("yosys", options.limit));
     }
@@ -958,7 +902,7 @@ fn place_and_route_seed(
         "--timing-allow-fail",
     ]);
     let log_path = dir.join(format!("nextpnr-seed{seed}.log"));
-    let run = run_logged(cmd, dir, &log_path, options.limit)?;
+    let run = interrupt::run_logged(cmd, dir, &log_path, options.limit)?;
     let (log, seconds) = (run.log, run.seconds);
     let logic_cells = parse_logic_cells(&log, target);
     let mut timing = SeedTiming {
@@ -1025,31 +969,17 @@ pub fn verilator_bench(
         .map_err(|e| e.to_string())?;
     let obj = dir.join("obj_bench");
     let _ = std::fs::remove_dir_all(&obj);
-    let mut cmd = tool_command("verilator");
-    cmd.args([
-        "--cc",
-        "--exe",
-        "--build",
-        "-O3",
-        "-Wno-fatal",
-        "-Wno-lint",
-        "-Wno-style",
-    ])
-    .args([
-        "--top-module",
+    let mut build = Verilator::new(
+        VerilatorMode::Model,
+        Warnings::Relaxed,
         &design.top,
-        "--Mdir",
-        "obj_bench",
-        "-o",
         "bench",
-    ])
-    .args(
-        sources
-            .iter()
-            .map(|p| p.file_name().unwrap_or_default().to_owned()),
-    )
-    .arg("bench.cpp");
-    let run = run_logged(cmd, dir, &dir.join("verilator.log"), limit)?;
+    );
+    build.opt = Some("-O3".into());
+    build.mdir = Some("obj_bench".into());
+    build.files = file_names(&sources);
+    build.files.push("bench.cpp".into());
+    let run = build.build_logged(dir, &dir.join("verilator.log"), limit)?;
     if run.timed_out {
         return Err(timed_out("verilator", limit));
     }
@@ -1057,9 +987,9 @@ pub fn verilator_bench(
         return Err(format!("verilator build failed: {}", error_line(&run.log)));
     }
     let build_seconds = run.seconds;
-    let out = Command::new(obj.join("bench"))
+    let out = build
+        .run(dir)
         .arg(cycles.to_string())
-        .current_dir(dir)
         .output_in_group()
         .map_err(|e| format!("cannot run the Verilator model: {e}"))?;
     let text = String::from_utf8_lossy(&out.stdout);

@@ -5,11 +5,11 @@
 
 use crate::datapath::Datapath;
 use crate::eda::interrupt::InGroup;
+use crate::eda::simulator::{Icarus, Verilator, VerilatorMode, Warnings};
 use crate::sweep::baselines::{self, Baseline};
 use crate::verify::contract::Input;
 use askama::Template;
 use std::path::Path;
-use std::process::Command;
 
 /// The simulators a baseline testbench runs under.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,26 +98,17 @@ pub fn run_with_outputs(
     names.push("baseline_tb.v".to_string());
     let output = match sim {
         Simulator::Verilator => {
-            let build = crate::eda::tools::tool_command("verilator")
-                .args([
-                    "--binary",
-                    "--timing",
-                    "-Wno-fatal",
-                    "-Wno-lint",
-                    "-Wno-style",
-                ])
-                .args([
-                    "--top-module",
-                    "baseline_tb",
-                    "-O2",
-                    "--Mdir",
-                    "obj_tb",
-                    "-o",
-                    "tb",
-                ])
-                .args(&names)
-                .current_dir(dir)
-                .output_in_group()
+            let mut bench = Verilator::new(
+                VerilatorMode::Binary,
+                Warnings::Relaxed,
+                "baseline_tb",
+                "tb",
+            );
+            bench.opt = Some("-O2".into());
+            bench.mdir = Some("obj_tb".into());
+            bench.files = names;
+            let build = bench
+                .build(dir)
                 .map_err(|e| format!("cannot run verilator: {e}"))?;
             if !build.status.success() {
                 return Err(format!(
@@ -128,17 +119,16 @@ pub fn run_with_outputs(
                         .unwrap_or("no message")
                 ));
             }
-            Command::new(dir.join("obj_tb").join("tb"))
-                .current_dir(dir)
+            bench
+                .run(dir)
                 .output_in_group()
                 .map_err(|e| format!("cannot run the Verilator testbench: {e}"))?
         }
         Simulator::Icarus => {
-            let build = crate::eda::tools::tool_command("iverilog")
-                .args(["-g2012", "-o", "tb.vvp"])
-                .args(&names)
-                .current_dir(dir)
-                .output_in_group()
+            let mut bench = Icarus::new("-g2012", "tb.vvp");
+            bench.files = names;
+            let build = bench
+                .compile(dir)
                 .map_err(|e| format!("cannot run iverilog: {e}"))?;
             if !build.status.success() {
                 return Err(format!(
@@ -146,9 +136,8 @@ pub fn run_with_outputs(
                     String::from_utf8_lossy(&build.stderr)
                 ));
             }
-            crate::eda::tools::tool_command("vvp")
-                .args(["-n", "tb.vvp"])
-                .current_dir(dir)
+            bench
+                .run(dir, None)
                 .output_in_group()
                 .map_err(|e| format!("cannot run vvp: {e}"))?
         }

@@ -9,6 +9,9 @@
 
 use crate::datapath::{Datapath, hex_prefix};
 use crate::eda::interrupt::InGroup;
+use crate::eda::simulator::{
+    self, IVERILOG, Icarus, VERILATOR, VVP, Verilator, VerilatorMode, Warnings, Waveform,
+};
 use crate::eda::tools::{find_on_path, tool_version};
 use crate::error::InputError;
 use crate::fsutil;
@@ -59,8 +62,8 @@ impl Simulator {
     /// The programs the simulator needs on PATH.
     pub fn programs(self) -> &'static [&'static str] {
         match self {
-            Simulator::Verilator => &["verilator"],
-            Simulator::Icarus => &["iverilog", "vvp"],
+            Simulator::Verilator => &[VERILATOR],
+            Simulator::Icarus => &[IVERILOG, VVP],
             Simulator::Ghdl => &["ghdl"],
         }
     }
@@ -177,11 +180,8 @@ impl Default for CosimOptions {
     }
 }
 
-/// Whether a trace path asks for FST (by its extension `.fst`) rather than VCD.
-pub fn is_fst(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fst"))
-}
+/// Kept here too: the co-simulation's callers ask it of a `--trace` path.
+pub use crate::eda::simulator::is_fst;
 
 /// The project's cache of simulation builds: `$SCHLICK_BUILD_DIR/cosim`, else
 /// `$XDG_CACHE_HOME/schlick-rtl/cosim`, else `$HOME/.cache/schlick-rtl/cosim` — never a
@@ -673,36 +673,23 @@ pub fn build_verilator(
     let trace = options.trace.is_some();
     let fst = options.trace.as_deref().is_some_and(is_fst);
     let trace_level = u8::from(trace) + u8::from(fst);
-    let mut args: Vec<String> = vec![
-        "--cc".into(),
-        "--exe".into(),
-        "--build".into(),
-        "-O3".into(),
-        "-Wall".into(),
-        "--top-module".into(),
-        design.top.clone(),
-        "--Mdir".into(),
-        "obj".into(),
-        "-o".into(),
-        "cosim_tb".into(),
-        "-j".into(),
-        "2".into(),
-        "-MAKEFLAGS".into(),
-        format!(
-            "OPT_FAST={} OPT_SLOW=-O0 OPT_GLOBAL={}",
-            options.cxx_opt, options.cxx_opt
-        ),
-        "-CFLAGS".into(),
-        format!("-std=c++17 -DTB_TRACE={trace_level}"),
-        "-LDFLAGS".into(),
-        "-pthread".into(),
-    ];
-    if trace {
-        args.push(if fst { "--trace-fst" } else { "--trace" }.into());
-    }
-    args.push("cosim.vlt".into());
-    args.extend(design.files.iter().map(|(n, _)| n.clone()));
-    args.push("cosim_main.cpp".into());
+    let mut build = Verilator::new(VerilatorMode::Model, Warnings::All, &design.top, "cosim_tb");
+    build.opt = Some("-O3".into());
+    build.mdir = Some("obj".into());
+    build.jobs = Some(2);
+    build.make_flags = Some(format!(
+        "OPT_FAST={} OPT_SLOW=-O0 OPT_GLOBAL={}",
+        options.cxx_opt, options.cxx_opt
+    ));
+    build.cflags = Some(format!("-std=c++17 -DTB_TRACE={trace_level}"));
+    build.ldflags = Some("-pthread".into());
+    build.waveform = options.trace.as_deref().map(Waveform::of);
+    build.files.push("cosim.vlt".into());
+    build
+        .files
+        .extend(design.files.iter().map(|(n, _)| n.clone()));
+    build.files.push("cosim_main.cpp".into());
+    let args = build.args();
 
     let mut hasher = Sha256::new();
     hasher.update(b"schlick-rtl verilator build v1\n");
@@ -715,7 +702,7 @@ pub fn build_verilator(
     hasher.update(args.join(" ").as_bytes());
     let key = hex_prefix(&hasher.finalize(), 6);
     let dir = options.build_dir.join(format!("{}-{key}", dp.hash));
-    let binary = dir.join("obj").join("cosim_tb");
+    let binary = build.executable(&dir);
     if binary.is_file() {
         return Ok(VerilatorBuild {
             dir,
@@ -732,7 +719,7 @@ pub fn build_verilator(
     // reuse them from an earlier build so `make` compiles only this design and the testbench.
     let runtime_key = {
         let mut h = Sha256::new();
-        h.update(tool_version("verilator").as_bytes());
+        h.update(tool_version(VERILATOR).as_bytes());
         h.update(options.cxx_opt.as_bytes());
         h.update([trace_level]);
         hex_prefix(&h.finalize(), 6)
@@ -740,30 +727,23 @@ pub fn build_verilator(
     let runtime = options.build_dir.join(format!("runtime-{runtime_key}"));
     let obj = tmp.path().join("obj");
     std::fs::create_dir_all(&obj)?;
-    let mut make_args = Vec::new();
     if let Ok(entries) = std::fs::read_dir(&runtime) {
         for entry in entries.flatten() {
             let name = entry.file_name().to_string_lossy().to_string();
             if std::fs::copy(entry.path(), obj.join(&name)).is_ok() && name.ends_with(".o") {
                 // `make --old-file`: keep it although the generated makefile is newer.
-                make_args.push("-MAKEFLAGS".to_string());
-                make_args.push(format!("--old-file={name}"));
+                build.old_files.push(name);
             }
         }
     }
     let start = Instant::now();
-    let output = Command::new("verilator")
-        .args(&make_args)
-        .args(&args)
-        .current_dir(tmp.path())
-        .output_in_group()?;
+    let output = build.build(tmp.path())?;
     let seconds = start.elapsed().as_secs_f64();
     if output.status.success() && !runtime.is_dir() {
         let _ = save_runtime(&obj, &runtime, &options.build_dir);
     }
     if !output.status.success() {
-        let mut log = String::from_utf8_lossy(&output.stdout).to_string();
-        log.push_str(&String::from_utf8_lossy(&output.stderr));
+        let log = simulator::log_of(&output);
         let tail: Vec<&str> = log.lines().rev().take(40).collect();
         return Err(CosimError::Build(
             tail.into_iter().rev().collect::<Vec<_>>().join("\n"),
@@ -771,7 +751,10 @@ pub fn build_verilator(
     }
     std::fs::write(
         tmp.path().join("build.txt"),
-        format!("verilator {}\nbuild seconds {seconds:.2}\n", args.join(" ")),
+        format!(
+            "{VERILATOR} {}\nbuild seconds {seconds:.2}\n",
+            args.join(" ")
+        ),
     )?;
     let tmp_path = tmp.keep();
     if std::fs::rename(&tmp_path, &dir).is_err() {
@@ -1007,32 +990,17 @@ fn cosim_file_with_outputs(
             let tb = icarus_tb(dp, rtl_options, &abs, count as usize, options, outputs);
             std::fs::write(dir.path().join("cosim_tb.v"), tb)?;
             let start = Instant::now();
-            let mut args = vec![
-                "-g2005".to_string(),
-                "-o".into(),
-                "sim.vvp".into(),
-                "-s".into(),
-                "cosim_tb".into(),
-                "cosim_tb.v".into(),
-            ];
-            args.extend(design.files.iter().map(|(n, _)| n.clone()));
-            let out = Command::new("iverilog")
-                .args(&args)
-                .current_dir(dir.path())
-                .output_in_group()?;
+            let mut sim = Icarus::new("-g2005", "sim.vvp");
+            sim.top = Some("cosim_tb".into());
+            sim.files.push("cosim_tb.v".into());
+            sim.files
+                .extend(design.files.iter().map(|(n, _)| n.clone()));
+            let out = sim.compile(dir.path())?;
             let build_seconds = start.elapsed().as_secs_f64();
             if !out.status.success() {
-                return Err(CosimError::Build(format!(
-                    "{}{}",
-                    String::from_utf8_lossy(&out.stdout),
-                    String::from_utf8_lossy(&out.stderr)
-                )));
+                return Err(CosimError::Build(simulator::log_of(&out)));
             }
-            let mut cmd = Command::new("vvp");
-            cmd.args(["-n", "sim.vvp"]).current_dir(dir.path());
-            if options.trace.as_deref().is_some_and(is_fst) {
-                cmd.arg("-fst");
-            }
+            let cmd = sim.run(dir.path(), options.trace.as_deref().map(Waveform::of));
             let (lines, elapsed, code) = run_streaming(cmd, echo, "loaded", "stats")?;
             let code = if code == 0 {
                 match lines.iter().rev().find_map(|l| parse_summary(l)) {

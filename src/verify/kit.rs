@@ -8,13 +8,13 @@
 
 use crate::datapath::Datapath;
 use crate::eda::interrupt::InGroup;
+use crate::eda::simulator::{self, Icarus, Verilator, VerilatorMode, Warnings, Waveform};
 use crate::error::InputError;
 use crate::rtl::{self, Interface, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::cosim::{CosimError, CosimReport, Simulator};
 use askama::Template;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// The cocotb test (static).
 pub(crate) const COCOTB_TEST: &str = include_str!("../../testbenches/kit_test.py");
@@ -311,11 +311,7 @@ pub struct KitRun {
 }
 
 fn tool_failure(what: &str, out: &std::process::Output) -> CosimError {
-    CosimError::Build(format!(
-        "{what}:\n{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    ))
+    CosimError::Build(format!("{what}:\n{}", simulator::log_of(out)))
 }
 
 /// Runs the kit's testbench on the design `sources` (top module `options.top`, interface
@@ -346,71 +342,47 @@ pub fn run(
     };
     let text = testbench(dp, options, inputs.len(), MEMH_PREFIX, &names, &trace);
     std::fs::write(dir.path().join(format!("{tb}.v")), text)?;
-    let seed = format!("-P{tb}.SEED={}", (how.seed as u32).max(1));
+    let seed = (how.seed as u32).max(1).to_string();
     let gaps = how.gaps.min(99);
     let stalls = how.stalls.min(99);
     let (gap_name, stall_name) = match options.interface {
         Interface::Pipeline => ("BUBBLES", "STALLS"),
         Interface::Axis => ("GAPS", "BACKPRESSURE"),
     };
+    let params = vec![
+        ("SEED".to_string(), seed),
+        (gap_name.to_string(), gaps.to_string()),
+        (stall_name.to_string(), stalls.to_string()),
+    ];
+    let mut files = vec![format!("{tb}.v")];
+    files.extend(names);
+    let waveform = how.trace.as_deref().map(Waveform::of);
     let build_seconds;
     let run_out = match how.simulator {
         Simulator::Icarus => {
-            let out = Command::new("iverilog")
-                .args(["-g2005", "-s", &tb, "-o", "tb.vvp", &seed])
-                .arg(format!("-P{tb}.{gap_name}={gaps}"))
-                .arg(format!("-P{tb}.{stall_name}={stalls}"))
-                .arg(format!("{tb}.v"))
-                .args(&names)
-                .current_dir(dir.path())
-                .output_in_group()?;
+            let mut sim = Icarus::new("-g2005", "tb.vvp");
+            sim.top = Some(tb.clone());
+            sim.params = params;
+            sim.files = files;
+            let out = sim.compile(dir.path())?;
             if !out.status.success() {
                 return Err(tool_failure("iverilog failed", &out));
             }
             build_seconds = start.elapsed().as_secs_f64();
-            let mut cmd = Command::new("vvp");
-            cmd.args(["-n", "tb.vvp"]);
-            if how
-                .trace
-                .as_ref()
-                .is_some_and(|t| t.extension().is_some_and(|e| e == "fst"))
-            {
-                cmd.arg("-fst");
-            }
-            cmd.current_dir(dir.path()).output_in_group()?
+            sim.run(dir.path(), waveform).output_in_group()?
         }
         Simulator::Verilator => {
-            let mut cmd = Command::new("verilator");
-            cmd.args([
-                "--binary",
-                "--timing",
-                "-Wno-fatal",
-                "-Wno-lint",
-                "-Wno-style",
-            ])
-            .args(["--top-module", &tb, "-o", "tb", "-j", "2"])
-            .arg(format!("-G{}={}", "SEED", (how.seed as u32).max(1)))
-            .arg(format!("-G{gap_name}={gaps}"))
-            .arg(format!("-G{stall_name}={stalls}"));
-            if let Some(t) = &how.trace {
-                cmd.arg(if t.extension().is_some_and(|e| e == "fst") {
-                    "--trace-fst"
-                } else {
-                    "--trace"
-                });
-            }
-            let out = cmd
-                .arg(format!("{tb}.v"))
-                .args(&names)
-                .current_dir(dir.path())
-                .output_in_group()?;
+            let mut sim = Verilator::new(VerilatorMode::Binary, Warnings::Relaxed, &tb, "tb");
+            sim.jobs = Some(2);
+            sim.params = params;
+            sim.waveform = waveform;
+            sim.files = files;
+            let out = sim.build(dir.path())?;
             if !out.status.success() {
                 return Err(tool_failure("verilator failed", &out));
             }
             build_seconds = start.elapsed().as_secs_f64();
-            Command::new(dir.path().join("obj_dir").join("tb"))
-                .current_dir(dir.path())
-                .output_in_group()?
+            sim.run(dir.path()).output_in_group()?
         }
         // The VHDL kit has its own testbench and runner (verify::kit_vhdl).
         Simulator::Ghdl => {
