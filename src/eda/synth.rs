@@ -16,13 +16,14 @@
 //! module counts the unit alone (its own submodules flattened into it), without the wrapper's
 //! shift registers. The netlist is flattened only afterwards, for place and route.
 
-use crate::eda::interrupt::InGroup;
+use crate::eda::interrupt::{self, InGroup};
+use crate::eda::simulator::{Verilator, VerilatorMode, Warnings};
 use crate::eda::target::{self, CellKind, Target};
 use crate::eda::tools::{tool_command, tool_version, tool_works};
+use askama::Template;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Placement seeds per place and route by default: nextpnr runs with `--seed 1`, `2`, `3`
 /// and the Fmax reported is their median (one placement is one sample of a spread of
@@ -175,62 +176,6 @@ pub fn role(port: &Port) -> PortRole {
 }
 
 /// How a tool run ended.
-struct Outcome {
-    /// Exit status 0.
-    ok: bool,
-    /// Killed at the time limit.
-    timed_out: bool,
-    /// stdout + stderr.
-    log: String,
-    /// Wall-clock seconds.
-    seconds: f64,
-}
-
-/// Runs a command in `dir` with a time limit, its output going to `log`.
-fn run_logged(
-    mut cmd: Command,
-    dir: &Path,
-    log: &Path,
-    limit: Duration,
-) -> Result<Outcome, String> {
-    let start = Instant::now();
-    let log_file = std::fs::File::create(log).map_err(|e| format!("{}: {e}", log.display()))?;
-    let err_file = log_file.try_clone().map_err(|e| e.to_string())?;
-    let program = format!("{:?}", cmd.get_program());
-    // A process group of its own: a time limit or an interruption stops the tool and
-    // everything it started (yosys-abc, make, the compiler).
-    let mut child = cmd
-        .current_dir(dir)
-        .stdout(log_file)
-        .stderr(err_file)
-        .spawn_in_group()
-        .map_err(|e| format!("cannot run {program}: {e}"))?;
-    let pid = child.child().id();
-    let status = loop {
-        match child.try_wait() {
-            Ok(Some(status)) => break Some(status),
-            Ok(None) => {}
-            Err(e) => return Err(e.to_string()),
-        }
-        if start.elapsed() > limit {
-            // SAFETY: killpg only sends a signal to the group made for this child.
-            unsafe {
-                libc::killpg(pid as libc::pid_t, libc::SIGKILL);
-            }
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    drop(child);
-    Ok(Outcome {
-        ok: status.is_some_and(|s| s.success()),
-        timed_out: status.is_none(),
-        log: std::fs::read_to_string(log).unwrap_or_default(),
-        seconds: start.elapsed().as_secs_f64(),
-    })
-}
-
 /// The marker of a tool run stopped at its time limit (such results are kept in the cache:
 /// rerunning with the same limit would only time out again).
 pub const TIMED_OUT: &str = "did not finish within";
@@ -260,7 +205,7 @@ pub fn ports(design: &Design, dir: &Path) -> Result<Vec<Port>, String> {
     );
     let mut cmd = tool_command("yosys");
     cmd.args(["-q", "-p", &script]);
-    let run = run_logged(cmd, dir, &dir.join("ports.log"), Duration::from_secs(600))?;
+    let run = interrupt::run_logged(cmd, dir, &dir.join("ports.log"), Duration::from_secs(600))?;
     if !run.ok {
         return Err(format!(
             "yosys could not read the design: {}",
@@ -328,47 +273,49 @@ pub fn wrapper(top: &str, ports: &[Port]) -> Result<String, String> {
         .map(|p| p.width)
         .sum::<u32>()
         .max(1);
-    let mut conns = Vec::new();
     let (mut in_at, mut out_at) = (0u32, 0u32);
-    for p in ports {
-        let expr = match role(p) {
-            PortRole::Clock => "clk".to_string(),
-            PortRole::Reset => "rst_q".to_string(),
-            PortRole::Data => {
-                let e = format!("in_q[{}:{}]", in_at + p.width - 1, in_at);
-                in_at += p.width;
-                e
-            }
-            PortRole::Output => {
-                let e = format!("out_w[{}:{}]", out_at + p.width - 1, out_at);
-                out_at += p.width;
-                e
-            }
-        };
-        conns.push(format!("        .{}({expr})", p.name));
+    let conns: Vec<(String, String)> = ports
+        .iter()
+        .map(|p| {
+            let expr = match role(p) {
+                PortRole::Clock => "clk".to_string(),
+                PortRole::Reset => "rst_q".to_string(),
+                PortRole::Data => {
+                    let e = format!("in_q[{}:{}]", in_at + p.width - 1, in_at);
+                    in_at += p.width;
+                    e
+                }
+                PortRole::Output => {
+                    let e = format!("out_w[{}:{}]", out_at + p.width - 1, out_at);
+                    out_at += p.width;
+                    e
+                }
+            };
+            (p.name.clone(), expr)
+        })
+        .collect();
+    Ok(WrapperTemplate {
+        top,
+        module: WRAPPER_TOP,
+        in_msb: in_bits - 1,
+        out_msb: out_bits - 1,
+        conns: &conns,
     }
-    Ok(format!(
-        "// Registered-I/O wrapper for timing {top} on a five-pin budget (generated by the sweep).\n\
-         module {WRAPPER_TOP} (\n    input wire clk,\n    input wire rst_pin,\n    input wire sin,\n    input wire load,\n    output wire sout\n);\n\
-         \x20   reg rst_q;\n\
-         \x20   reg [{ib}:0] shift_in;\n\
-         \x20   reg [{ib}:0] in_q;\n\
-         \x20   wire [{ob}:0] out_w;\n\
-         \x20   reg [{ob}:0] out_q;\n\
-         \x20   always @(posedge clk) begin\n\
-         \x20       rst_q <= rst_pin;\n\
-         \x20       shift_in <= {{shift_in, sin}};\n\
-         \x20       if (load) in_q <= shift_in;\n\
-         \x20       if (load) out_q <= out_w;\n\
-         \x20       else out_q <= {{1'b0, out_q[{ob}:1]}};\n\
-         \x20   end\n\
-         \x20   assign sout = out_q[0];\n\
-         \x20   {top} unit (\n{}\n    );\n\
-         endmodule\n",
-        conns.join(",\n"),
-        ib = in_bits - 1,
-        ob = out_bits - 1,
-    ))
+    .render()
+    .expect("wrapper renders")
+        + "\n")
+}
+
+/// `rtl_templates/sweep_wrapper.v`: the wrapper of [`wrapper`].
+#[derive(Template)]
+#[template(path = "sweep_wrapper.v", escape = "none")]
+struct WrapperTemplate<'a> {
+    top: &'a str,
+    module: &'a str,
+    in_msb: u32,
+    out_msb: u32,
+    /// (unit port, wrapper signal) in port order.
+    conns: &'a [(String, String)],
 }
 
 /// Cell counts of one module after synthesis for a target.
@@ -871,7 +818,7 @@ pub fn synthesize(
     );
     let mut cmd = tool_command(flow.yosys.program());
     cmd.args(["-q", "-p", &script]);
-    let run = run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
+    let run = interrupt::run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
     if run.timed_out {
         return Err(timed_out("yosys", options.limit));
     }
@@ -971,7 +918,7 @@ fn place_and_route_seed(
         "--timing-allow-fail",
     ]);
     let log_path = dir.join(format!("nextpnr-seed{seed}.log"));
-    let run = run_logged(cmd, dir, &log_path, options.limit)?;
+    let run = interrupt::run_logged(cmd, dir, &log_path, options.limit)?;
     let (log, seconds) = (run.log, run.seconds);
     let logic_cells = parse_logic_cells(&log, target);
     let mut timing = SeedTiming {
@@ -1050,31 +997,17 @@ pub fn verilator_bench(
         .map_err(|e| e.to_string())?;
     let obj = dir.join("obj_bench");
     let _ = std::fs::remove_dir_all(&obj);
-    let mut cmd = tool_command("verilator");
-    cmd.args([
-        "--cc",
-        "--exe",
-        "--build",
-        "-O3",
-        "-Wno-fatal",
-        "-Wno-lint",
-        "-Wno-style",
-    ])
-    .args([
-        "--top-module",
+    let mut build = Verilator::new(
+        VerilatorMode::Model,
+        Warnings::Relaxed,
         &design.top,
-        "--Mdir",
-        "obj_bench",
-        "-o",
         "bench",
-    ])
-    .args(
-        sources
-            .iter()
-            .map(|p| p.file_name().unwrap_or_default().to_owned()),
-    )
-    .arg("bench.cpp");
-    let run = run_logged(cmd, dir, &dir.join("verilator.log"), limit)?;
+    );
+    build.opt = Some("-O3".into());
+    build.mdir = Some("obj_bench".into());
+    build.files = file_names(&sources);
+    build.files.push("bench.cpp".into());
+    let run = build.build_logged(dir, &dir.join("verilator.log"), limit)?;
     if run.timed_out {
         return Err(timed_out("verilator", limit));
     }
@@ -1082,9 +1015,9 @@ pub fn verilator_bench(
         return Err(format!("verilator build failed: {}", error_line(&run.log)));
     }
     let build_seconds = run.seconds;
-    let out = Command::new(obj.join("bench"))
+    let out = build
+        .run(dir)
         .arg(cycles.to_string())
-        .current_dir(dir)
         .output_in_group()
         .map_err(|e| format!("cannot run the Verilator model: {e}"))?;
     let text = String::from_utf8_lossy(&out.stdout);
@@ -1105,10 +1038,33 @@ pub fn verilator_bench(
     })
 }
 
+/// How the harness drives one input (or one 32-bit word of a wide one).
+enum Drive {
+    /// A 1-bit input held at 1 (an enable, a valid).
+    One(String),
+    /// Up to 64 bits: pseudo-random under a mask.
+    Scalar(String, u64),
+    /// One 32-bit word (name, word index, mask) of a wider input: pseudo-random.
+    Word(String, u32, u32),
+}
+
+/// `testbenches/sweep_bench.cpp`: the harness of [`verilator_bench`].
+#[derive(Template)]
+#[template(path = "sweep_bench.cpp", escape = "none")]
+struct HarnessTemplate<'a> {
+    top: &'a str,
+    clock: &'a str,
+    /// The reset, or empty.
+    reset: &'a str,
+    drives: &'a [Drive],
+    /// Outputs folded into the checksum: (name, wider than 64 bits: its first word).
+    folds: &'a [(String, bool)],
+}
+
 /// The C++ harness of [`verilator_bench`].
 fn harness(top: &str, ports: &[Port]) -> String {
-    let mut set_inputs = String::new();
-    let mut fold_outputs = String::new();
+    let mut drives = Vec::new();
+    let mut folds = Vec::new();
     let mut reset = String::new();
     let mut clock = "clk".to_string();
     for p in ports {
@@ -1116,16 +1072,14 @@ fn harness(top: &str, ports: &[Port]) -> String {
         match role(p) {
             PortRole::Clock => clock = name.clone(),
             PortRole::Reset => reset = name.clone(),
-            PortRole::Data if p.width == 1 => {
-                set_inputs += &format!("        t->{name} = 1;\n");
-            }
+            PortRole::Data if p.width == 1 => drives.push(Drive::One(name.clone())),
             PortRole::Data if p.width <= 64 => {
                 let mask = if p.width == 64 {
                     u64::MAX
                 } else {
                     (1u64 << p.width) - 1
                 };
-                set_inputs += &format!("        t->{name} = next() & 0x{mask:x}ull;\n");
+                drives.push(Drive::Scalar(name.clone(), mask));
             }
             PortRole::Data => {
                 let words = p.width.div_ceil(32);
@@ -1137,59 +1091,22 @@ fn harness(top: &str, ports: &[Port]) -> String {
                 };
                 for w in 0..words {
                     let mask = if w == words - 1 { top_mask } else { u32::MAX };
-                    set_inputs +=
-                        &format!("        t->{name}[{w}] = (uint32_t)next() & 0x{mask:x}u;\n");
+                    drives.push(Drive::Word(name.clone(), w, mask));
                 }
             }
-            PortRole::Output if p.width <= 64 => {
-                fold_outputs += &format!("        acc ^= (uint64_t)t->{name};\n");
-            }
-            PortRole::Output => {
-                fold_outputs += &format!("        acc ^= (uint64_t)t->{name}[0];\n");
-            }
+            PortRole::Output => folds.push((name.clone(), p.width > 64)),
         }
     }
-    let (reset_on, reset_off) = if reset.is_empty() {
-        (String::new(), String::new())
-    } else {
-        (
-            format!("    t->{reset} = 1;\n"),
-            format!("    t->{reset} = 0;\n"),
-        )
-    };
-    format!(
-        r#"// Throughput harness generated by the sweep: one pseudo-random vector per clock.
-#include "V{top}.h"
-#include "verilated.h"
-#include <chrono>
-#include <cstdint>
-#include <cstdio>
-#include <cstdlib>
-
-int main(int argc, char** argv) {{
-    const uint64_t cycles = argc > 1 ? strtoull(argv[1], nullptr, 10) : 100000;
-    VerilatedContext* ctx = new VerilatedContext;
-    V{top}* t = new V{top}{{ctx}};
-    uint64_t x = 0x9E3779B97F4A7C15ull, acc = 0;
-    auto next = [&]() {{ x ^= x << 13; x ^= x >> 7; x ^= x << 17; return x; }};
-{reset_on}    t->{clock} = 0; t->eval(); t->{clock} = 1; t->eval(); t->{clock} = 0;
-{reset_off}    t->eval();
-    auto start = std::chrono::steady_clock::now();
-    for (uint64_t i = 0; i < cycles; ++i) {{
-{set_inputs}        t->{clock} = 1;
-        t->eval();
-{fold_outputs}        t->{clock} = 0;
-        t->eval();
-    }}
-    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    printf("%llu %.9f %llx\n", (unsigned long long)cycles, s, (unsigned long long)acc);
-    t->final();
-    delete t;
-    delete ctx;
-    return 0;
-}}
-"#
-    )
+    HarnessTemplate {
+        top,
+        clock: &clock,
+        reset: &reset,
+        drives: &drives,
+        folds: &folds,
+    }
+    .render()
+    .expect("harness renders")
+        + "\n"
 }
 
 #[cfg(test)]
