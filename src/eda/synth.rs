@@ -397,12 +397,13 @@ pub fn parse_stat(text: &str, module: &str, target: Target) -> Option<Resources>
             continue;
         }
         if let Some(rule) = record.cells.iter().find(|rule| rule.matches(cell)) {
+            let n = count * rule.each;
             match rule.kind {
-                CellKind::Lut => r.lut4 += count,
-                CellKind::Carry => r.carries += count,
-                CellKind::Ff => r.ffs += count,
-                CellKind::Dsp => r.dsps += count,
-                CellKind::Bram => r.ram_blocks += count,
+                CellKind::Lut => r.lut4 += n,
+                CellKind::Carry => r.carries += n,
+                CellKind::Ff => r.ffs += n,
+                CellKind::Dsp => r.dsps += n,
+                CellKind::Bram => r.ram_blocks += n,
             }
         }
     }
@@ -1227,6 +1228,22 @@ mod tests {
                    Warning: Max frequency for clock 'clk$SB_IO_IN_$glb_clk': 67.77 MHz (FAIL at 100.00 MHz)\n";
         assert_eq!(parse_fmax(log), Some(67.77));
         assert_eq!(parse_logic_cells(log, Target::Hx8k), Some(792));
+    }
+
+    #[test]
+    fn gowin_and_nexus_cells_read_from_their_records() {
+        // Yosys 0.71 synth_gowin (the W = 8 unit) and Yosys 0.23 synth_nexus (W = 12).
+        let gowin = "=== u ===\n      167 cells\n       95   DFF\n       32   DFFE\n        1   DFFR\n        4   IBUF\n        1   LUT1\n       31   LUT3\n        4   LUT4\n       12   ALU\n        2   MUX2_LUT5\n        1   MULT18X18\n        1   SDPB\n";
+        for t in [Target::Gw1n9, Target::Gw2a18] {
+            let r = parse_stat(gowin, "u", t).unwrap();
+            assert_eq!((r.lut4, r.carries, r.luts), (36, 12, 48), "{t}");
+            assert_eq!((r.ffs, r.dsps, r.ram_blocks), (128, 1, 1), "{t}");
+        }
+        let nexus = "=== u ===\n   Number of cells:               2196\n     CCU2                          227\n     FD1P3IX                      1623\n     FD1P3JX                        19\n     INV                            15\n     LUT4                          263\n     MULT18X18                      14\n     PDPSC16K                        2\n     WIDEFN9                        31\n";
+        let r = parse_stat(nexus, "u", Target::Nexus40).unwrap();
+        // A WIDEFN9 is two LUT4s.
+        assert_eq!((r.lut4, r.carries, r.luts), (325, 227, 325 + 2 * 227));
+        assert_eq!((r.ffs, r.dsps, r.ram_blocks, r.cells), (1642, 14, 2, 2196));
     }
 
     #[test]

@@ -229,7 +229,10 @@ const CASES: &[Case] = &[
     ),
     case(
         &["eval", "--c", "0.5", "--n", "10", "--target", "hx8k,,ecp5"],
-        Refused(&["--target", "hx8k, up5k, ecp5, gw1n9, gw2a18, nexus40, gates"]),
+        Refused(&[
+            "--target",
+            "hx8k, up5k, ecp5, gw1n9, gw2a18, nexus40, gates",
+        ]),
     ),
     case(
         &["sweep", "--target", "hx8k,,ecp5", "--out", "{tmp}/s"],

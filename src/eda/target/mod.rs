@@ -84,6 +84,8 @@ pub struct CellRule {
     pub prefix: bool,
     /// What the cell counts as.
     pub kind: CellKind,
+    /// How many of `kind` one cell is (Nexus' WIDEFN9 is two LUT4s).
+    pub each: u64,
 }
 
 impl CellRule {
@@ -93,6 +95,17 @@ impl CellRule {
             name,
             prefix: false,
             kind,
+            each: 1,
+        }
+    }
+
+    /// A rule for one exact cell name that counts as `each` of `kind`.
+    pub const fn exact_each(name: &'static str, kind: CellKind, each: u64) -> CellRule {
+        CellRule {
+            name,
+            prefix: false,
+            kind,
+            each,
         }
     }
 
@@ -102,6 +115,7 @@ impl CellRule {
             name,
             prefix: true,
             kind,
+            each: 1,
         }
     }
 
