@@ -75,7 +75,6 @@ pub const HX8K: Device = Device {
 /// iCE40 UltraPlus 5K (sg48).
 pub const UP5K: Device = Device {
     target: Target::Up5k,
-    family: "iCE40",
     part: "iCE40UP5K",
     package: "sg48",
     description: "iCE40 UltraPlus 5K (sg48)",
@@ -96,8 +95,6 @@ pub const UP5K: Device = Device {
             "TOPOUTPUT_SELECT",
         ],
     }),
-    bram: Some(RAM40),
-    yosys: None,
     synth: "synth_ice40 -dsp -top {top}",
     placer: Some(Placer {
         program: "nextpnr-ice40",
@@ -106,9 +103,6 @@ pub const UP5K: Device = Device {
         target_mhz: 100,
         logic_cell: "ICESTORM_LC:",
     }),
-    cells: CELLS,
-    lut_sites_per_carry: 0,
-    area: AreaRule::LogicCells,
     // nextpnr does not time through an SB_MAC16 (every port is taken as registered);
     // 9 ns is an estimate of the combinational multiply, not a measurement.
     delays: DelayModel {
@@ -126,7 +120,6 @@ pub const UP5K: Device = Device {
         register: 4.4,
     },
     calibration: "lone registered operations, nextpnr-ice40 0.4, median of seeds 1-3; the SB_MAC16's 9 ns is an estimate (nextpnr does not time through it)",
-    gate_weights: None,
     limits: "nextpnr-ice40 takes every SB_MAC16 port as registered, so a path through one is not timed",
-    install: INSTALL,
+    ..HX8K
 };
