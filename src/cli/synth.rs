@@ -42,6 +42,9 @@ pub struct Args {
 #[derive(Serialize, schemars::JsonSchema)]
 pub struct Report {
     design: String,
+    /// The SHA-256 prefix of the design handed to the tools (its top and every file): the
+    /// identity a recorded measurement is checked against when the generator changes.
+    design_digest: String,
     target: String,
     flow: String,
     bits: u32,
@@ -91,8 +94,8 @@ impl crate::formats::PublicFormat for Report {
     const NAME: &'static str = "synth";
     // Version 2: the seeds, each seed's Fmax, and the min and max beside the median; the
     // pipelined divide's `output` is the `--output` format it divides in. Version 3: the
-    // ceiling and the Fmax over it.
-    const VERSION: u32 = 3;
+    // ceiling and the Fmax over it. Version 4: the design's digest.
+    const VERSION: u32 = 4;
 }
 
 /// Runs `synth`.
@@ -184,6 +187,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     }
     let report = Report {
         design: design_name.to_string(),
+        design_digest: design.digest(),
         target: target.name().into(),
         flow: flow.name(),
         bits: dp.config.bits,

@@ -11,6 +11,7 @@ mod cosim_ghdl;
 mod cosim_icarus;
 mod cosim_verilator;
 mod energy_check;
+mod fair_ratios;
 mod farm;
 mod float_baselines;
 mod formats;

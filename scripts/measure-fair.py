@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Measures the fair ratios at W = 16: on each device, the cheapest faithful unit and the
+pipelined divide of its own output format, each with `schlick-rtl synth --json` (median of
+three placement seeds), and records every report in docs/measured/fair-w16.json.
+
+tests/suite/fair_ratios.rs checks that each recorded design is still the one the generator
+writes (its digest) and that the figures the README and docs/usage.md quote are the recorded
+ones, so this is re-run whenever that test says a design changed.
+
+Usage: scripts/measure-fair.py [--jobs N] [--only NAME,...] [--out FILE]
+"""
+
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BIN = os.path.join(ROOT, "target", "release", "schlick-rtl")
+
+# (name, role, synth arguments after `synth --bits 16 --json`). A row's role says what the
+# docs quote it as: the unit, or the divide of the unit's output format.
+ROWS = [
+    ("gates-poly-binary16", "unit", ["--target", "gates", "--reciprocal", "poly", "--output", "binary16"]),
+    ("gates-divide-binary16", "divide", ["--target", "gates", "--design", "pipelined_divide", "--output", "binary16"]),
+    ("ecp5-newton-fixed", "unit", ["--target", "ecp5"]),
+    ("ecp5-divide-fixed", "divide", ["--target", "ecp5", "--design", "pipelined_divide"]),
+    ("ecp5-poly-binary16", "unit", ["--target", "ecp5", "--reciprocal", "poly", "--output", "binary16"]),
+    ("ecp5-divide-binary16", "divide", ["--target", "ecp5", "--design", "pipelined_divide", "--output", "binary16"]),
+    ("hx8k-table-binary16", "unit", ["--target", "hx8k", "--reciprocal", "table", "--output", "binary16"]),
+    ("hx8k-divide-binary16", "divide", ["--target", "hx8k", "--design", "pipelined_divide", "--output", "binary16"]),
+    ("hx8k-newton-float", "unit", ["--target", "hx8k", "--output", "float"]),
+    ("hx8k-divide-float", "divide", ["--target", "hx8k", "--design", "pipelined_divide", "--output", "float"]),
+    ("hx8k-multiplier", "multiplier", ["--target", "hx8k", "--design", "multiplier"]),
+    ("up5k-table-binary16", "unit", ["--target", "up5k", "--reciprocal", "table", "--output", "binary16"]),
+    ("up5k-divide-binary16", "divide", ["--target", "up5k", "--design", "pipelined_divide", "--output", "binary16"]),
+    ("gw2a18-newton-fixed", "unit", ["--target", "gw2a18"]),
+    ("gw2a18-divide-fixed", "divide", ["--target", "gw2a18", "--design", "pipelined_divide"]),
+    ("gw1n9-newton-fixed", "unit", ["--target", "gw1n9"]),
+    ("gw1n9-divide-fixed", "divide", ["--target", "gw1n9", "--design", "pipelined_divide"]),
+]
+
+
+def measure(row, tool_limit, part_dir):
+    name, role, args = row
+    part = os.path.join(part_dir, name + ".json")
+    if os.path.exists(part):
+        with open(part) as f:
+            return json.load(f)
+    cmd = [BIN, "synth", "--bits", "16", "--json", "--tool-limit", str(tool_limit)] + args
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"{name}: {' '.join(cmd)} exited {out.returncode}: {out.stderr.strip()}")
+    record = {"name": name, "role": role, "args": ["synth", "--bits", "16", "--json"] + args,
+              "report": json.loads(out.stdout)}
+    with open(part + ".tmp", "w") as f:
+        json.dump(record, f, indent=1)
+    os.replace(part + ".tmp", part)
+    print(f"{name}: fmax {record['report']['fmax_mhz']}  note {record['report']['note']}", flush=True)
+    return record
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--jobs", type=int, default=1)
+    p.add_argument("--only", default="")
+    p.add_argument("--tool-limit", type=int, default=900)
+    p.add_argument("--out", default=os.path.join(ROOT, "docs", "measured", "fair-w16.json"))
+    a = p.parse_args()
+    rows = [r for r in ROWS if not a.only or r[0] in a.only.split(",")]
+    part_dir = os.path.join(ROOT, "build", "measured")
+    os.makedirs(part_dir, exist_ok=True)
+    with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        records = list(pool.map(lambda r: measure(r, a.tool_limit, part_dir), rows))
+    os.makedirs(os.path.dirname(a.out), exist_ok=True)
+    with open(a.out, "w") as f:
+        json.dump({"format": "schlick-rtl-measured", "records": records}, f, indent=1)
+        f.write("\n")
+
+
+if __name__ == "__main__":
+    main()
