@@ -175,15 +175,17 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     };
     let fpga = !target.is_gates();
     let fmax = r.timing.as_ref().and_then(|t| t.fmax_mhz);
+    // The misfit, unless the timing note already says it (a design that does not fit is
+    // not placed, and that note names why).
     let mut note = Vec::new();
-    if let Some(why) = &r.misfit {
+    let timing_note = r.timing.as_ref().map_or("", |t| t.note.as_str());
+    if let Some(why) = &r.misfit
+        && !timing_note.contains(why.as_str())
+    {
         note.push(why.clone());
     }
-    if let Some(t) = &r.timing
-        && !t.note.is_empty()
-        && !note.contains(&t.note)
-    {
-        note.push(t.note.clone());
+    if !timing_note.is_empty() {
+        note.push(timing_note.to_string());
     }
     let report = Report {
         design: design_name.to_string(),

@@ -1,5 +1,6 @@
 //! The fair ratios at W = 16 (each device's cheapest faithful unit against the pipelined divide
-//! of its own output format) take an hour of place and route, so they are measured by
+//! of its own output format) and the reciprocal alone at 16 bits take an hour of place and
+//! route, so they are measured by
 //! `scripts/measure-fair.py` into `docs/measured/fair-w16.json`, not here. What this file checks
 //! is that the record is still true and the docs quote it: every recorded design is the one the
 //! generator writes now (its digest), under the same flow, and the tables in README.md and
@@ -10,13 +11,13 @@ use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::eda::synth::Flow;
 use schlick_rtl::eda::target::Target;
 use schlick_rtl::math::reference::Form;
-use schlick_rtl::sweep::{DesignKind, design_source};
+use schlick_rtl::sweep::{DesignKind, RECIPROCAL_DESIGN, design_source, reciprocal_design};
 use serde_json::Value;
 use std::path::Path;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const OPEN: &str = "<!-- fair ratios: generated from docs/measured/fair-w16.json -->\n";
-const CLOSE: &str = "<!-- end fair ratios -->";
+/// Closes every generated block (each opens with `<!-- NAME: generated from … -->`).
+const CLOSE: &str = "<!-- end generated -->";
 
 fn records() -> Vec<Value> {
     let path = Path::new(ROOT).join("docs/measured/fair-w16.json");
@@ -50,14 +51,24 @@ fn config(report: &Value) -> Config {
         .scheduled(target, Default::default())
 }
 
+/// The digest of the design a report was made from, as the generator writes it now.
+fn digest_now(report: &Value) -> String {
+    let config = config(report);
+    match text(report, "design") {
+        RECIPROCAL_DESIGN => reciprocal_design(&config).unwrap().1.digest(),
+        design => {
+            let kind = DesignKind::parse(design).unwrap();
+            design_source(&Datapath::new(&config).unwrap(), kind).digest()
+        }
+    }
+}
+
 #[test]
 fn every_recorded_design_is_the_one_generated_now() {
     let mut stale = Vec::new();
     for r in records() {
         let report = &r["report"];
-        let kind = DesignKind::parse(text(report, "design")).unwrap();
-        let dp = Datapath::new(&config(report)).unwrap();
-        let digest = design_source(&dp, kind).digest();
+        let digest = digest_now(report);
         let target = Target::parse(text(report, "target")).unwrap();
         let flow = Flow::new(target).name();
         if digest != text(report, "design_digest") || flow != text(report, "flow") {
@@ -114,7 +125,8 @@ fn fmax(report: &Value) -> String {
         ),
         None if text(report, "target") == "gates" => "–".into(),
         None if !report["fits"].as_bool().unwrap() => "does not fit".into(),
-        None => "not placed".into(),
+        None if text(report, "note").contains("could not place") => "does not place".into(),
+        None => panic!("{}: no Fmax and no reason", text(report, "design")),
     }
 }
 
@@ -163,13 +175,13 @@ fn table(records: &[Value]) -> String {
     md
 }
 
-fn check_or_bless(file: &str, table: &str) {
+fn check_or_bless_between(file: &str, open: &str, table: &str) {
     let path = Path::new(ROOT).join(file);
     let text = std::fs::read_to_string(&path).unwrap();
     let start = text
-        .find(OPEN)
-        .unwrap_or_else(|| panic!("{file}: the fair-ratio table's opening marker"))
-        + OPEN.len();
+        .find(open)
+        .unwrap_or_else(|| panic!("{file}: the marker {open}"))
+        + open.len();
     let end = start + text[start..].find(CLOSE).expect("the closing marker");
     if std::env::var_os("BLESS").is_some() {
         std::fs::write(&path, format!("{}{table}{}", &text[..start], &text[end..])).unwrap();
@@ -177,17 +189,52 @@ fn check_or_bless(file: &str, table: &str) {
         assert_eq!(
             &text[start..end],
             table,
-            "{file}'s fair-ratio table differs from docs/measured/fair-w16.json: rerun this \
-             test with BLESS=1"
+            "{file}'s table after {open:?} differs from docs/measured/fair-w16.json: rerun \
+             this test with BLESS=1"
         );
     }
 }
 
+/// The reciprocal alone on `target`, one row per method.
+fn reciprocal_table(records: &[Value], target: Target) -> String {
+    let mut md = format!(
+        "| {} | {} | DSPs | BRAMs | Fmax MHz, median (min–max) | latency |\n|---|---|---|---|---|---|\n",
+        target.device(),
+        target.record().area.unit()
+    );
+    for r in records.iter().filter(|r| text(r, "role") == "reciprocal") {
+        let u = &r["report"];
+        if text(u, "target") != target.name() {
+            continue;
+        }
+        md += &format!(
+            "| `{}` | {} | {} | {} | {} | {} |\n",
+            text(u, "reciprocal"),
+            grouped(area(u).unwrap()),
+            u["dsps"].as_u64().unwrap(),
+            u["brams"].as_u64().unwrap(),
+            fmax(u),
+            u["latency_cycles"].as_u64().unwrap()
+        );
+    }
+    md
+}
+
+fn check_block(file: &str, name: &str, table: &str) {
+    let open = format!("<!-- {name}: generated from docs/measured/fair-w16.json -->\n");
+    check_or_bless_between(file, &open, table);
+}
+
 #[test]
 fn the_readme_and_the_usage_guide_quote_the_recorded_ratios() {
-    let table = table(&records());
-    check_or_bless("README.md", &table);
-    check_or_bless("docs/usage.md", &table);
+    let records = records();
+    let table = table(&records);
+    check_block("README.md", "fair ratios", &table);
+    check_block("docs/usage.md", "fair ratios", &table);
+    for target in [Target::Ecp5, Target::Hx8k] {
+        let name = format!("reciprocal alone on {}", target.name());
+        check_block("docs/sweep.md", &name, &reciprocal_table(&records, target));
+    }
 }
 
 #[test]
