@@ -9,7 +9,7 @@
 use schlick_rtl::datapath::output::{OutputFormat, Reciprocal};
 use schlick_rtl::datapath::{Config, Datapath};
 use schlick_rtl::eda::synth::Flow;
-use schlick_rtl::eda::target::Target;
+use schlick_rtl::eda::target::{AreaRule, Target};
 use schlick_rtl::math::reference::Form;
 use schlick_rtl::sweep::{DesignKind, RECIPROCAL_DESIGN, design_source, reciprocal_design};
 use serde_json::Value;
@@ -116,16 +116,20 @@ fn area(report: &Value) -> Option<f64> {
     )
 }
 
+/// The median Fmax with its range, flagged where the placer leaves the DSP paths untimed (the
+/// report's note says so: Gowin, UP5K).
 fn fmax(report: &Value) -> String {
+    let untimed = text(report, "note").contains("not time");
     match report["fmax_mhz"].as_f64() {
         Some(f) => format!(
-            "{f:.1} ({:.1}–{:.1})",
+            "{f:.1} ({:.1}–{:.1}){}",
             report["fmax_min_mhz"].as_f64().unwrap(),
-            report["fmax_max_mhz"].as_f64().unwrap()
+            report["fmax_max_mhz"].as_f64().unwrap(),
+            if untimed { ", DSP paths untimed" } else { "" }
         ),
         None if text(report, "target") == "gates" => "–".into(),
-        None if !report["fits"].as_bool().unwrap() => "does not fit".into(),
         None if text(report, "note").contains("could not place") => "does not place".into(),
+        None if !report["fits"].as_bool().unwrap() => "does not fit".into(),
         None => panic!("{}: no Fmax and no reason", text(report, "design")),
     }
 }
@@ -135,6 +139,18 @@ fn blocks(report: &Value) -> String {
         (Some(d), Some(b)) => format!("{d} / {b}"),
         _ => "–".into(),
     }
+}
+
+/// A row's area in its target's measure; where that counts LUT sites alone (ECP5, Gowin),
+/// with the flip-flops beside it, since a slice there holds two LUT4s and two flip-flops.
+fn area_text(report: &Value) -> String {
+    let target = Target::parse(text(report, "target")).unwrap();
+    let rule = target.record().area;
+    let mut s = format!("{} {}", grouped(area(report).unwrap()), rule.unit());
+    if rule == AreaRule::LutSites {
+        s += &format!(" ({} FFs)", grouped(report["ffs"].as_f64().unwrap()));
+    }
+    s
 }
 
 /// The table both docs quote, one row per unit beside the divide of its output format.
@@ -158,15 +174,14 @@ fn table(records: &[Value]) -> String {
         let target = Target::parse(text(u, "target")).unwrap();
         let (ua, da) = (area(u).unwrap(), area(divide).unwrap());
         md += &format!(
-            "| {} | {}, {} | {} {} | {} | {} | {}, {}, {} | {:.2} |\n",
+            "| {} | {}, {} | {} | {} | {} | {}, {}, {} | {:.2} |\n",
             target.name(),
             text(u, "reciprocal"),
             text(u, "output"),
-            grouped(ua),
-            target.record().area.unit(),
+            area_text(u),
             blocks(u),
             fmax(u),
-            grouped(da),
+            area_text(divide),
             blocks(divide),
             fmax(divide),
             ua / da
@@ -196,19 +211,28 @@ fn check_or_bless_between(file: &str, open: &str, table: &str) {
 }
 
 /// The reciprocal alone on `target`, one row per method.
+/// On iCE40 also the placed logic cells (wrapper included), the count FloPoCo's figures
+/// beside it are in.
 fn reciprocal_table(records: &[Value], target: Target) -> String {
+    let placed = target.record().area == AreaRule::LogicCells;
     let mut md = format!(
-        "| {} | {} | DSPs | BRAMs | Fmax MHz, median (min–max) | latency |\n|---|---|---|---|---|---|\n",
+        "| {} | {}{} | DSPs | BRAMs | Fmax MHz, median (min–max) | latency |\n|---|---|---|---|---|---|{}\n",
         target.device(),
-        target.record().area.unit()
+        target.record().area.unit(),
+        if placed { " (design alone) | placed logic cells" } else { "" },
+        if placed { "---|" } else { "" }
     );
     for r in records.iter().filter(|r| text(r, "role") == "reciprocal") {
         let u = &r["report"];
         if text(u, "target") != target.name() {
             continue;
         }
+        let placed_cells = match u["logic_cells"].as_f64() {
+            Some(cells) if placed => format!(" | {}", grouped(cells)),
+            _ => String::new(),
+        };
         md += &format!(
-            "| `{}` | {} | {} | {} | {} | {} |\n",
+            "| `{}` | {}{placed_cells} | {} | {} | {} | {} |\n",
             text(u, "reciprocal"),
             grouped(area(u).unwrap()),
             u["dsps"].as_u64().unwrap(),
