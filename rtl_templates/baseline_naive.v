@@ -1,4 +1,13 @@
-{% if float -%}
+{% if float && !pipelined -%}
+// Baseline (a), "naive divide", in the unit's float output format ({{ layout }}):
+//   out = coef * c^2 / d rounded once to the nearest float (ties to even),  d = {{ denominator }}
+// The numerator N = coef*s and the denominator D exact, registered; then, in one
+// combinational stage, each normalized by its leading zeros in {{ lw }} bits (Nn, Dn), X = Nn or
+// 2*Nn (when Nn < Dn) so that X lies in [Dn, 2*Dn), one plain `/` for the {{ p + 2 }} quotient bits
+// of X*2^{{ p + 1 }} / Dn and a `%` for its remainder, the subnormal shift, the rounding to nearest
+// with a sticky bit, the clamp at the largest finite code and an exact zero for N = 0. Two
+// registered stages, as the fixed-point naive divide.
+{% elif float -%}
 // Baseline (d), "pipelined divide", in the unit's float output format ({{ layout }}):
 //   out = coef * c^2 / d rounded once to the nearest float (ties to even),  d = {{ denominator }}
 // The numerator N = coef*s and the denominator D exact as in the naive divide (a); each is
@@ -99,6 +108,65 @@ module {{ top }} (
             endcase
         end
     endfunction
+{%- endif %}
+{%- if float && !pipelined %}
+
+    // The one combinational stage: both normalized, the leading quotient bit, one `/`.
+    wire [{{ lw - 1 }}:0] num_x = {{ num_ext }};
+    wire [{{ lw - 1 }}:0] den_x = {{ den_ext }};
+    wire [{{ lzw - 1 }}:0] lzn = lzc(num_x);
+    wire [{{ lzw - 1 }}:0] lzd = lzc(den_x);
+    wire [{{ ew - 1 }}:0] lzn_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzn}{% else %}lzn{% endif %};
+    wire [{{ ew - 1 }}:0] lzd_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzd}{% else %}lzd{% endif %};
+    wire [{{ lw - 1 }}:0] nn = num_x << lzn;
+    wire [{{ lw - 1 }}:0] dn = den_x << lzd;
+    wire lt = nn < dn;
+    wire [{{ lw }}:0] x = lt ? {nn, 1'b0} : {1'b0, nn};
+    wire [{{ lw + p + 1 }}:0] xs = {x, {{ p + 1 }}'d0};
+    wire [{{ lw + p + 1 }}:0] dz = { {{- p + 2 }}'d0, dn};
+    wire [{{ lw + p + 1 }}:0] qt = xs / dz;
+    wire [{{ lw + p + 1 }}:0] rm = xs % dz;
+    // X < 2*Dn, so the quotient has {{ p + 2 }} bits, the top one set.
+    wire [{{ lw - 1 }}:0] qt_unused = qt[{{ lw + p + 1 }}:{{ p + 2 }}];
+    wire [{{ p + 1 }}:0] sig = qt[{{ p + 1 }}:0];
+    wire [{{ ew - 1 }}:0] eo = {{ ew }}'d{{ exp_base }} + lzd_e - lzn_e - { {{- ew - 1 }}'d0, lt};
+    wire sub = eo <= {{ ew }}'d{{ offset }};
+{%- if subnormals %}
+    // Below the smallest normal: field 0 and the significand shifted right.
+    wire [{{ ew - 1 }}:0] sh_raw = {{ ew }}'d{{ offset + 1 }} - eo;
+    wire [{{ shw - 1 }}:0] sh = !sub ? {{ shw }}'d0 : (sh_raw >= {{ ew }}'d{{ p + 2 }}) ? {{ shw }}'d{{ p + 2 }} : sh_raw[{{ shw - 1 }}:0];
+    wire [{{ p + 1 }}:0] sig_sh = sig >> sh;
+    wire lost = (sig_sh << sh) != sig;
+    wire [{{ ew - 1 }}:0] field = sub ? {{ ew }}'d0 : eo - {{ ew }}'d{{ offset + 1 }};
+{%- else %}
+    // No legal input falls below the smallest normal: flushed to zero if one did.
+    wire [{{ p + 1 }}:0] sig_sh = sig;
+    wire lost = 1'b0;
+    wire [{{ ew - 1 }}:0] field = eo - {{ ew }}'d{{ offset + 1 }};
+{%- endif %}
+    wire sticky = (rm != {{ lw + p + 2 }}'d0) | lost;
+    wire [{{ pw - 1 }}:0] pre = {1'b0, field, {{ p }}'d0} + { {{- pw - p - 1 }}'d0, sig_sh[{{ p + 1 }}:1]};
+    wire inc = sig_sh[0] & (pre[0] | sticky);
+    wire [{{ pw - 1 }}:0] word = pre + { {{- pw - 1 }}'d0, inc};
+    wire ovf = word > {{ pw }}'d{{ max_code }};
+    wire nz = num_x != {{ lw }}'d0;
+
+    always @(posedge clk) begin
+        if (rst) begin
+            valid_q <= 1'b0;
+            valid_out <= 1'b0;
+        end else if (en) begin
+            valid_q <= valid_in;
+            valid_out <= valid_q;
+        end
+        if (en) begin
+            num_q <= num;
+            den_q <= den;
+            out <= (!nz{% if !subnormals %} || sub{% endif %}) ? {{ ow }}'d0 : ovf ? {{ ow }}'d{{ max_code }} : word[{{ ow - 1 }}:0];
+        end
+    end
+endmodule
+{%- elif float %}
 
     // Stage l: the leading zeros of N and D in {{ lw }} bits.
     wire [{{ lw - 1 }}:0] num_x = {{ num_ext }};

@@ -103,12 +103,18 @@ impl Baseline {
     }
 
     /// The output format this baseline computes in for a unit of output format `unit`: the
-    /// pipelined divide divides in the unit's own format, the other designs are fixed point.
+    /// two divides divide in the unit's own format, the naive square and the multiplier are
+    /// fixed point.
     pub fn output_format(self, unit: OutputFormat) -> OutputFormat {
         match self {
-            Baseline::PipelinedDivide => unit,
-            _ => OutputFormat::Fixed,
+            Baseline::PipelinedDivide | Baseline::NaiveDivide => unit,
+            Baseline::NaiveSquare | Baseline::Multiplier => OutputFormat::Fixed,
         }
+    }
+
+    /// Whether it divides in the unit's output format (see [`Baseline::output_format`]).
+    pub fn divides_in_unit_format(self) -> bool {
+        matches!(self, Baseline::PipelinedDivide | Baseline::NaiveDivide)
     }
 }
 
@@ -452,7 +458,9 @@ pub fn float_reference(dp: &Datapath, shape: &FloatShape, input: Input) -> u128 
 /// A baseline as an evaluator for the contract checks (only `out` and `saturated` are set).
 pub fn evaluator(dp: &Datapath, baseline: Baseline) -> impl Fn(&Datapath, Input) -> Trace + Sync {
     let shape = divide_shape(dp, baseline == Baseline::NaiveSquare);
-    let float = float_shape(dp).filter(|_| baseline == Baseline::PipelinedDivide);
+    // The naive float divide's one `/` gives the same quotient bits and remainder as the
+    // pipelined one's restoring steps, so one model serves both.
+    let float = float_shape(dp).filter(|_| baseline.divides_in_unit_format());
     move |dp: &Datapath, input: Input| {
         let (out, saturated) = if let Some(f) = &float {
             float_division(dp, f, input)
@@ -583,7 +591,7 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
         Baseline::NaiveDivide | Baseline::NaiveSquare | Baseline::PipelinedDivide => {
             let rounded_square = baseline == Baseline::NaiveSquare;
             let pipelined = baseline == Baseline::PipelinedDivide;
-            let float = float_shape(dp).filter(|_| pipelined);
+            let float = float_shape(dp).filter(|_| baseline.divides_in_unit_format());
             assert!(
                 float.is_some() || dp.encoding.is_fixed(),
                 "the naive designs are fixed point: build them from a fixed-point datapath"

@@ -62,11 +62,11 @@ pub fn baseline_datapath(dp: &Datapath, baseline: Baseline) -> Datapath {
 }
 
 /// The configurations a baseline design is swept in: the default's (fixed point), and for
-/// the pipelined divide also each float output format swept, with the default reciprocal
-/// (a baseline has none). Only the output format of the choice matters to a baseline.
+/// the two divides also each float output format swept, with the default reciprocal (a
+/// baseline has none). Only the output format of the choice matters to a baseline.
 pub fn baseline_choices(options: &SweepOptions, design: DesignKind) -> Vec<UnitChoice> {
     let mut out = vec![UnitChoice::default()];
-    if design == DesignKind::Baseline(Baseline::PipelinedDivide) {
+    if design.baseline().is_some_and(Baseline::divides_in_unit_format) {
         for &output in &options.outputs {
             let c = UnitChoice {
                 output,
@@ -92,7 +92,7 @@ pub fn for_target(dp: &Datapath, target: crate::eda::target::Target) -> Datapath
 
 /// The reciprocal method and output format of a design built with the unit's
 /// `choice`: the unit's own; a baseline has no reciprocal, and its output is fixed point
-/// except for the pipelined divide, which divides in the unit's output format.
+/// except for the two divides, which divide in the unit's output format.
 pub fn design_choice(choice: UnitChoice, design: DesignKind) -> (Option<Reciprocal>, OutputFormat) {
     match design.baseline() {
         Some(b) => (None, b.output_format(choice.output)),

@@ -463,18 +463,14 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
     let f = |r: Option<&Row>| r.and_then(|r| r.fmax_mhz);
     for &u in units.iter().filter(|r| r.not_built.is_none()) {
         let name = label(u);
-        // The pipelined divide of the unit's own output format; the naive divide is fixed.
+        // The divides of the unit's own output format.
         let own = u.output.as_deref().unwrap_or("fixed");
         for (base, goal) in [
             (Baseline::PipelinedDivide, Some(0.25)),
             (Baseline::NaiveDivide, None),
         ] {
-            let output = if base == Baseline::PipelinedDivide {
-                own
-            } else {
-                "fixed"
-            };
-            let Some(b) = at_in(base, output) else {
+            let output = base.output_format(OutputFormat::parse(own).unwrap_or_default());
+            let Some(b) = at_in(base, output.name()) else {
                 continue;
             };
             if let Some(x) = ratio(area(Some(u)), area(Some(b))) {

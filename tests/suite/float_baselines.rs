@@ -1,7 +1,7 @@
-//! The pipelined divide in each float output format (issue 24): its Verilog co-simulated bit
-//! for bit against its model in both simulators, the co-simulation failing on a corrupted
-//! output, lint clean under `verilator -Wall`, and the sweep's choice of the divide a unit is
-//! compared with.
+//! The pipelined and the naive divide in each float output format (issue 24): their Verilog
+//! co-simulated bit for bit against the model in both simulators, the co-simulation failing
+//! on a corrupted output, lint clean under `verilator -Wall`, and the sweep's choice of the
+//! divides a unit is compared with.
 
 use crate::common;
 
@@ -15,6 +15,8 @@ use schlick_rtl::sweep::{self, DesignKind, UnitChoice};
 const PIPELINED: DesignKind = DesignKind::Baseline(Baseline::PipelinedDivide);
 const NAIVE: DesignKind = DesignKind::Baseline(Baseline::NaiveDivide);
 use schlick_rtl::verify::contract::{self, Input};
+
+const DIVIDES: [Baseline; 2] = [Baseline::PipelinedDivide, Baseline::NaiveDivide];
 
 const FLOATS: [OutputFormat; 3] = [
     OutputFormat::Float,
@@ -48,7 +50,7 @@ fn inputs(d: &Datapath, seed: u64) -> Vec<Input> {
 }
 
 #[test]
-fn float_pipelined_divide_cosimulates_bit_exactly() {
+fn float_divides_cosimulate_bit_exactly() {
     for (sim, tool) in [
         (Simulator::Verilator, "verilator"),
         (Simulator::Icarus, "iverilog"),
@@ -62,16 +64,19 @@ fn float_pipelined_divide_cosimulates_bit_exactly() {
             &[8]
         };
         for &w in widths {
-            for output in FLOATS {
+            for (output, divide) in FLOATS.into_iter().flat_map(|o| DIVIDES.map(|d| (o, d))) {
+                // The naive divide shares the model and the rounding: one width each.
+                if divide == Baseline::NaiveDivide && w == 6 {
+                    continue;
+                }
                 let d = float_dp(w, Form::Integral, output);
                 let inputs = inputs(&d, u64::from(w));
                 let dir = tempfile::tempdir().unwrap();
-                let r = baseline_sim::run(&d, Baseline::PipelinedDivide, &inputs, sim, dir.path())
-                    .unwrap();
+                let r = baseline_sim::run(&d, divide, &inputs, sim, dir.path()).unwrap();
                 assert_eq!(
                     (r.passed, r.failed),
                     (inputs.len() as u64, 0),
-                    "{sim:?} W={w} {output:?}: {}",
+                    "{sim:?} W={w} {output:?} {divide:?}: {}",
                     r.log
                 );
             }
@@ -86,34 +91,36 @@ fn float_baseline_cosimulation_catches_a_wrong_output() {
     }
     let d = float_dp(8, Form::Printed, OutputFormat::Binary16);
     let inputs = contract::random_inputs(&d, 400, 9);
-    let eval = baselines::evaluator(&d, Baseline::PipelinedDivide);
-    let mut expected: Vec<u128> = inputs.iter().map(|&i| eval(&d, i)[Signal::Out]).collect();
-    // One rounding the other way: the last fraction bit.
-    expected[211] ^= 1;
-    let dir = tempfile::tempdir().unwrap();
-    let r = baseline_sim::run_with_outputs(
-        &d,
-        Baseline::PipelinedDivide,
-        &inputs,
-        &expected,
-        Simulator::Verilator,
-        dir.path(),
-    )
-    .unwrap();
-    assert_eq!((r.passed, r.failed), (399, 1), "{}", r.log);
-    assert!(r.log.contains("MISMATCH at vector 211"), "{}", r.log);
+    for divide in DIVIDES {
+        let eval = baselines::evaluator(&d, divide);
+        let mut expected: Vec<u128> = inputs.iter().map(|&i| eval(&d, i)[Signal::Out]).collect();
+        // One rounding the other way: the last fraction bit.
+        expected[211] ^= 1;
+        let dir = tempfile::tempdir().unwrap();
+        let r = baseline_sim::run_with_outputs(
+            &d,
+            divide,
+            &inputs,
+            &expected,
+            Simulator::Verilator,
+            dir.path(),
+        )
+        .unwrap();
+        assert_eq!((r.passed, r.failed), (399, 1), "{divide:?}: {}", r.log);
+        assert!(r.log.contains("MISMATCH at vector 211"), "{}", r.log);
+    }
 }
 
 #[test]
-fn float_pipelined_divide_lints_clean_under_verilator_wall() {
+fn float_divides_lint_clean_under_verilator_wall() {
     if common::skip_without(&["verilator"], "Verilator lint") {
         return;
     }
     for form in [Form::Integral, Form::Printed] {
         for w in [6, 8, 12, 16] {
-            for output in FLOATS {
+            for (output, divide) in FLOATS.into_iter().flat_map(|o| DIVIDES.map(|d| (o, d))) {
                 let d = float_dp(w, form, output);
-                let design = baselines::design(&d, Baseline::PipelinedDivide);
+                let design = baselines::design(&d, divide);
                 let dir = tempfile::tempdir().unwrap();
                 let files = design.write_to(dir.path()).unwrap();
                 let out = schlick_rtl::eda::tools::tool_command("verilator")
@@ -124,7 +131,7 @@ fn float_pipelined_divide_lints_clean_under_verilator_wall() {
                 let text = String::from_utf8_lossy(&out.stderr);
                 assert!(
                     out.status.success() && !text.contains("%Warning"),
-                    "W={w} {form:?} {output:?}: {text}"
+                    "W={w} {form:?} {output:?} {divide:?}: {text}"
                 );
             }
         }
@@ -132,7 +139,7 @@ fn float_pipelined_divide_lints_clean_under_verilator_wall() {
 }
 
 #[test]
-fn each_output_format_gets_its_own_pipelined_divide() {
+fn each_output_format_gets_its_own_divides() {
     let fixed = common::dp(10, Form::Integral);
     for output in OutputFormat::ALL {
         let choice = UnitChoice {
@@ -140,8 +147,10 @@ fn each_output_format_gets_its_own_pipelined_divide() {
             ..UnitChoice::default()
         };
         assert_eq!(sweep::design_choice(choice, PIPELINED), (None, output));
+        assert_eq!(sweep::design_choice(choice, NAIVE), (None, output));
+        let square = DesignKind::Baseline(Baseline::NaiveSquare);
         assert_eq!(
-            sweep::design_choice(choice, NAIVE),
+            sweep::design_choice(choice, square),
             (None, OutputFormat::Fixed)
         );
     }
@@ -153,13 +162,14 @@ fn each_output_format_gets_its_own_pipelined_divide() {
         };
         // The square, products, two normalization stages, p + 2 quotient bits, the rounding.
         assert_eq!(sweep::design_latency(&d, PIPELINED), p + 7);
-        // The naive divide of a float unit is the fixed-point one.
-        let naive = sweep::design_source(&d, NAIVE);
-        assert_eq!(naive.digest(), sweep::design_source(&fixed, NAIVE).digest());
-        let float = sweep::design_source(&d, PIPELINED);
-        assert_ne!(
-            float.digest(),
-            sweep::design_source(&fixed, PIPELINED).digest()
-        );
+        // The naive divide keeps its two registered stages.
+        assert_eq!(sweep::design_latency(&d, NAIVE), 2);
+        for divide in [PIPELINED, NAIVE] {
+            assert_ne!(
+                sweep::design_source(&d, divide).digest(),
+                sweep::design_source(&fixed, divide).digest(),
+                "{divide:?}"
+            );
+        }
     }
 }
