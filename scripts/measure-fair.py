@@ -21,8 +21,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "target", "release", "schlick-rtl")
 
 # (name, role, synth arguments after `synth --bits 16 --json`). A row's role says what the
-# docs quote it as: the unit, the divide of the unit's output format, the lone multiplier, or
-# the reciprocal alone.
+# docs quote it as: the unit, the divide of the unit's output format, the naive divide, the
+# lone multiplier, or the reciprocal alone.
 ROWS = [
     ("gates-poly-binary16", "unit", ["--target", "gates", "--reciprocal", "poly", "--output", "binary16"]),
     ("gates-divide-binary16", "divide", ["--target", "gates", "--design", "pipelined_divide", "--output", "binary16"]),
@@ -41,6 +41,11 @@ ROWS = [
     ("gw2a18-divide-fixed", "divide", ["--target", "gw2a18", "--design", "pipelined_divide"]),
     ("gw1n9-newton-fixed", "unit", ["--target", "gw1n9"]),
     ("gw1n9-divide-fixed", "divide", ["--target", "gw1n9", "--design", "pipelined_divide"]),
+] + [
+    # The naive divide of the float formats, where it routes.
+    (f"{t}-naive-{o}", "naive", ["--target", t, "--design", "naive_divide", "--output", o])
+    for t in ("ecp5", "hx8k")
+    for o in ("binary16", "float")
 ] + [
     # The reciprocal alone (m -> y, 16 bits), per method, beside FloPoCo's in docs/sweep.md.
     (f"{t}-reciprocal-{m}", "reciprocal", ["--target", t, "--design", "reciprocal", "--reciprocal", m])

@@ -75,8 +75,8 @@ impl State {
                                 }
                                 None => (None, false),
                             },
-                            // A float pipelined divide is correctly rounded (its model is
-                            // checked against the exact rounding in the tests): no accuracy job.
+                            // A float divide is correctly rounded (its model is checked
+                            // against the exact rounding in the tests): no accuracy job.
                             (_, false) => (None, false),
                             _ => match width {
                                 Some((a, f)) => (width_part(a, design), f),

@@ -20,7 +20,9 @@
 //! rounding to nearest (ties to even) with a sticky bit, the exponent, bias, subnormals and
 //! zero of the unit's own [`FloatLayout`]: the word is correctly rounded, so it decodes with
 //! the unit's decoder and meets its faithful contract with ½ ulp. [`float_reference`] is the
-//! exact answer it is checked against. The naive designs (a), (b) stay fixed point.
+//! exact answer it is checked against. The naive divide (a) is also built in the unit's float
+//! format: the same operands, normalization and rounding around one plain `/` for the p + 2
+//! quotient bits, so the same model gives its output. The naive square (b) stays fixed point.
 //!
 //! All widths are read from the [`Datapath`] of the same configuration (input, coefficient and
 //! output formats); the baselines' internal widths are the exact widths of their integer
@@ -594,7 +596,7 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
             let float = float_shape(dp).filter(|_| baseline.divides_in_unit_format());
             assert!(
                 float.is_some() || dp.encoding.is_fixed(),
-                "the naive designs are fixed point: build them from a fixed-point datapath"
+                "the naive square is fixed point: build it from a fixed-point datapath"
             );
             let mut sh = divide_shape(dp, rounded_square);
             let ow = dp.out.width();

@@ -4,7 +4,9 @@
 //! ones that were not built ([`not_built`]).
 
 use super::{fmt_count, fmt_fits, fmt_opt, ratio};
+use crate::datapath::output::OutputFormat;
 use crate::eda::target::{AreaRule, Target};
+use crate::sweep::baselines::Baseline;
 use crate::sweep::row::Row;
 
 /// The row's area in LUT equivalents on its target: LUT4 sites (on ECP5 `luts` already counts
@@ -83,15 +85,14 @@ pub fn best_per_target(rows: &[Row]) -> Vec<Best<'_>> {
                         .then(a.0.2.cmp(&b.0.2))
                 })
                 .map(|(_, r)| r);
-            // The pipelined divide in the chosen unit's own output format (fixed point when
-            // none is chosen); the naive divide is fixed point.
+            // Both divides in the chosen unit's own output format (fixed point when none is
+            // chosen).
             let output = best.and_then(|r| r.output.as_deref()).unwrap_or("fixed");
             let baseline = |design: &str| {
-                let want = if design == "pipelined_divide" {
-                    output
-                } else {
-                    "fixed"
-                };
+                let want = Baseline::parse(design).map_or("fixed", |b| {
+                    b.output_format(OutputFormat::parse(output).unwrap_or_default())
+                        .name()
+                });
                 rows.iter().find(|r| {
                     r.bits == bits
                         && r.flow == flow
@@ -206,7 +207,7 @@ pub fn config_name(r: &Row) -> String {
 /// the configurations not built.
 pub fn markdown(rows: &[Row]) -> String {
     let mut md = String::from("## Best per target\n\n");
-    md += "For each width and target, the cheapest faithful unit configuration among the (reciprocal, output) pairs swept. Area is in LUT equivalents: LUT4 sites (on ECP5 LUT4 + 2 × CCU2C), on iCE40 logic cells = max(LUT4, FF) of the design alone (a logic cell holds one LUT4 and one flip-flop), on `gates` NAND2 equivalents; ties go to fewer DSPs, then fewer block RAMs. Faithful: the configuration's accuracy check found no output outside its format's faithful bound. A configuration not built, not faithful or without synthesis results is never chosen. Fmax is the median over the placement seeds, for the unit and the divides alike. Beside it, at the same width and target in the same area measure, the fixed-point naive divide and the pipelined divide in the chosen unit's own output format (fixed, float, binary16 or binary32: the same exact quotient, correctly rounded in that format), and the unit's area over that pipelined divide's.\n\n";
+    md += "For each width and target, the cheapest faithful unit configuration among the (reciprocal, output) pairs swept. Area is in LUT equivalents: LUT4 sites (on ECP5 LUT4 + 2 × CCU2C), on iCE40 logic cells = max(LUT4, FF) of the design alone (a logic cell holds one LUT4 and one flip-flop), on `gates` NAND2 equivalents; ties go to fewer DSPs, then fewer block RAMs. Faithful: the configuration's accuracy check found no output outside its format's faithful bound. A configuration not built, not faithful or without synthesis results is never chosen. Fmax is the median over the placement seeds, for the unit and the divides alike. Beside it, at the same width and target in the same area measure, the naive and the pipelined divide in the chosen unit's own output format (fixed, float, binary16 or binary32: the same exact quotient, correctly rounded in that format), and the unit's area over that pipelined divide's.\n\n";
     md += "| W | target | reciprocal | output | area | DSPs | BRAMs | fits | median Fmax MHz | latency | latency ns | naive divide area | naive divide Fmax | pipelined divide area | pipelined divide Fmax | unit / pipelined divide | faithful / built / swept |\n";
     md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for b in best_per_target(rows) {
@@ -375,12 +376,15 @@ mod tests {
     fn a_float_unit_is_compared_with_the_divide_of_its_own_format() {
         let mut float_divide = baseline("pipelined_divide", 1500, 700);
         float_divide.output = Some("binary16".into());
+        let mut float_naive = baseline("naive_divide", 2900, 60);
+        float_naive.output = Some("binary16".into());
         let rows = vec![
             unit("newton", "fixed", 4000, 60.0, 11),
             unit("table", "binary16", 3000, 70.0, 6),
             baseline("naive_divide", 3100, 60),
             baseline("pipelined_divide", 3200, 900),
             float_divide,
+            float_naive,
         ];
         let b = &best_per_target(&rows)[0];
         assert_eq!(b.best.unwrap().output.as_deref(), Some("binary16"));
@@ -389,7 +393,11 @@ mod tests {
             (d.output.as_deref(), area(d)),
             (Some("binary16"), Some(1500.0))
         );
-        assert_eq!(b.naive_divide.unwrap().output.as_deref(), Some("fixed"));
+        let naive = b.naive_divide.unwrap();
+        assert_eq!(
+            (naive.output.as_deref(), area(naive)),
+            (Some("binary16"), Some(2900.0))
+        );
         // The ratio in the report is over the binary16 divide: 3000 / 1500.
         assert!(markdown(&rows).contains("| 2.00 |"), "{}", markdown(&rows));
     }

@@ -66,7 +66,10 @@ pub fn baseline_datapath(dp: &Datapath, baseline: Baseline) -> Datapath {
 /// baseline has none). Only the output format of the choice matters to a baseline.
 pub fn baseline_choices(options: &SweepOptions, design: DesignKind) -> Vec<UnitChoice> {
     let mut out = vec![UnitChoice::default()];
-    if design.baseline().is_some_and(Baseline::divides_in_unit_format) {
+    if design
+        .baseline()
+        .is_some_and(Baseline::divides_in_unit_format)
+    {
         for &output in &options.outputs {
             let c = UnitChoice {
                 output,

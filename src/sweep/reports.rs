@@ -193,7 +193,7 @@ pub fn report_markdown(
         }
     );
     md += &format!(
-        "Unit configurations (reciprocal/output): {}. Errors are in units of each output format's faithful bound (fixed point: 2^−W; a float: one ulp of the exact value's binade). The baselines (naive and pipelined divide, naive square, multiplier) divide or multiply without a reciprocal unit and are fixed point, except the pipelined divide, which is also built in each float output format swept (the same exact quotient, correctly rounded in that format) and is what a unit of that format is compared with.\n\n",
+        "Unit configurations (reciprocal/output): {}. Errors are in units of each output format's faithful bound (fixed point: 2^−W; a float: one ulp of the exact value's binade). The baselines (naive and pipelined divide, naive square, multiplier) divide or multiply without a reciprocal unit and are fixed point, except the two divides, which are also built in each float output format swept (the same exact quotient, correctly rounded in that format) and are what a unit of that format is compared with.\n\n",
         options
             .units()
             .iter()

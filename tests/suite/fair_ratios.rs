@@ -27,9 +27,7 @@ fn records() -> Vec<Value> {
 }
 
 fn text<'a>(v: &'a Value, key: &str) -> &'a str {
-    v[key]
-        .as_str()
-        .unwrap_or_else(|| panic!("{key} in {v}"))
+    v[key].as_str().unwrap_or_else(|| panic!("{key} in {v}"))
 }
 
 /// The configuration a recorded `synth` report was made from, as the command line built it.
@@ -219,7 +217,11 @@ fn reciprocal_table(records: &[Value], target: Target) -> String {
         "| {} | {}{} | DSPs | BRAMs | Fmax MHz, median (min–max) | latency |\n|---|---|---|---|---|---|{}\n",
         target.device(),
         target.record().area.unit(),
-        if placed { " (design alone) | placed logic cells" } else { "" },
+        if placed {
+            " (design alone) | placed logic cells"
+        } else {
+            ""
+        },
         if placed { "---|" } else { "" }
     );
     for r in records.iter().filter(|r| text(r, "role") == "reciprocal") {
@@ -274,5 +276,8 @@ fn a_changed_design_is_caught() {
     })
     .unwrap();
     assert_eq!(design_source(&dp, kind).digest(), text(r, "design_digest"));
-    assert_ne!(design_source(&other, kind).digest(), text(r, "design_digest"));
+    assert_ne!(
+        design_source(&other, kind).digest(),
+        text(r, "design_digest")
+    );
 }
