@@ -214,8 +214,8 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
     );
     assert_eq!(
         summary.rows.len(),
-        4 + 4 + 1,
-        "the baselines once, not per configuration, and the pipelined divide once per float format"
+        4 + 4 + 2,
+        "the baselines once, not per configuration, and the two divides once per float format"
     );
     let mut baselines: Vec<(String, Option<&str>, Option<&str>)> = summary
         .rows
@@ -236,20 +236,23 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
         [
             fixed("multiplier"),
             fixed("naive_divide"),
+            ("naive_divide".to_string(), None, Some("float")),
             fixed("naive_square"),
             fixed("pipelined_divide"),
             ("pipelined_divide".to_string(), None, Some("float")),
         ]
     );
-    let float_divide = summary
-        .rows
-        .iter()
-        .find(|r| r.design == "pipelined_divide" && r.output.as_deref() == Some("float"))
-        .unwrap();
-    assert!(
-        float_divide.note.contains("correctly rounded"),
-        "{float_divide:?}"
-    );
+    for divide in ["naive_divide", "pipelined_divide"] {
+        let float_divide = summary
+            .rows
+            .iter()
+            .find(|r| r.design == divide && r.output.as_deref() == Some("float"))
+            .unwrap();
+        assert!(
+            float_divide.note.contains("correctly rounded"),
+            "{float_divide:?}"
+        );
+    }
     for r in &units {
         match &r.not_built {
             Some(why) => {
@@ -306,7 +309,7 @@ fn every_unit_configuration_gets_a_row_built_or_not() {
         "## Best per target",
         "## Pareto front of the unit configurations",
         "## Unit configurations not built",
-        "is also built in each float output format swept",
+        "are also built in each float output format swept",
     ] {
         assert!(report.contains(section), "{section}");
     }
