@@ -42,10 +42,11 @@ ROWS = [
     ("gw1n9-newton-fixed", "unit", ["--target", "gw1n9"]),
     ("gw1n9-divide-fixed", "divide", ["--target", "gw1n9", "--design", "pipelined_divide"]),
 ] + [
-    # The naive divide of the float formats, where it routes.
+    # The naive divide of the float formats, where it routes. (The HX8K float one is left
+    # out: its Yosys run did not finish within 900 s, and the binary16 one already needs twice
+    # the device.)
     (f"{t}-naive-{o}", "naive", ["--target", t, "--design", "naive_divide", "--output", o])
-    for t in ("ecp5", "hx8k")
-    for o in ("binary16", "float")
+    for t, o in (("ecp5", "binary16"), ("ecp5", "float"), ("hx8k", "binary16"))
 ] + [
     # The reciprocal alone (m -> y, 16 bits), per method, beside FloPoCo's in docs/sweep.md.
     (f"{t}-reciprocal-{m}", "reciprocal", ["--target", t, "--design", "reciprocal", "--reciprocal", m])
@@ -62,14 +63,21 @@ def measure(row, tool_limit, part_dir):
             return json.load(f)
     cmd = [BIN, "synth", "--bits", "16", "--json", "--tool-limit", str(tool_limit)] + args
     out = subprocess.run(cmd, capture_output=True, text=True)
-    if out.returncode != 0:
+    record = {"name": name, "role": role, "args": ["synth", "--bits", "16", "--json"] + args}
+    if out.returncode == 1:
+        # The run failed (a tool's time limit, say): recorded as its one error line.
+        record["error"] = out.stderr.strip()
+    elif out.returncode != 0:
         sys.exit(f"{name}: {' '.join(cmd)} exited {out.returncode}: {out.stderr.strip()}")
-    record = {"name": name, "role": role, "args": ["synth", "--bits", "16", "--json"] + args,
-              "report": json.loads(out.stdout)}
+    else:
+        record["report"] = json.loads(out.stdout)
     with open(part + ".tmp", "w") as f:
         json.dump(record, f, indent=1)
     os.replace(part + ".tmp", part)
-    print(f"{name}: fmax {record['report']['fmax_mhz']}  note {record['report']['note']}", flush=True)
+    if "report" in record:
+        print(f"{name}: fmax {record['report']['fmax_mhz']}  note {record['report']['note']}", flush=True)
+    else:
+        print(f"{name}: {record['error']}", flush=True)
     return record
 
 

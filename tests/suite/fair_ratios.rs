@@ -19,11 +19,20 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// Closes every generated block (each opens with `<!-- NAME: generated from … -->`).
 const CLOSE: &str = "<!-- end generated -->";
 
+/// The recorded reports (a run that failed, say past its tool limit, is recorded with its
+/// error line and no report; the docs say so where they quote it).
 fn records() -> Vec<Value> {
     let path = Path::new(ROOT).join("docs/measured/fair-w16.json");
     let text = std::fs::read_to_string(&path).expect("docs/measured/fair-w16.json");
     let v: Value = serde_json::from_str(&text).unwrap();
-    v["records"].as_array().unwrap().clone()
+    let all = v["records"].as_array().unwrap();
+    for r in all.iter().filter(|r| r.get("report").is_none()) {
+        assert!(r["error"].is_string(), "a record has a report or an error: {r}");
+    }
+    all.iter()
+        .filter(|r| r.get("report").is_some())
+        .cloned()
+        .collect()
 }
 
 fn text<'a>(v: &'a Value, key: &str) -> &'a str {
