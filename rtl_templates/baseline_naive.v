@@ -130,25 +130,7 @@ module {{ top }} (
     wire [{{ lw - 1 }}:0] qt_unused = qt[{{ lw + p + 1 }}:{{ p + 2 }}];
     wire [{{ p + 1 }}:0] sig = qt[{{ p + 1 }}:0];
     wire [{{ ew - 1 }}:0] eo = {{ ew }}'d{{ exp_base }} + lzd_e - lzn_e - { {{- ew - 1 }}'d0, lt};
-    wire sub = eo <= {{ ew }}'d{{ offset }};
-{%- if subnormals %}
-    // Below the smallest normal: field 0 and the significand shifted right.
-    wire [{{ ew - 1 }}:0] sh_raw = {{ ew }}'d{{ offset + 1 }} - eo;
-    wire [{{ shw - 1 }}:0] sh = !sub ? {{ shw }}'d0 : (sh_raw >= {{ ew }}'d{{ p + 2 }}) ? {{ shw }}'d{{ p + 2 }} : sh_raw[{{ shw - 1 }}:0];
-    wire [{{ p + 1 }}:0] sig_sh = sig >> sh;
-    wire lost = (sig_sh << sh) != sig;
-    wire [{{ ew - 1 }}:0] field = sub ? {{ ew }}'d0 : eo - {{ ew }}'d{{ offset + 1 }};
-{%- else %}
-    // No legal input falls below the smallest normal: flushed to zero if one did.
-    wire [{{ p + 1 }}:0] sig_sh = sig;
-    wire lost = 1'b0;
-    wire [{{ ew - 1 }}:0] field = eo - {{ ew }}'d{{ offset + 1 }};
-{%- endif %}
-    wire sticky = (rm != {{ lw + p + 2 }}'d0) | lost;
-    wire [{{ pw - 1 }}:0] pre = {1'b0, field, {{ p }}'d0} + { {{- pw - p - 1 }}'d0, sig_sh[{{ p + 1 }}:1]};
-    wire inc = sig_sh[0] & (pre[0] | sticky);
-    wire [{{ pw - 1 }}:0] word = pre + { {{- pw - 1 }}'d0, inc};
-    wire ovf = word > {{ pw }}'d{{ max_code }};
+{%- include "baseline_float_round.v" %}
     wire nz = num_x != {{ lw }}'d0;
 
     always @(posedge clk) begin
@@ -218,25 +200,7 @@ endmodule
 
     // The rounding stage: significand 1.{{ p }} bits + a round bit, and the sticky remainder.
     wire [{{ p + 1 }}:0] sig = {1'b1, quo_{{ p + 1 }}};
-    wire sub = eo_{{ p + 1 }} <= {{ ew }}'d{{ offset }};
-{%- if subnormals %}
-    // Below the smallest normal: field 0 and the significand shifted right.
-    wire [{{ ew - 1 }}:0] sh_raw = {{ ew }}'d{{ offset + 1 }} - eo_{{ p + 1 }};
-    wire [{{ shw - 1 }}:0] sh = !sub ? {{ shw }}'d0 : (sh_raw >= {{ ew }}'d{{ p + 2 }}) ? {{ shw }}'d{{ p + 2 }} : sh_raw[{{ shw - 1 }}:0];
-    wire [{{ p + 1 }}:0] sig_sh = sig >> sh;
-    wire lost = (sig_sh << sh) != sig;
-    wire [{{ ew - 1 }}:0] field = sub ? {{ ew }}'d0 : eo_{{ p + 1 }} - {{ ew }}'d{{ offset + 1 }};
-{%- else %}
-    // No legal input falls below the smallest normal: flushed to zero if one did.
-    wire [{{ p + 1 }}:0] sig_sh = sig;
-    wire lost = 1'b0;
-    wire [{{ ew - 1 }}:0] field = eo_{{ p + 1 }} - {{ ew }}'d{{ offset + 1 }};
-{%- endif %}
-    wire sticky = (rem_{{ p + 1 }} != {{ lw }}'d0) | lost;
-    wire [{{ pw - 1 }}:0] pre = {1'b0, field, {{ p }}'d0} + { {{- pw - p - 1 }}'d0, sig_sh[{{ p + 1 }}:1]};
-    wire inc = sig_sh[0] & (pre[0] | sticky);
-    wire [{{ pw - 1 }}:0] word = pre + { {{- pw - 1 }}'d0, inc};
-    wire ovf = word > {{ pw }}'d{{ max_code }};
+{%- include "baseline_float_round.v" %}
 
     always @(posedge clk) begin
         if (rst) begin

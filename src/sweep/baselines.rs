@@ -518,6 +518,10 @@ struct BitStage {
 struct NaiveTemplate {
     /// The float divide: the fields below up to `max_code` are read only then.
     float: bool,
+    /// The float rounding's exponent: the last stage's (pipelined) or the one stage's (naive).
+    eo_last: String,
+    /// The float rounding's test that the remainder is not zero.
+    rem_nonzero: String,
     layout: String,
     p: u32,
     lw: u32,
@@ -646,8 +650,18 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
                     .collect(),
                 None => (1..=ow).map(|k| BitStage { k, last: k == ow }).collect(),
             };
+            let (eo_last, rem_nonzero) = if pipelined {
+                (
+                    format!("eo_{}", p + 1),
+                    format!("rem_{} != {}'d0", p + 1, f.lw),
+                )
+            } else {
+                ("eo".to_string(), format!("rm != {}'d0", f.lw + p + 2))
+            };
             NaiveTemplate {
                 float: float.is_some(),
+                eo_last,
+                rem_nonzero,
                 layout: dp.encoding.describe(),
                 p,
                 lw: f.lw,

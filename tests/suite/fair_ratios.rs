@@ -27,7 +27,10 @@ fn records() -> Vec<Value> {
     let v: Value = serde_json::from_str(&text).unwrap();
     let all = v["records"].as_array().unwrap();
     for r in all.iter().filter(|r| r.get("report").is_none()) {
-        assert!(r["error"].is_string(), "a record has a report or an error: {r}");
+        assert!(
+            r["error"].is_string(),
+            "a record has a report or an error: {r}"
+        );
     }
     all.iter()
         .filter(|r| r.get("report").is_some())
