@@ -1,5 +1,5 @@
 {#- The rounding both float divides end with (the pipelined one's last stage, the naive one's
-    only): eo_last and rem_nonzero name their exponent and their remainder's test. #}
+    only): eo_last names their exponent, rem_last and rem_width their remainder. #}
     wire sub = {{ eo_last }} <= {{ ew }}'d{{ offset }};
 {%- if subnormals %}
     // Below the smallest normal: field 0 and the significand shifted right.
@@ -14,7 +14,7 @@
     wire lost = 1'b0;
     wire [{{ ew - 1 }}:0] field = {{ eo_last }} - {{ ew }}'d{{ offset + 1 }};
 {%- endif %}
-    wire sticky = ({{ rem_nonzero }}) | lost;
+    wire sticky = ({{ rem_last }} != {{ rem_width }}'d0) | lost;
     wire [{{ pw - 1 }}:0] pre = {1'b0, field, {{ p }}'d0} + { {{- pw - p - 1 }}'d0, sig_sh[{{ p + 1 }}:1]};
     wire inc = sig_sh[0] & (pre[0] | sticky);
     wire [{{ pw - 1 }}:0] word = pre + { {{- pw - 1 }}'d0, inc};

@@ -130,6 +130,7 @@ module {{ top }} (
     wire [{{ lw - 1 }}:0] qt_unused = qt[{{ lw + p + 1 }}:{{ p + 2 }}];
     wire [{{ p + 1 }}:0] sig = qt[{{ p + 1 }}:0];
     wire [{{ ew - 1 }}:0] eo = {{ ew }}'d{{ exp_base }} + lzd_e - lzn_e - { {{- ew - 1 }}'d0, lt};
+{%- let eo_last = "eo" %}{% let rem_last = "rm" %}{% let rem_width = lw + p + 2 %}
 {%- include "baseline_float_round.v" %}
     wire nz = num_x != {{ lw }}'d0;
 
@@ -200,6 +201,7 @@ endmodule
 
     // The rounding stage: significand 1.{{ p }} bits + a round bit, and the sticky remainder.
     wire [{{ p + 1 }}:0] sig = {1'b1, quo_{{ p + 1 }}};
+{%- let eo_last = "eo_{}"|format(p + 1) %}{% let rem_last = "rem_{}"|format(p + 1) %}{% let rem_width = lw %}
 {%- include "baseline_float_round.v" %}
 
     always @(posedge clk) begin

@@ -108,10 +108,18 @@ impl Baseline {
     /// two divides divide in the unit's own format, the naive square and the multiplier are
     /// fixed point.
     pub fn output_format(self, unit: OutputFormat) -> OutputFormat {
-        match self {
-            Baseline::PipelinedDivide | Baseline::NaiveDivide => unit,
-            Baseline::NaiveSquare | Baseline::Multiplier => OutputFormat::Fixed,
+        if self.divides_in_unit_format() {
+            unit
+        } else {
+            OutputFormat::Fixed
         }
+    }
+
+    /// [`Baseline::output_format`] by name, for rows that carry the unit's format as text
+    /// (none: fixed point).
+    pub fn output_name(self, unit: Option<&str>) -> &'static str {
+        let unit = unit.map_or(Ok(OutputFormat::Fixed), OutputFormat::parse);
+        self.output_format(unit.unwrap_or_default()).name()
     }
 
     /// Whether it divides in the unit's output format (see [`Baseline::output_format`]).
@@ -518,10 +526,6 @@ struct BitStage {
 struct NaiveTemplate {
     /// The float divide: the fields below up to `max_code` are read only then.
     float: bool,
-    /// The float rounding's exponent: the last stage's (pipelined) or the one stage's (naive).
-    eo_last: String,
-    /// The float rounding's test that the remainder is not zero.
-    rem_nonzero: String,
     layout: String,
     p: u32,
     lw: u32,
@@ -650,18 +654,8 @@ pub fn design(dp: &Datapath, baseline: Baseline) -> Design {
                     .collect(),
                 None => (1..=ow).map(|k| BitStage { k, last: k == ow }).collect(),
             };
-            let (eo_last, rem_nonzero) = if pipelined {
-                (
-                    format!("eo_{}", p + 1),
-                    format!("rem_{} != {}'d0", p + 1, f.lw),
-                )
-            } else {
-                ("eo".to_string(), format!("rm != {}'d0", f.lw + p + 2))
-            };
             NaiveTemplate {
                 float: float.is_some(),
-                eo_last,
-                rem_nonzero,
                 layout: dp.encoding.describe(),
                 p,
                 lw: f.lw,

@@ -4,7 +4,6 @@
 //! ones that were not built ([`not_built`]).
 
 use super::{fmt_count, fmt_fits, fmt_opt, ratio};
-use crate::datapath::output::OutputFormat;
 use crate::eda::target::{AreaRule, Target};
 use crate::sweep::baselines::Baseline;
 use crate::sweep::row::Row;
@@ -87,12 +86,9 @@ pub fn best_per_target(rows: &[Row]) -> Vec<Best<'_>> {
                 .map(|(_, r)| r);
             // Both divides in the chosen unit's own output format (fixed point when none is
             // chosen).
-            let output = best.and_then(|r| r.output.as_deref()).unwrap_or("fixed");
+            let output = best.and_then(|r| r.output.as_deref());
             let baseline = |design: &str| {
-                let want = Baseline::parse(design).map_or("fixed", |b| {
-                    b.output_format(OutputFormat::parse(output).unwrap_or_default())
-                        .name()
-                });
+                let want = Baseline::parse(design).map_or("fixed", |b| b.output_name(output));
                 rows.iter().find(|r| {
                     r.bits == bits
                         && r.flow == flow

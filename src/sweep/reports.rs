@@ -464,13 +464,11 @@ fn headline(rows: &[Row], w: u32, flow: &str) -> String {
     for &u in units.iter().filter(|r| r.not_built.is_none()) {
         let name = label(u);
         // The divides of the unit's own output format.
-        let own = u.output.as_deref().unwrap_or("fixed");
         for (base, goal) in [
             (Baseline::PipelinedDivide, Some(0.25)),
             (Baseline::NaiveDivide, None),
         ] {
-            let output = base.output_format(OutputFormat::parse(own).unwrap_or_default());
-            let Some(b) = at_in(base, output.name()) else {
+            let Some(b) = at_in(base, base.output_name(u.output.as_deref())) else {
                 continue;
             };
             if let Some(x) = ratio(area(Some(u)), area(Some(b))) {
