@@ -109,47 +109,7 @@ module {{ top }} (
         end
     endfunction
 {%- endif %}
-{%- if float && !pipelined %}
-
-    // The one combinational stage: both normalized, the leading quotient bit, one `/`.
-    wire [{{ lw - 1 }}:0] num_x = {{ num_ext }};
-    wire [{{ lw - 1 }}:0] den_x = {{ den_ext }};
-    wire [{{ lzw - 1 }}:0] lzn = lzc(num_x);
-    wire [{{ lzw - 1 }}:0] lzd = lzc(den_x);
-    wire [{{ ew - 1 }}:0] lzn_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzn}{% else %}lzn{% endif %};
-    wire [{{ ew - 1 }}:0] lzd_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzd}{% else %}lzd{% endif %};
-    wire [{{ lw - 1 }}:0] nn = num_x << lzn;
-    wire [{{ lw - 1 }}:0] dn = den_x << lzd;
-    wire lt = nn < dn;
-    wire [{{ lw }}:0] x = lt ? {nn, 1'b0} : {1'b0, nn};
-    wire [{{ lw + p + 1 }}:0] xs = {x, {{ p + 1 }}'d0};
-    wire [{{ lw + p + 1 }}:0] dz = { {{- p + 2 }}'d0, dn};
-    wire [{{ lw + p + 1 }}:0] qt = xs / dz;
-    wire [{{ lw + p + 1 }}:0] rm = xs % dz;
-    // X < 2*Dn, so the quotient has {{ p + 2 }} bits, the top one set.
-    wire [{{ lw - 1 }}:0] qt_unused = qt[{{ lw + p + 1 }}:{{ p + 2 }}];
-    wire [{{ p + 1 }}:0] sig = qt[{{ p + 1 }}:0];
-    wire [{{ ew - 1 }}:0] eo = {{ ew }}'d{{ exp_base }} + lzd_e - lzn_e - { {{- ew - 1 }}'d0, lt};
-{%- let eo_last = "eo" %}{% let rem_last = "rm" %}{% let rem_width = lw + p + 2 %}
-{%- include "baseline_float_round.v" %}
-    wire nz = num_x != {{ lw }}'d0;
-
-    always @(posedge clk) begin
-        if (rst) begin
-            valid_q <= 1'b0;
-            valid_out <= 1'b0;
-        end else if (en) begin
-            valid_q <= valid_in;
-            valid_out <= valid_q;
-        end
-        if (en) begin
-            num_q <= num;
-            den_q <= den;
-            out <= (!nz{% if !subnormals %} || sub{% endif %}) ? {{ ow }}'d0 : ovf ? {{ ow }}'d{{ max_code }} : word[{{ ow - 1 }}:0];
-        end
-    end
-endmodule
-{%- elif float %}
+{%- if float && pipelined %}
 
     // Stage l: the leading zeros of N and D in {{ lw }} bits.
     wire [{{ lw - 1 }}:0] num_x = {{ num_ext }};
@@ -328,9 +288,36 @@ endmodule
     end
 endmodule
 {%- else %}
+{#- The naive divides: two registered stages around one combinational `/`. #}
+{%- if float %}
+
+    // The one combinational stage: both normalized, the leading quotient bit, one `/`.
+    wire [{{ lw - 1 }}:0] num_x = {{ num_ext }};
+    wire [{{ lw - 1 }}:0] den_x = {{ den_ext }};
+    wire [{{ lzw - 1 }}:0] lzn = lzc(num_x);
+    wire [{{ lzw - 1 }}:0] lzd = lzc(den_x);
+    wire [{{ ew - 1 }}:0] lzn_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzn}{% else %}lzn{% endif %};
+    wire [{{ ew - 1 }}:0] lzd_e = {% if ew > lzw %}{ {{- ew - lzw }}'d0, lzd}{% else %}lzd{% endif %};
+    wire [{{ lw - 1 }}:0] nn = num_x << lzn;
+    wire [{{ lw - 1 }}:0] dn = den_x << lzd;
+    wire lt = nn < dn;
+    wire [{{ lw }}:0] x = lt ? {nn, 1'b0} : {1'b0, nn};
+    wire [{{ lw + p + 1 }}:0] xs = {x, {{ p + 1 }}'d0};
+    wire [{{ lw + p + 1 }}:0] dz = { {{- p + 2 }}'d0, dn};
+    wire [{{ lw + p + 1 }}:0] qt = xs / dz;
+    wire [{{ lw + p + 1 }}:0] rm = xs % dz;
+    // X < 2*Dn, so the quotient has {{ p + 2 }} bits, the top one set.
+    wire [{{ lw - 1 }}:0] qt_unused = qt[{{ lw + p + 1 }}:{{ p + 2 }}];
+    wire [{{ p + 1 }}:0] sig = qt[{{ p + 1 }}:0];
+    wire [{{ ew - 1 }}:0] eo = {{ ew }}'d{{ exp_base }} + lzd_e - lzn_e - { {{- ew - 1 }}'d0, lt};
+{%- let eo_last = "eo" %}{% let rem_last = "rm" %}{% let rem_width = lw + p + 2 %}
+{%- include "baseline_float_round.v" %}
+    wire nz = num_x != {{ lw }}'d0;
+{%- else %}
     wire [{{ qw - 1 }}:0] num2 = num_q;
     wire [{{ qw - 1 }}:0] den2 = den_q;
     wire [{{ qw - 1 }}:0] q = ({{ qw }}'d2 * num2 + den2) / ({{ qw }}'d2 * den2);
+{%- endif %}
 
     always @(posedge clk) begin
         if (rst) begin
@@ -343,7 +330,7 @@ endmodule
         if (en) begin
             num_q <= num;
             den_q <= den;
-            out <= (q > {{ qw }}'d{{ out_max }}) ? {{ ow }}'d{{ out_max }} : q[{{ ow - 1 }}:0];
+            out <= {% if float %}(!nz{% if !subnormals %} || sub{% endif %}) ? {{ ow }}'d0 : ovf ? {{ ow }}'d{{ max_code }} : word[{{ ow - 1 }}:0]{% else %}(q > {{ qw }}'d{{ out_max }}) ? {{ ow }}'d{{ out_max }} : q[{{ ow - 1 }}:0]{% endif %};
         end
     end
 endmodule
