@@ -1,7 +1,7 @@
 //! `schlick-rtl cosim`: generate, build, run the RTL against the model's vectors — the
 //! generated design, its AXI4-Stream wrapper, or a user's own copy (`--rtl DIR`).
 
-use super::common::{DatapathArgs, print_json};
+use super::common::{DatapathArgs, YosysArgs, print_json};
 use super::rtlargs::{CoefArgs, SelectionArgs};
 use super::values::{int_in, probability};
 use super::{Failure, Output};
@@ -10,11 +10,15 @@ use crate::error::InputError;
 use crate::rtl::{Hdl, Interface, RtlOptions};
 use crate::verify::contract::Input;
 use crate::verify::cosim::{self, CosimError, CosimOptions, CosimReport, Simulator};
+use crate::verify::netlist::{self, Netlist, NetlistError};
 use crate::verify::vectors::{self, Header};
 use crate::verify::{kit, kit_vhdl};
 use crate::{fsutil, rtl};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// Yosys' time limit when `--netlist` maps the unit (the largest units take minutes).
+const NETLIST_TOOL_LIMIT: std::time::Duration = std::time::Duration::from_secs(3600);
 
 /// Arguments of `cosim`.
 #[derive(clap::Args, Debug)]
@@ -38,6 +42,14 @@ pub struct Args {
     /// the model, with the kit's testbench.
     #[arg(long, value_name = "DIR")]
     rtl: Option<PathBuf>,
+    /// Co-simulate the netlist Yosys maps for --target instead of the RTL: the unit module of
+    /// `synth`'s own script (DSP blocks, block RAMs and the registers Yosys absorbed into them
+    /// included), simulated with the models Yosys ships for the family's cells. A netlist
+    /// holding a cell Yosys ships only as a black box is refused, naming it.
+    #[arg(long, conflicts_with = "rtl")]
+    netlist: bool,
+    #[command(flatten)]
+    yosys: YosysArgs,
     /// Probability of a bubble (in_valid low; AXI4-Stream: s_axis_tvalid low) per cycle.
     #[arg(long, default_value_t = 0.05, value_parser = probability())]
     bubbles: f64,
@@ -314,11 +326,14 @@ pub struct Report {
     junit: Option<String>,
     /// The testbench's output, line by line.
     lines: Vec<String>,
+    /// With `--netlist`: the netlist simulated (target, Yosys, its cells, the models);
+    /// `null` for the RTL.
+    netlist: Option<Netlist>,
 }
 
 impl crate::formats::PublicFormat for Report {
     const NAME: &'static str = "cosim";
-    const VERSION: u32 = 1;
+    const VERSION: u32 = 2;
 }
 
 /// Runs `cosim`; with `--vectors` the file's header supplies the configuration flags left out.
@@ -363,7 +378,24 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
             return Err(InputError::new("--trace", t.display(), "a FILE.vcd or FILE.fst").into());
         }
     }
-    let kit_run = args.rtl.is_some() || options.interface == Interface::Axis;
+    let (yosys, booth) = args.yosys.choice()?;
+    if args.netlist {
+        if sim == Simulator::Ghdl {
+            return Err(
+                InputError::new("--sim", "ghdl", "verilator or icarus with --netlist").into(),
+            );
+        }
+        if options.interface == Interface::Axis {
+            return Err(InputError::new("--interface", "axis", "pipeline with --netlist").into());
+        }
+    } else if yosys != crate::eda::synth::Yosys::System || booth {
+        return Err(InputError::described(
+            if booth { "--booth" } else { "--yosys" },
+            "chooses how --netlist synthesizes; give it with --netlist",
+        )
+        .into());
+    }
+    let kit_run = args.rtl.is_some() || args.netlist || options.interface == Interface::Axis;
     // Only the Verilator testbench replays a failure window; everything else traces it all.
     let trace_all = args.trace_all || sim != Simulator::Verilator || kit_run;
     let jobs = args.jobs.unwrap_or(0);
@@ -376,11 +408,33 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     for file in [&args.trace, &args.junit].into_iter().flatten() {
         fsutil::check_output_file(file)?;
     }
-    let rtl_sources = args
+    let mut rtl_sources = args
         .rtl
         .as_deref()
         .map(|dir| user_sources(dir, hdl, &options.top))
         .transpose()?;
+    // The netlist's folder lives until the simulation has run.
+    let netlist_dir = match args.netlist {
+        true => Some(fsutil::TempDir::new_in(&build_dir, ".netlist-")?),
+        false => None,
+    };
+    let netlist = if let Some(netlist_dir) = &netlist_dir {
+        let flow = crate::eda::synth::Flow::with(dp.config.target, yosys, booth);
+        let generated = rtl::generate(&dp, &options);
+        let design = crate::eda::run::Design {
+            top: generated.top,
+            files: generated.files,
+        };
+        let made = netlist::synthesize(&design, netlist_dir.path(), flow, NETLIST_TOOL_LIMIT)
+            .map_err(|e| match e {
+                NetlistError::Input(e) => Failure::Input(e),
+                NetlistError::Tool(e) => Failure::Other(e),
+            })?;
+        rtl_sources = Some(made.sources.clone());
+        Some(made)
+    } else {
+        None
+    };
     let copts = CosimOptions {
         simulator: sim,
         seed: args.selection.seed,
@@ -406,6 +460,19 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
             sim.name(),
             options.describe()
         )?;
+        if let Some(n) = &netlist {
+            outln!(
+                "netlist: {} by {}: {}; models {}",
+                n.target.device(),
+                n.yosys,
+                n.describe_cells(),
+                if n.models.is_empty() {
+                    "none (Yosys writes its own gates as plain Verilog)".to_string()
+                } else {
+                    n.models.join(", ")
+                }
+            )?;
+        }
     }
     let start = Instant::now();
     let mut inputs = match &args.vectors {
@@ -466,6 +533,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
             trace: args.trace.as_ref().map(|p| p.display().to_string()),
             junit: args.junit.as_ref().map(|p| p.display().to_string()),
             lines: report.lines.clone(),
+            netlist: netlist.clone(),
         })?;
     } else {
         if kit_run {

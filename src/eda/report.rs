@@ -36,35 +36,16 @@ pub struct Resources {
 /// Parses the `stat` section of `module` (or, when absent, the design total) for `target`.
 /// Reads both Yosys layouts: `NAME COUNT` (0.23) and `COUNT NAME` (current releases).
 pub fn parse_stat(text: &str, module: &str, target: Target) -> Option<Resources> {
-    let mut sections: Vec<(String, Vec<&str>)> = Vec::new();
-    for line in text.lines() {
-        let t = line.trim();
-        if let Some(name) = t.strip_prefix("=== ").and_then(|r| r.strip_suffix(" ===")) {
-            sections.push((name.to_string(), Vec::new()));
-        } else if let Some(last) = sections.last_mut() {
-            last.1.push(t);
-        }
-    }
-    let chosen = sections
-        .iter()
-        .find(|(name, _)| name == module)
-        .or_else(|| sections.iter().find(|(name, _)| name.contains(module)))
-        .or_else(|| sections.iter().find(|(name, _)| name == "design hierarchy"))?;
+    let section = stat_section(text, module)?;
     let mut r = Resources::default();
     let (mut gates, mut area) = (0u64, 0.0f64);
-    for line in &chosen.1 {
+    for line in &section {
         if let Some(n) = line.strip_prefix("Number of cells:") {
             r.cells = n.trim().parse().ok()?;
             continue;
         }
-        let words: Vec<&str> = line.split_whitespace().collect();
-        let (cell, count) = match words.as_slice() {
-            [a, b] => match (a.parse::<u64>(), b.parse::<u64>()) {
-                (Ok(n), Err(_)) => (*b, n),
-                (Err(_), Ok(n)) => (*a, n),
-                _ => continue,
-            },
-            _ => continue,
+        let Some((cell, count)) = cell_count(line) else {
+            continue;
         };
         if cell == "cells" {
             r.cells = count;
@@ -101,6 +82,60 @@ pub fn parse_stat(text: &str, module: &str, target: Target) -> Option<Resources>
         r.nand2_eq = Some(area);
     }
     Some(r)
+}
+
+/// The lines of `stat`'s section for `module` (an exact name, else the first name containing
+/// it, else the design hierarchy's), trimmed.
+fn stat_section<'a>(text: &'a str, module: &str) -> Option<Vec<&'a str>> {
+    let mut sections: Vec<(&str, Vec<&str>)> = Vec::new();
+    for line in text.lines() {
+        let t = line.trim();
+        if let Some(name) = t.strip_prefix("=== ").and_then(|r| r.strip_suffix(" ===")) {
+            sections.push((name, Vec::new()));
+        } else if let Some(last) = sections.last_mut() {
+            last.1.push(t);
+        }
+    }
+    let at = sections
+        .iter()
+        .position(|(name, _)| *name == module)
+        .or_else(|| sections.iter().position(|(name, _)| name.contains(module)))
+        .or_else(|| {
+            sections
+                .iter()
+                .position(|(name, _)| *name == "design hierarchy")
+        })?;
+    Some(sections.swap_remove(at).1)
+}
+
+/// A `stat` line naming a cell and its count, in either order (Yosys 0.23 writes the name
+/// first, current releases the count).
+fn cell_count(line: &str) -> Option<(&str, u64)> {
+    let words: Vec<&str> = line.split_whitespace().collect();
+    match words.as_slice() {
+        [a, b] => match (a.parse::<u64>(), b.parse::<u64>()) {
+            (Ok(n), Err(_)) => Some((b, n)),
+            (Err(_), Ok(n)) => Some((a, n)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// Every cell type of `module` in Yosys' `stat` with its count, as Yosys lists them (the
+/// totals left out).
+pub fn stat_cells(text: &str, module: &str) -> Option<Vec<(String, u64)>> {
+    let section = stat_section(text, module)?;
+    Some(
+        section
+            .iter()
+            .filter_map(|l| cell_count(l))
+            // Current releases list their counters (`wires`, `ports`) in the same layout;
+            // no cell type is a lowercase word.
+            .filter(|(cell, _)| !cell.chars().all(|c| c.is_ascii_lowercase()))
+            .map(|(cell, n)| (cell.to_string(), n))
+            .collect(),
+    )
 }
 
 /// The length of the longest path of Yosys `ltp -noff` (gate levels; flip-flops cut paths).

@@ -389,16 +389,12 @@ pub fn fits_device(r: &Resources, target: Target) -> Result<(), String> {
     Ok(())
 }
 
-/// Synthesizes `design` for the flow's target and (optionally) places and routes it. FPGA
-/// designs sit in the registered-I/O wrapper; the gate-level proxy takes the design alone.
-/// A design that does not fit is reported as such (`fits: false` with the reason), not as an
-/// error; errors are tool failures.
-pub fn synthesize(
-    design: &Design,
-    dir: &Path,
-    options: &SynthOptions,
-) -> Result<SynthReport, String> {
-    let flow = options.flow;
+/// The Yosys script that maps `design` for the flow's target, up to and including the
+/// record's synthesis command (each command ends in `;`): it reads the design's files
+/// (written into `dir`), and on an FPGA the registered-I/O wrapper around it, with the unit's
+/// hierarchy kept so that `stat` counts it alone. [`synthesize`] and the post-synthesis
+/// co-simulation (`verify::netlist`) append what they need, so both see the same netlist.
+pub fn synthesis_script(design: &Design, dir: &Path, flow: Flow) -> Result<String, String> {
     let target = flow.target;
     let mut sources = design.write_to(dir).map_err(|e| e.to_string())?;
     let gates = target.is_gates();
@@ -412,13 +408,8 @@ pub fn synthesize(
         WRAPPER_TOP.to_string()
     };
     let booth = if flow.booth { "proc; booth; " } else { "" };
-    let tail = if gates {
-        "tee -q -o stat.txt stat; tee -q -o ltp.txt ltp -noff".to_string()
-    } else {
-        "tee -q -o stat.txt stat; flatten; delete t:$scopeinfo; write_json wrap.json".to_string()
-    };
-    let script = format!(
-        "read_verilog -sv {src}; hierarchy -top {top}; {keep}{booth}{synth}; {tail}",
+    Ok(format!(
+        "read_verilog -sv {src}; hierarchy -top {top}; {keep}{booth}{synth};",
         src = join_paths(&sources),
         keep = if gates {
             String::new()
@@ -426,7 +417,27 @@ pub fn synthesize(
             format!("setattr -mod -set keep_hierarchy 1 {}; ", design.top)
         },
         synth = target.synth_command(&top),
-    );
+    ))
+}
+
+/// Synthesizes `design` for the flow's target and (optionally) places and routes it. FPGA
+/// designs sit in the registered-I/O wrapper; the gate-level proxy takes the design alone.
+/// A design that does not fit is reported as such (`fits: false` with the reason), not as an
+/// error; errors are tool failures.
+pub fn synthesize(
+    design: &Design,
+    dir: &Path,
+    options: &SynthOptions,
+) -> Result<SynthReport, String> {
+    let flow = options.flow;
+    let target = flow.target;
+    let gates = target.is_gates();
+    let tail = if gates {
+        "tee -q -o stat.txt stat; tee -q -o ltp.txt ltp -noff"
+    } else {
+        "tee -q -o stat.txt stat; flatten; delete t:$scopeinfo; write_json wrap.json"
+    };
+    let script = format!("{} {tail}", synthesis_script(design, dir, flow)?);
     let mut cmd = tool_command(flow.yosys.program());
     cmd.args(["-q", "-p", &script]);
     let run = interrupt::run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;

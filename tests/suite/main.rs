@@ -21,6 +21,7 @@ mod kit;
 mod kit_exit;
 mod layering;
 mod model_paths;
+mod netlist_cosim;
 mod newton_offsets;
 mod plots;
 mod pnr_seeds;

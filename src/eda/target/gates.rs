@@ -3,7 +3,7 @@
 //! and the depth in gate levels of the slowest register-to-register path. A proxy for an
 //! ASIC, not a sign-off figure: no wire load, no drive strengths, no library.
 
-use super::{AreaRule, Capacity, Device, GateWeights, Target};
+use super::{AreaRule, Capacity, Device, GateWeights, SimModels, Target};
 use crate::datapath::graph::DelayModel;
 
 /// NAND2-equivalent area of each generic cell of the gate-level proxy (cell, weight), after
@@ -94,6 +94,10 @@ pub const GATES: Device = Device {
     calibration: "gate levels of ABC's mapping (`ltp -noff`) of lone operations",
     gate_weights: Some(WEIGHTS),
     limits: "",
+    sim_models: SimModels {
+        files: &[],
+        defines: &[],
+    },
     install: "yosys (Debian package; scripts/install-tools.sh installs it)",
 };
 

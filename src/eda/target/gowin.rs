@@ -9,7 +9,7 @@
 
 use super::{
     AreaRule, BramBlock, Capacity, CellKind, CellRule, Device, DspBlock, PinConstraints, PinFormat,
-    Placer, Target,
+    Placer, SimModels, Target,
 };
 use crate::datapath::graph::DelayModel;
 use crate::eda::tools::Yosys;
@@ -116,6 +116,10 @@ pub const GW1N9: Device = Device {
     calibration: "LUT 1.51 and adders 2.29 + 0.057·w ns (8-48 bits, rms 0.05 ns), register 0.86 ns: lone registered operations, nextpnr-himbaechel-gowin 0.11.1, median of seeds 1-3 (scripts/calibrate-delays.py); the MULT18X18 (6.0 ns) and block RAM delays are estimates, as the placer does not time them",
     gate_weights: None,
     limits: LIMITS,
+    sim_models: SimModels {
+        files: &["gowin/cells_sim.v"],
+        defines: &[],
+    },
     install: INSTALL,
 };
 

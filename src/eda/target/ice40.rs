@@ -2,7 +2,9 @@
 //! UltraPlus 5K (`synth_ice40 -dsp`: eight SB_MAC16 blocks). Both are placed by
 //! nextpnr-ice40 (Debian's), which needs no pin constraints.
 
-use super::{AreaRule, BramBlock, Capacity, CellKind, CellRule, Device, DspBlock, Placer, Target};
+use super::{
+    AreaRule, BramBlock, Capacity, CellKind, CellRule, Device, DspBlock, Placer, SimModels, Target,
+};
 use crate::datapath::graph::DelayModel;
 
 /// How iCE40 cells read in Yosys' `stat`.
@@ -69,6 +71,10 @@ pub const HX8K: Device = Device {
     calibration: "lone registered operations, nextpnr-ice40 0.4, median of seeds 1-3; product rms 0.3 ns on 9 shapes",
     gate_weights: None,
     limits: "",
+    sim_models: SimModels {
+        files: &["ice40/cells_sim.v"],
+        defines: &["NO_ICE40_DEFAULT_ASSIGNMENTS"],
+    },
     install: INSTALL,
 };
 

@@ -215,6 +215,17 @@ pub struct Placer {
     pub logic_cell: &'static str,
 }
 
+/// The simulation models Yosys ships for a family's cells, which a post-synthesis netlist is
+/// simulated with (`cosim --netlist`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SimModels {
+    /// Model files, relative to the Yosys data folder (`ice40/cells_sim.v`).
+    pub files: &'static [&'static str],
+    /// Macros defined before them (iCE40's port defaults are SystemVerilog, which the
+    /// simulators' Verilog-2005 mode refuses: `NO_ICE40_DEFAULT_ASSIGNMENTS`).
+    pub defines: &'static [&'static str],
+}
+
 /// The gate-level proxy's NAND2-equivalent weights.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GateWeights {
@@ -268,6 +279,9 @@ pub struct Device {
     pub gate_weights: Option<GateWeights>,
     /// What the flow cannot do on this device with the tools installed, said in reports.
     pub limits: &'static str,
+    /// The simulation models of the family's cells (none for the gate-level proxy, whose
+    /// netlist Yosys writes as plain Verilog).
+    pub sim_models: SimModels,
     /// What to install when the target's tools are missing.
     pub install: &'static str,
 }
