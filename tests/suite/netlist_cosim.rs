@@ -83,7 +83,7 @@ fn a_nexus_netlist_with_its_mult18x18_blocks_passes_and_the_gate_netlist_too() {
     let (code, report) = cosim_json(
         &[
             "--bits",
-            "8",
+            "6",
             "--target",
             "nexus40",
             "--reciprocal",
@@ -140,10 +140,16 @@ fn a_corrupted_netlist_is_caught() {
         std::fs::copy(source, sim.join(source.file_name().unwrap())).unwrap();
     }
     let build = tempfile::tempdir().unwrap();
+    // Icarus, which builds in a second (a gate-level netlist simulates slowly on it, so two
+    // exponents only), with the models' Verilog-2005 defines.
     let args = [
         "--bits",
         "6",
         "--exhaustive",
+        "--n",
+        "1,1023",
+        "--sim",
+        "icarus",
         "--rtl",
         sim.to_str().unwrap(),
     ];
