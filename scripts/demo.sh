@@ -23,6 +23,10 @@ echo "   the pipeline cut for the ECP5's clock (--target ecp5, --pipeline auto)"
 $BIN gen --bits 16 --target ecp5 --out out/rtl16
 $BIN cosim --bits 16 --target ecp5 --exhaustive --n 1,2,1000,1023
 echo
+echo "== the netlist Yosys maps for the UP5K (SB_MAC16 blocks with their output registers, block RAMs),"
+echo "   co-simulated with the cell models Yosys ships"
+$BIN cosim --bits 12 --target up5k --netlist --exhaustive --n 1,1023
+echo
 echo "== where it would be built: W=16 on an ECP5-85F (hard multipliers) beside the pipelined divide"
 $BIN synth --design unit --target ecp5 --bits 16
 $BIN synth --design pipelined_divide --target ecp5 --bits 16 --no-pnr
