@@ -420,11 +420,7 @@ pub fn run(args: Args, print: Output) -> Result<i32, Failure> {
     };
     let netlist = if let Some(netlist_dir) = &netlist_dir {
         let flow = crate::eda::synth::Flow::with(dp.config.target, yosys, booth);
-        let generated = rtl::generate(&dp, &options);
-        let design = crate::eda::run::Design {
-            top: generated.top,
-            files: generated.files,
-        };
+        let design = rtl::generate(&dp, &options).into();
         let made = netlist::synthesize(&design, netlist_dir.path(), flow, NETLIST_TOOL_LIMIT)
             .map_err(|e| match e {
                 NetlistError::Input(e) => Failure::Input(e),

@@ -393,7 +393,8 @@ pub fn fits_device(r: &Resources, target: Target) -> Result<(), String> {
 /// record's synthesis command (each command ends in `;`): it reads the design's files
 /// (written into `dir`), and on an FPGA the registered-I/O wrapper around it, with the unit's
 /// hierarchy kept so that `stat` counts it alone. [`synthesize`] and the post-synthesis
-/// co-simulation (`verify::netlist`) append what they need, so both see the same netlist.
+/// co-simulation (`verify::netlist`) append what they need ([`run_synthesis`]), so both see
+/// the same netlist.
 pub fn synthesis_script(design: &Design, dir: &Path, flow: Flow) -> Result<String, String> {
     let target = flow.target;
     let mut sources = design.write_to(dir).map_err(|e| e.to_string())?;
@@ -420,6 +421,28 @@ pub fn synthesis_script(design: &Design, dir: &Path, flow: Flow) -> Result<Strin
     ))
 }
 
+/// Runs [`synthesis_script`] followed by `tail` in `dir` (log: `yosys.log`) within `limit`;
+/// returns Yosys' seconds, or the time-out or the log's error line.
+pub fn run_synthesis(
+    design: &Design,
+    dir: &Path,
+    flow: Flow,
+    tail: &str,
+    limit: Duration,
+) -> Result<f64, String> {
+    let script = format!("{} {tail}", synthesis_script(design, dir, flow)?);
+    let mut cmd = tool_command(flow.yosys.program());
+    cmd.args(["-q", "-p", &script]);
+    let run = interrupt::run_logged(cmd, dir, &dir.join("yosys.log"), limit)?;
+    if run.timed_out {
+        return Err(timed_out("yosys", limit));
+    }
+    if !run.ok {
+        return Err(format!("yosys failed: {}", error_line(&run.log)));
+    }
+    Ok(run.seconds)
+}
+
 /// Synthesizes `design` for the flow's target and (optionally) places and routes it. FPGA
 /// designs sit in the registered-I/O wrapper; the gate-level proxy takes the design alone.
 /// A design that does not fit is reported as such (`fits: false` with the reason), not as an
@@ -437,17 +460,7 @@ pub fn synthesize(
     } else {
         "tee -q -o stat.txt stat; flatten; delete t:$scopeinfo; write_json wrap.json"
     };
-    let script = format!("{} {tail}", synthesis_script(design, dir, flow)?);
-    let mut cmd = tool_command(flow.yosys.program());
-    cmd.args(["-q", "-p", &script]);
-    let run = interrupt::run_logged(cmd, dir, &dir.join("yosys.log"), options.limit)?;
-    if run.timed_out {
-        return Err(timed_out("yosys", options.limit));
-    }
-    if !run.ok {
-        return Err(format!("yosys failed: {}", error_line(&run.log)));
-    }
-    let yosys_seconds = run.seconds;
+    let yosys_seconds = run_synthesis(design, dir, flow, tail, options.limit)?;
     let stat = std::fs::read_to_string(dir.join("stat.txt")).map_err(|e| e.to_string())?;
     let mut unit = parse_stat(&stat, &design.top, target).ok_or("no stat output from yosys")?;
     let total = if gates {

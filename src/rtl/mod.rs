@@ -202,6 +202,16 @@ pub struct RtlDesign {
     pub manifest: manifest::Manifest,
 }
 
+impl From<RtlDesign> for crate::eda::run::Design {
+    /// The files a flow synthesizes or simulates: the top and the Verilog, without the manifest.
+    fn from(d: RtlDesign) -> Self {
+        crate::eda::run::Design {
+            top: d.top,
+            files: d.files,
+        }
+    }
+}
+
 /// The name of the top module of every generated design.
 pub const TOP: &str = "schlick_unit";
 

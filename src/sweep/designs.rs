@@ -11,11 +11,7 @@ use crate::sweep::row::DesignKind;
 /// The generated unit's Verilog ([`crate::rtl::generate`] with its default options: the
 /// coefficient and n as input ports, normalized).
 pub fn unit_design(dp: &Datapath) -> Design {
-    let d = crate::rtl::generate(dp, &crate::rtl::RtlOptions::default());
-    Design {
-        top: d.top,
-        files: d.files,
-    }
+    crate::rtl::generate(dp, &crate::rtl::RtlOptions::default()).into()
 }
 
 /// The design name of the reciprocal alone (`synth --design reciprocal`; not a sweep design).
@@ -31,14 +27,8 @@ pub fn reciprocal_design(
         top: "schlick_recip".into(),
         ..crate::rtl::RtlOptions::default()
     };
-    let d = crate::rtl::generate(&alone, &options);
-    Ok((
-        alone,
-        Design {
-            top: d.top,
-            files: d.files,
-        },
-    ))
+    let design = crate::rtl::generate(&alone, &options).into();
+    Ok((alone, design))
 }
 
 /// The Verilog of a design at the datapath's width and formats.

@@ -9,10 +9,10 @@
 //! the run impossible, and it is refused naming the cells and where Yosys keeps them.
 
 use crate::eda::report::stat_cells;
-use crate::eda::run::{Design, error_line, timed_out};
-use crate::eda::synth::{Flow, synthesis_script};
+use crate::eda::run::Design;
+use crate::eda::synth::{Flow, run_synthesis};
 use crate::eda::target::Target;
-use crate::eda::tools::{tool_command, tool_version};
+use crate::eda::tools::tool_version;
 use crate::error::InputError;
 use serde::Serialize;
 use std::collections::BTreeSet;
@@ -87,24 +87,11 @@ pub fn synthesize(
 ) -> Result<Netlist, NetlistError> {
     let target = flow.target;
     let record = target.record();
-    let script = format!(
-        "{} tee -q -o stat.txt stat; select {top}; write_verilog -noattr -selected {NETLIST_FILE}",
-        synthesis_script(design, dir, flow).map_err(NetlistError::Tool)?,
-        top = design.top,
+    let tail = format!(
+        "tee -q -o stat.txt stat; select {}; write_verilog -noattr -selected {NETLIST_FILE}",
+        design.top
     );
-    let mut cmd = tool_command(flow.yosys.program());
-    cmd.args(["-q", "-p", &script]);
-    let run = crate::eda::interrupt::run_logged(cmd, dir, &dir.join("yosys.log"), limit)
-        .map_err(NetlistError::Tool)?;
-    if run.timed_out {
-        return Err(NetlistError::Tool(timed_out("yosys", limit)));
-    }
-    if !run.ok {
-        return Err(NetlistError::Tool(format!(
-            "yosys failed: {}",
-            error_line(&run.log)
-        )));
-    }
+    run_synthesis(design, dir, flow, &tail, limit).map_err(NetlistError::Tool)?;
     let stat = std::fs::read_to_string(dir.join("stat.txt"))?;
     let cells = stat_cells(&stat, &design.top)
         .ok_or_else(|| NetlistError::Tool("no stat output from yosys".into()))?;

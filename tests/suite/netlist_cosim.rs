@@ -120,11 +120,7 @@ fn a_corrupted_netlist_is_caught() {
     }
     let config = Config::new(6, Form::Integral).unwrap();
     let dp = Datapath::new(&config).unwrap();
-    let generated = schlick_rtl::rtl::generate(&dp, &Default::default());
-    let design = Design {
-        top: generated.top,
-        files: generated.files,
-    };
+    let design: Design = schlick_rtl::rtl::generate(&dp, &Default::default()).into();
     let dir = tempfile::tempdir().unwrap();
     let made = netlist::synthesize(
         &design,
