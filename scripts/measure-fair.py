@@ -8,6 +8,9 @@ writes (its digest) and that the figures the README and docs/usage.md quote are 
 ones, so this is re-run whenever that test says a design changed.
 
 Usage: scripts/measure-fair.py [--jobs N] [--only NAME,...] [--out FILE]
+
+Each row's report is kept in build/measured/NAME.json and reused; `--only` measures the named
+rows again and writes the whole record, the other rows from their kept reports.
 """
 
 import argparse
@@ -55,10 +58,10 @@ ROWS = [
 ]
 
 
-def measure(row, tool_limit, part_dir):
+def measure(row, tool_limit, part_dir, again):
     name, role, args = row
     part = os.path.join(part_dir, name + ".json")
-    if os.path.exists(part):
+    if os.path.exists(part) and name not in again:
         with open(part) as f:
             return json.load(f)
     cmd = [BIN, "synth", "--bits", "16", "--json", "--tool-limit", str(tool_limit)] + args
@@ -88,11 +91,14 @@ def main():
     p.add_argument("--tool-limit", type=int, default=900)
     p.add_argument("--out", default=os.path.join(ROOT, "docs", "measured", "fair-w16.json"))
     a = p.parse_args()
-    rows = [r for r in ROWS if not a.only or r[0] in a.only.split(",")]
+    again = set(filter(None, a.only.split(",")))
+    unknown = again - {r[0] for r in ROWS}
+    if unknown:
+        sys.exit(f"invalid --only: {', '.join(sorted(unknown))} (legal: the row names in ROWS)")
     part_dir = os.path.join(ROOT, "build", "measured")
     os.makedirs(part_dir, exist_ok=True)
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        records = list(pool.map(lambda r: measure(r, a.tool_limit, part_dir), rows))
+        records = list(pool.map(lambda r: measure(r, a.tool_limit, part_dir, again), ROWS))
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump({"format": "schlick-rtl-measured", "records": records}, f, indent=1)

@@ -53,7 +53,8 @@ named_choices! {
 /// `--pipeline`: how the pipeline is cut (the clock of `--target-mhz` is the third way).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum PipelineMode {
-    /// No stage slower than the target's lone W×W multiplier.
+    /// Stages filled up to the design's modeled ceiling on the target: its slowest
+    /// operation no schedule can cut (a DSP tile, its widest adder, a block-RAM read).
     Auto,
     /// The fewest stages.
     Min,

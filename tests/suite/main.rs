@@ -36,6 +36,7 @@ mod rtl_lint;
 mod scene_parse;
 mod scene_render;
 mod scene_rtl;
+mod schedule_ceiling;
 mod slurm;
 mod specialize_synth;
 mod sweep_outputs;

@@ -7,8 +7,8 @@
 //! lists the measurements): on iCE40 a product is a LUT array whose delay grows with its
 //! operands, an adder is a carry chain; on ECP5 and UP5K a product up to the DSP tile is one
 //! hard multiplier; on `gates` delays are gate levels. The budget of `--pipeline auto` is the
-//! model's delay of the lone W×W multiplier on the same target, the design the unit's clock is
-//! measured against.
+//! design's modeled ceiling: the slowest operation no schedule can cut (a DSP tile, its widest
+//! adder, a block-RAM read), so stages are filled up to what the device lets the unit reach.
 
 use super::{Graph, NodeId, Op, RoundMode};
 use crate::datapath::spec::Pipeline;
@@ -70,13 +70,40 @@ impl DelayModel {
         }
     }
 
-    /// The pipeline budget: the longest combinational delay a stage may have.
-    pub fn budget(&self, bits: u32, pipeline: Pipeline) -> f64 {
+    /// The pipeline budget: the longest combinational delay a stage may have. `auto` aims
+    /// at the design's modeled ceiling ([`DelayModel::ceiling`] of its untiled graph).
+    /// The graph is built (by `untiled`) only for `auto`.
+    pub fn budget(&self, pipeline: Pipeline, untiled: impl FnOnce() -> Graph) -> f64 {
         match pipeline {
-            Pipeline::Auto => self.mul(bits, bits),
+            Pipeline::Auto => self.ceiling(&untiled()),
             Pipeline::Min => f64::INFINITY,
             Pipeline::Clock { khz } => (1.0e6 / khz as f64 - self.register).max(self.lut),
         }
+    }
+
+    /// The modeled ceiling of a design: the delay of its slowest operation that no schedule
+    /// can cut, read from its graph with products in one piece. A product can be cut into
+    /// tiles but not below one hard-multiplier tile (on a DSP target) nor below the carry
+    /// chain that sums its pieces (the product's width and a carry), so it counts as the
+    /// slower of the two; every other operation counts as itself, and a table in block RAM as its
+    /// read's clock-to-out. Never below one LUT level.
+    pub fn ceiling(&self, untiled: &Graph) -> f64 {
+        let width = |i: NodeId| untiled.nodes[i].format.width();
+        (0..untiled.nodes.len())
+            .map(|id| match untiled.nodes[id].op {
+                Op::Mul(a, b) if !is_const(untiled, a) && !is_const(untiled, b) => {
+                    let (lo, hi) = (width(a).min(width(b)), width(a).max(width(b)));
+                    match self.dsp_tile {
+                        _ if lo <= 1 => self.lut,
+                        Some(t) if hi <= t => self.dsp,
+                        Some(_) => self.dsp.max(self.add(lo + hi + 1)),
+                        None => self.add(lo + hi + 1),
+                    }
+                }
+                _ if self.in_bram(untiled, id) => self.bram_clock_to_out,
+                _ => self.delay(untiled, id),
+            })
+            .fold(self.lut, f64::max)
     }
 
     /// The tile shape a product of `a` × `b` bits is split into under `budget`: on a DSP

@@ -34,9 +34,11 @@ fn build_with(
     pipeline: Pipeline,
     tiles: bool,
 ) -> Graph {
-    let w = dp.config.bits;
     let thin_in_luts = dp.float.is_some() && model.dsp_tile.is_some();
-    let mut b = Builder::new(model, model.budget(w, pipeline), tiles, thin_in_luts);
+    let budget = model.budget(pipeline, || {
+        build_with(dp, variant, model, Pipeline::Min, false)
+    });
+    let mut b = Builder::new(model, budget, tiles, thin_in_luts);
     let c = b.push("c", Op::Input(Port::C), dp.c, "input c");
     let n = match variant.constant_n {
         None => b.push("n", Op::Input(Port::N), dp.n, "input n"),
@@ -69,7 +71,10 @@ pub fn build_reciprocal(
     pipeline: Pipeline,
     tiles: bool,
 ) -> Graph {
-    let mut b = Builder::new(model, model.budget(dp.config.bits, pipeline), tiles, false);
+    let budget = model.budget(pipeline, || {
+        build_reciprocal(dp, m_in, out, model, Pipeline::Min, false)
+    });
+    let mut b = Builder::new(model, budget, tiles, false);
     let input = b.push("m_port", Op::Input(Port::M), m_in, "input m, UQ1.P");
     let m = if m_in.frac_bits < dp.m.frac_bits {
         let shift = dp.m.frac_bits - m_in.frac_bits;
