@@ -80,6 +80,8 @@ pub struct Verilator {
     pub mode: VerilatorMode,
     /// Verilator's own optimization level (`-O3`), when not its default.
     pub opt: Option<String>,
+    /// Verilator optimizations turned off, each `-fno-NAME`.
+    pub disabled: Vec<&'static str>,
     /// Warnings.
     pub warnings: Warnings,
     /// `--top-module`.
@@ -119,6 +121,7 @@ impl Verilator {
         Verilator {
             mode,
             opt: None,
+            disabled: Vec::new(),
             warnings,
             top: top.into(),
             mdir: None,
@@ -142,6 +145,7 @@ impl Verilator {
             VerilatorMode::Binary => vec!["--binary".into(), "--timing".into()],
         };
         args.extend(self.opt.clone());
+        args.extend(self.disabled.iter().map(|name| format!("-fno-{name}")));
         match self.warnings {
             Warnings::All => args.push("-Wall".into()),
             Warnings::Relaxed => {
@@ -286,6 +290,7 @@ mod tests {
     fn verilator_flags_keep_their_order() {
         let mut v = Verilator::new(VerilatorMode::Model, Warnings::All, "u", "tb");
         v.opt = Some("-O3".into());
+        v.disabled = vec!["const-bit-op-tree"];
         v.mdir = Some("obj".into());
         v.jobs = Some(2);
         v.ldflags = Some("-pthread".into());
@@ -294,7 +299,7 @@ mod tests {
         v.old_files = vec!["verilated.o".into()];
         assert_eq!(
             v.args().join(" "),
-            "--cc --exe --build -O3 -Wall --top-module u --Mdir obj -o tb -j 2 -LDFLAGS -pthread --trace-fst a.v main.cpp"
+            "--cc --exe --build -O3 -fno-const-bit-op-tree -Wall --top-module u --Mdir obj -o tb -j 2 -LDFLAGS -pthread --trace-fst a.v main.cpp"
         );
         assert_eq!(v.executable(Path::new("d")), Path::new("d/obj/tb"));
         let b = Verilator::new(VerilatorMode::Binary, Warnings::Relaxed, "t", "tb");

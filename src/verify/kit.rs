@@ -373,6 +373,11 @@ pub fn run(
         }
         Simulator::Verilator => {
             let mut sim = Verilator::new(VerilatorMode::Binary, Warnings::Relaxed, &tb, "tb");
+            // Verilator 5's bit-op-tree folding miscomputes some gate-level XOR/NAND trees
+            // (verilator/verilator#4059, #4842, #5186): on Yosys' `gates` netlist of the
+            // W = 6 unit, 3 347 of 66 495 vectors one ulp off, where Icarus and `-O0` pass.
+            // The kit runs netlists and sources it did not write, so it is always off here.
+            sim.disabled = vec!["const-bit-op-tree"];
             sim.jobs = Some(2);
             sim.params = params;
             sim.waveform = waveform;

@@ -409,31 +409,33 @@ fn digest(files: &[(String, String)]) -> String {
 #[test]
 fn the_verilog_is_byte_for_byte_the_one_before_the_vhdl() {
     // `gen` of commit f4d5875 (before the emitters shared the Expr tree): the design files of
-    // its manifest, concatenated, through sha256sum.
+    // its manifest, concatenated, through sha256sum. Re-pinned when `--pipeline auto` moved
+    // to the modeled ceiling (the designs' stages changed, the emitter did not; until then
+    // these were f4d5875's digests).
     let golden = [
         (
             dp(7, Form::Integral),
-            "8a51136cd76e1bd757d144e7996642ba424d52173e110cbdd7f89b7b1e89a0c5",
+            "df4df601c34af199cdd53a009ac2cabfdfe8aa52e2ad10a0e9adc416ab78900f",
         ),
         (
             dp(12, Form::Integral),
-            "fdd9556542ff73d3301ae42b90895470898b0f50bde702e882dbf3e4d9e646a9",
+            "8bb3b9bd082370e28df7a4454c732eaf3f9e364f7d3c94491565d839e922b00e",
         ),
         (
             dp(32, Form::Integral),
-            "6d3f1c6c22c4abb17205c600b5753d36b59b1508c343a2297c656840661b07b1",
+            "11c98e707687dfb9c42bee7563c17f7bd59ad5d3f809dbf091669fe13e3671ba",
         ),
         (
             unit(12, Reciprocal::Newton, OutputFormat::Float),
-            "99b720ce0ac0f968f44d8dab3f61f71d22a60bbb1442147417b6b453ec405114",
+            "3abe29d72df1f6f90c19db251dd73c39a56d80b6a12389433ebcfd7ec44ee2a0",
         ),
         (
             unit(10, Reciprocal::Newton, OutputFormat::Binary16),
-            "d16f2afbbdc67b5645115819f347add6947a85611b5ef97d1cd244fb19ca932f",
+            "e89714e6af0ee3dc413888927d1d1f913cf06c1ee8d0226c537ef7e60a9704f4",
         ),
         (
             unit(12, Reciprocal::Digit, OutputFormat::Fixed),
-            "9bf14d1b3a7140b58dd3314982e7b8dff2a792f3b847ca83820a276b748e1dd9",
+            "4215fcd15d10ce67e90a3066c2818bcedfb0b8aba24e497ccce5b262b5368b67",
         ),
     ];
     for (d, want) in golden {
