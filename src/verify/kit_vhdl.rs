@@ -141,11 +141,7 @@ fn ghdl(dir: &Path, args: &[&str]) -> Result<std::process::Output, CosimError> {
 }
 
 fn failed(what: &str, out: &std::process::Output) -> CosimError {
-    CosimError::Build(format!(
-        "{what}:\n{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    ))
+    CosimError::Build(format!("{what}:\n{}", crate::eda::simulator::log_of(out)))
 }
 
 /// Runs the kit's VHDL testbench under GHDL on the design `sources` (top entity `options.top`,

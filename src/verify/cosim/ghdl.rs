@@ -8,7 +8,7 @@ use super::{
 };
 use crate::datapath::Datapath;
 use crate::eda::interrupt::InGroup;
-use crate::eda::simulator::is_fst;
+use crate::eda::simulator::{is_fst, log_of};
 use crate::error::InputError;
 use crate::fsutil;
 use crate::rtl::{self, RtlOptions};
@@ -168,22 +168,14 @@ pub(super) fn cosim_ghdl(
         .current_dir(dir.path())
         .output_in_group()?;
     if !out.status.success() {
-        return Err(CosimError::Build(format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )));
+        return Err(CosimError::Build(log_of(&out)));
     }
     let out = Command::new("ghdl")
         .args(["-e", "--std=08", "cosim_tb"])
         .current_dir(dir.path())
         .output_in_group()?;
     if !out.status.success() {
-        return Err(CosimError::Build(format!(
-            "{}{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        )));
+        return Err(CosimError::Build(log_of(&out)));
     }
     let build_seconds = start.elapsed().as_secs_f64();
     let mut cmd = Command::new("ghdl");
