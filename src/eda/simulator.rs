@@ -137,13 +137,26 @@ impl Verilator {
         }
     }
 
-    /// The command line (without [`Self::old_files`]): mode, optimization, warnings, top,
-    /// folders, jobs, parameters, compiler flags, tracing, sources.
-    pub fn args(&self) -> Vec<String> {
-        let mut args: Vec<String> = match self.mode {
-            VerilatorMode::Model => vec!["--cc".into(), "--exe".into(), "--build".into()],
-            VerilatorMode::Binary => vec!["--binary".into(), "--timing".into()],
-        };
+    /// A `--binary` build of a self-checking Verilog testbench `top` around sources this
+    /// tool did not necessarily write (a netlist, a user's RTL): relaxed warnings, and
+    /// Verilator 5's bit-op-tree folding off, since it miscomputes some gate-level XOR/NAND
+    /// trees (verilator/verilator#4059, #4842, #5186): on Yosys' `gates` netlist of the W = 6
+    /// unit, 3 347 of 66 495 vectors came out one ulp off where Icarus and `-O0` pass. The
+    /// kit's runner, its Makefile and its FuseSoC core all build this one.
+    pub fn testbench(top: impl Into<String>, output: impl Into<String>) -> Verilator {
+        let mut sim = Verilator::new(VerilatorMode::Binary, Warnings::Relaxed, top, output);
+        sim.disabled = vec!["const-bit-op-tree"];
+        sim
+    }
+
+    /// The flags past the mode's own (`--cc --exe --build`, `--binary`): `--timing` for a
+    /// binary, optimization, disabled optimizations, warnings; what a FuseSoC core lists as
+    /// `verilator_options`.
+    pub fn options(&self) -> Vec<String> {
+        let mut args = Vec::new();
+        if self.mode == VerilatorMode::Binary {
+            args.push("--timing".into());
+        }
         args.extend(self.opt.clone());
         args.extend(self.disabled.iter().map(|name| format!("-fno-{name}")));
         match self.warnings {
@@ -152,6 +165,17 @@ impl Verilator {
                 args.extend(["-Wno-fatal", "-Wno-lint", "-Wno-style"].map(String::from))
             }
         }
+        args
+    }
+
+    /// The command line (without [`Self::old_files`]): mode, [`Self::options`], top,
+    /// folders, jobs, parameters, compiler flags, tracing, sources.
+    pub fn args(&self) -> Vec<String> {
+        let mut args: Vec<String> = match self.mode {
+            VerilatorMode::Model => vec!["--cc".into(), "--exe".into(), "--build".into()],
+            VerilatorMode::Binary => vec!["--binary".into()],
+        };
+        args.extend(self.options());
         args.extend(["--top-module".into(), self.top.clone()]);
         if let Some(mdir) = &self.mdir {
             args.extend(["--Mdir".into(), mdir.clone()]);

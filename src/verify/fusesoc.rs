@@ -8,6 +8,8 @@
 
 use askama::Template;
 
+use crate::eda::simulator::Verilator;
+
 /// The vendor and library of every generated core's VLNV.
 pub const VENDOR_LIBRARY: &str = "schlick-rtl:generated";
 
@@ -23,8 +25,8 @@ struct CoreTemplate<'a> {
     vectors: &'a [String],
     tb_files: &'a [(String, &'static str)],
     default_sim: &'a str,
-    sim_tools: &'a [(&'static str, Vec<&'static str>)],
-    lint_tool: &'a (&'static str, Vec<&'static str>),
+    sim_tools: &'a [(&'static str, Vec<String>)],
+    lint_tool: &'a (&'static str, Vec<String>),
     lint_what: &'a str,
 }
 
@@ -56,27 +58,29 @@ fn is_vhdl(kind: &str) -> bool {
 }
 
 /// The `sim` target's tool for a VHDL design and testbench: GHDL in VHDL-2008 mode.
-pub fn ghdl_sim_tool() -> (&'static str, Vec<&'static str>) {
+pub fn ghdl_sim_tool() -> (&'static str, Vec<String>) {
     // Registers hold 'U' until their first load: numeric_std's metavalue warnings are noise.
     (
         "ghdl",
         vec![
-            "analyze_options: [--std=08]",
-            "run_options: [--ieee-asserts=disable]",
+            "analyze_options: [--std=08]".into(),
+            "run_options: [--ieee-asserts=disable]".into(),
         ],
     )
 }
 
 /// The `sim` target's tools for a Verilog design and testbench: Icarus (the default) and a
 /// `verilator --binary` executable (the testbench's delays need `--timing`).
-fn verilog_sim_tools() -> Vec<(&'static str, Vec<&'static str>)> {
+fn verilog_sim_tools() -> Vec<(&'static str, Vec<String>)> {
+    // The kit runner's Verilator build, less what FuseSoC adds itself (mode, top, files).
+    let verilator = Verilator::testbench("", "").options().join(", ");
     vec![
-        ("icarus", vec!["iverilog_options: [-g2005]"]),
+        ("icarus", vec!["iverilog_options: [-g2005]".into()]),
         (
             "verilator",
             vec![
-                "mode: binary",
-                "verilator_options: [--timing, -Wno-fatal, -Wno-lint, -Wno-style]",
+                "mode: binary".into(),
+                format!("verilator_options: [{verilator}]"),
             ],
         ),
     ]
@@ -110,14 +114,17 @@ pub fn core(
     };
     let (lint_tool, lint_what) = if vhdl {
         (
-            ("ghdl", vec!["analyze_options: [--std=08]"]),
+            ("ghdl", vec!["analyze_options: [--std=08]".into()]),
             "ghdl -a --std=08 of the design",
         )
     } else {
         (
             (
                 "verilator",
-                vec!["mode: lint-only", "verilator_options: [-Wall]"],
+                vec![
+                    "mode: lint-only".into(),
+                    "verilator_options: [-Wall]".into(),
+                ],
             ),
             "verilator --lint-only -Wall of the design",
         )

@@ -8,7 +8,7 @@
 
 use crate::datapath::Datapath;
 use crate::eda::interrupt::InGroup;
-use crate::eda::simulator::{self, Icarus, Verilator, VerilatorMode, Warnings, Waveform};
+use crate::eda::simulator::{self, Icarus, Verilator, Waveform};
 use crate::error::InputError;
 use crate::rtl::{self, Interface, RtlOptions};
 use crate::verify::contract::Input;
@@ -50,6 +50,8 @@ struct MakefileTemplate<'a> {
     test: &'a str,
     hash: &'a str,
     sources: &'a [String],
+    icarus_args: &'a str,
+    verilator_args: &'a str,
 }
 
 #[derive(Template)]
@@ -58,6 +60,14 @@ struct CocotbMkTemplate<'a> {
     top: &'a str,
     test: &'a str,
     sources: &'a [String],
+}
+
+/// The Icarus build of the kit's testbench `tb` (Verilog-2005) into `output`; the runner's
+/// and the Makefile's.
+fn testbench_icarus(tb: &str, output: impl Into<String>) -> Icarus {
+    let mut sim = Icarus::new("-g2005", output);
+    sim.top = Some(tb.to_string());
+    sim
 }
 
 /// The name of the kit's testbench module (and file stem) for a top module.
@@ -209,12 +219,20 @@ pub fn files(
         testbench(dp, options, count, MEMH_PREFIX, sources, ""),
     ));
     out.push((format!("{test}.py"), COCOTB_TEST.to_string()));
+    // The Makefile's two simulator lines are the runner's builds, on the same files.
+    let files = vec![format!("{tb}.v"), "$(SOURCES)".to_string()];
+    let mut icarus = testbench_icarus(&tb, format!("{tb}.vvp"));
+    icarus.files = files.clone();
+    let mut verilator = Verilator::testbench(&tb, &tb);
+    verilator.files = files;
     let makefile = MakefileTemplate {
         top,
         tb: &tb,
         test: &test,
         hash: &dp.hash,
         sources,
+        icarus_args: &icarus.args().join(" "),
+        verilator_args: &verilator.args().join(" "),
     }
     .render()
     .expect("kit makefile renders")
@@ -360,8 +378,7 @@ pub fn run(
     let build_seconds;
     let run_out = match how.simulator {
         Simulator::Icarus => {
-            let mut sim = Icarus::new("-g2005", "tb.vvp");
-            sim.top = Some(tb.clone());
+            let mut sim = testbench_icarus(&tb, "tb.vvp");
             sim.params = params;
             sim.files = files;
             let out = sim.compile(dir.path())?;
@@ -372,12 +389,7 @@ pub fn run(
             sim.run(dir.path(), waveform).output_in_group()?
         }
         Simulator::Verilator => {
-            let mut sim = Verilator::new(VerilatorMode::Binary, Warnings::Relaxed, &tb, "tb");
-            // Verilator 5's bit-op-tree folding miscomputes some gate-level XOR/NAND trees
-            // (verilator/verilator#4059, #4842, #5186): on Yosys' `gates` netlist of the
-            // W = 6 unit, 3 347 of 66 495 vectors one ulp off, where Icarus and `-O0` pass.
-            // The kit runs netlists and sources it did not write, so it is always off here.
-            sim.disabled = vec!["const-bit-op-tree"];
+            let mut sim = Verilator::testbench(&tb, "tb");
             sim.jobs = Some(2);
             sim.params = params;
             sim.waveform = waveform;

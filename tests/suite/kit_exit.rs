@@ -134,6 +134,19 @@ fn the_exit_status_counts_in_every_flow() {
     let manifest: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["kit"]["fusesoc_core"], format!("{TOP}.core"));
+    // The Makefile and the core build Verilator as the kit's runner does, workarounds included.
+    let options = schlick_rtl::eda::simulator::Verilator::testbench("", "").options();
+    assert!(options.iter().any(|o| o == "-fno-const-bit-op-tree"));
+    let makefile = std::fs::read_to_string(dir.join("Makefile")).unwrap();
+    assert!(
+        makefile.contains(&format!("--binary {}", options.join(" "))),
+        "{makefile}"
+    );
+    let core = std::fs::read_to_string(dir.join(format!("{TOP}.core"))).unwrap();
+    assert!(
+        core.contains(&format!("[{}]", options.join(", "))),
+        "{core}"
+    );
     // One bit of the RTL flipped (the output's least significant bit), in a copy.
     let flipped = tmp.path().join("flipped");
     copy_kit(&dir, &flipped);
