@@ -348,12 +348,60 @@ impl Target {
     }
 }
 
-/// The targets' table for docs/usage.md: name, device, DSP blocks, block RAMs, flow.
+/// How a device's area is counted, in words: the measure, and how its carry and wide-LUT
+/// cells count towards it (read from its cell rules).
+fn area_words(d: &Device) -> String {
+    match d.area {
+        AreaRule::LogicCells => "logic cells = max(LUT4, FF)".into(),
+        AreaRule::Nand2 => "NAND2 eq.".into(),
+        AreaRule::LutSites => {
+            let mut parts = Vec::new();
+            if let Some(carry) = d.cells.iter().find(|r| r.kind == CellKind::Carry) {
+                parts.push(format!("{} = {}", carry.name, d.lut_sites_per_carry));
+            }
+            for wide in d
+                .cells
+                .iter()
+                .filter(|r| r.kind == CellKind::Lut && r.each > 1)
+            {
+                parts.push(format!("{} = {}", wide.name, wide.each));
+            }
+            if parts.is_empty() {
+                "LUT4 sites".into()
+            } else {
+                format!("LUT4 sites ({})", parts.join(", "))
+            }
+        }
+    }
+}
+
+/// `7680` as `7 680`: the docs' thousands separator.
+fn spaced(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The targets' table for docs/usage.md: name, device, its logic, DSP blocks and block
+/// RAMs, how its area is counted, its flow.
 pub fn markdown_table() -> String {
     let mut s = String::from(
-        "| target | device | family | DSP blocks | block RAMs | Yosys script | placer |\n|---|---|---|---|---|---|---|\n",
+        "| target | device | family | logic | DSP blocks | block RAMs | area counted as | Yosys script | placer |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for d in DEVICES {
+        let logic = d.capacity.luts.map_or("–".to_string(), |n| {
+            let what = match d.area {
+                AreaRule::LogicCells => "logic cells",
+                _ => "LUT4 sites",
+            };
+            format!("{} {what}", spaced(n))
+        });
         let dsp = d.dsp.map_or("–".to_string(), |b| {
             format!(
                 "{} × {} ({}×{})",
@@ -376,15 +424,17 @@ pub fn markdown_table() -> String {
             if let Some(pins) = p.pins {
                 s += &format!(" + `{}`", pins.file);
             }
-            s
+            s + &format!(", {} MHz", p.target_mhz)
         });
         s += &format!(
-            "| `{}` | {} | {} | {} | {} | `{}` | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} | {} | `{}` | {} |\n",
             d.target.name(),
             d.description,
             d.family,
+            logic,
             dsp,
             bram,
+            area_words(d),
             d.synth.replace("{top}", "TOP"),
             placer
         );
