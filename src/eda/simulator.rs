@@ -262,6 +262,14 @@ impl Icarus {
         }
     }
 
+    /// The Verilog-2005 build of a self-checking testbench `top` into `output`: the kit's
+    /// runner, its Makefile and its FuseSoC core all build this one.
+    pub fn testbench(top: impl Into<String>, output: impl Into<String>) -> Icarus {
+        let mut sim = Icarus::new("-g2005", output);
+        sim.top = Some(top.into());
+        sim
+    }
+
     /// The compiler's command line: generation, output, root, parameters, sources.
     pub fn args(&self) -> Vec<String> {
         let mut args = vec![

@@ -8,7 +8,7 @@
 
 use askama::Template;
 
-use crate::eda::simulator::Verilator;
+use crate::eda::simulator::{Icarus, Verilator};
 
 /// The vendor and library of every generated core's VLNV.
 pub const VENDOR_LIBRARY: &str = "schlick-rtl:generated";
@@ -72,10 +72,11 @@ pub fn ghdl_sim_tool() -> (&'static str, Vec<String>) {
 /// The `sim` target's tools for a Verilog design and testbench: Icarus (the default) and a
 /// `verilator --binary` executable (the testbench's delays need `--timing`).
 fn verilog_sim_tools() -> Vec<(&'static str, Vec<String>)> {
-    // The kit runner's Verilator build, less what FuseSoC adds itself (mode, top, files).
+    // The kit runner's builds, less what FuseSoC adds itself (mode, top, files).
     let verilator = Verilator::testbench("", "").options().join(", ");
+    let icarus = Icarus::testbench("", "").generation;
     vec![
-        ("icarus", vec!["iverilog_options: [-g2005]".into()]),
+        ("icarus", vec![format!("iverilog_options: [{icarus}]")]),
         (
             "verilator",
             vec![

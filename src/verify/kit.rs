@@ -62,14 +62,6 @@ struct CocotbMkTemplate<'a> {
     sources: &'a [String],
 }
 
-/// The Icarus build of the kit's testbench `tb` (Verilog-2005) into `output`; the runner's
-/// and the Makefile's.
-fn testbench_icarus(tb: &str, output: impl Into<String>) -> Icarus {
-    let mut sim = Icarus::new("-g2005", output);
-    sim.top = Some(tb.to_string());
-    sim
-}
-
 /// The name of the kit's testbench module (and file stem) for a top module.
 pub fn tb_name(top: &str) -> String {
     format!("tb_{top}")
@@ -221,7 +213,7 @@ pub fn files(
     out.push((format!("{test}.py"), COCOTB_TEST.to_string()));
     // The Makefile's two simulator lines are the runner's builds, on the same files.
     let files = vec![format!("{tb}.v"), "$(SOURCES)".to_string()];
-    let mut icarus = testbench_icarus(&tb, format!("{tb}.vvp"));
+    let mut icarus = Icarus::testbench(&tb, format!("{tb}.vvp"));
     icarus.files = files.clone();
     let mut verilator = Verilator::testbench(&tb, &tb);
     verilator.files = files;
@@ -378,7 +370,7 @@ pub fn run(
     let build_seconds;
     let run_out = match how.simulator {
         Simulator::Icarus => {
-            let mut sim = testbench_icarus(&tb, "tb.vvp");
+            let mut sim = Icarus::testbench(&tb, "tb.vvp");
             sim.params = params;
             sim.files = files;
             let out = sim.compile(dir.path())?;

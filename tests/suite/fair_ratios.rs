@@ -106,15 +106,8 @@ fn every_recorded_design_is_the_one_generated_now() {
 
 /// A count with a space between thousands, as the docs write them.
 fn grouped(v: f64) -> String {
-    let digits = format!("{:.0}", v);
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
+    let whole: u64 = format!("{v:.0}").parse().expect("a non-negative count");
+    schlick_rtl::eda::target::grouped(whole)
 }
 
 fn area(report: &Value) -> Option<f64> {

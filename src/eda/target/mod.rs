@@ -375,8 +375,8 @@ fn area_words(d: &Device) -> String {
     }
 }
 
-/// `7680` as `7 680`: the docs' thousands separator.
-fn spaced(n: u64) -> String {
+/// A count as the docs write it, a space between thousands: `7680` as `7 680`.
+pub fn grouped(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
     for (i, c) in digits.chars().enumerate() {
@@ -396,11 +396,7 @@ pub fn markdown_table() -> String {
     );
     for d in DEVICES {
         let logic = d.capacity.luts.map_or("–".to_string(), |n| {
-            let what = match d.area {
-                AreaRule::LogicCells => "logic cells",
-                _ => "LUT4 sites",
-            };
-            format!("{} {what}", spaced(n))
+            format!("{} {}", grouped(n), d.area.unit())
         });
         let dsp = d.dsp.map_or("–".to_string(), |b| {
             format!(
